@@ -1,0 +1,41 @@
+#pragma once
+// Volume file readers and the NRRD writer. Each reader checks the header against the file
+// size and the memory budget before allocating, reads the samples (raw or gzip, either byte
+// order) into a finalized Volume, and throws sw::Error "PATH: problem" for bad input:
+// truncated data, header/size mismatch, unsupported encoding or type, over-budget sizes.
+// Orientation (NIfTI qform/sform, NRRD space directions) is reported in Volume::info, never
+// applied (CONTRACT.md). Signed and wider integer and float64 samples convert to float32,
+// which the contract then normalises by min/max; Volume::info.note says so.
+
+#include <string>
+
+#include "volume/load_options.h"
+#include "volume/volume.h"
+
+namespace sw::volume {
+
+// .nrrd (attached header) and .nhdr (detached, "data file:" relative to the header).
+// Encodings raw and gzip; "endian:" little or big; spacing from "spacings:" or the lengths of
+// "space directions:".
+Volume readNrrd(const std::string& path, const LoadOptions& options);
+// .nii and .nii.gz (single-file NIfTI-1, either byte order), spacing from pixdim[1..3].
+Volume readNifti(const std::string& path, const LoadOptions& options);
+// VolPack .den (uint8, either byte order of the header); spacing 1,1,1.
+Volume readDen(const std::string& path, const LoadOptions& options);
+// Headerless samples described by options.raw (dims and type required).
+Volume readRaw(const std::string& path, const LoadOptions& options);
+
+enum class NrrdEncoding { kRaw, kGzip };
+
+struct NrrdWriteOptions {
+  NrrdEncoding encoding = NrrdEncoding::kRaw;
+  ByteOrder byteOrder = ByteOrder::kLittle;
+  // Write the header to `path` (.nhdr) and the samples beside it ("<stem>.raw" or
+  // "<stem>.raw.gz"), referenced by a relative "data file:" line.
+  bool detached = false;
+};
+
+// Writes the volume with its spacing; all files appear complete or not at all.
+void writeNrrd(const Volume& volume, const std::string& path, const NrrdWriteOptions& options);
+
+}  // namespace sw::volume

@@ -1,0 +1,33 @@
+#pragma once
+// What every reader needs besides the path.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "volume/memory_budget.h"
+#include "volume/volume.h"
+
+namespace sw::volume {
+
+enum class ByteOrder { kLittle, kBig };
+
+// Raw files carry no header: every fact comes from flags (--raw-dims, --raw-type,
+// --raw-spacing, --raw-endian, --raw-offset).
+struct RawOptions {
+  std::optional<Dims> dims;
+  std::optional<SampleType> type;
+  glm::dvec3 spacing{1.0, 1.0, 1.0};
+  ByteOrder byteOrder = ByteOrder::kLittle;
+  uint64_t headerBytes = 0;  // bytes to skip before the samples
+};
+
+struct LoadOptions {
+  uint64_t memoryBudgetBytes = defaultMemoryBudget();
+  RawOptions raw;
+  bool progress = true;  // on a terminal only, see core/progress.h
+};
+
+}  // namespace sw::volume
