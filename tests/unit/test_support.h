@@ -1,0 +1,36 @@
+#pragma once
+// Small helpers shared by the unit tests: a per-test scratch folder and whole-file I/O.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sw::test {
+
+// A fresh empty folder under the build tree's temporary area, unique per test; removed when
+// the object goes away unless the test failed (so its files can be inspected).
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return mPath; }
+  std::string file(const std::string& name) const { return mPath + "/" + name; }
+
+ private:
+  std::string mPath;
+};
+
+void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes);
+std::vector<uint8_t> readBytes(const std::string& path);
+void writeText(const std::string& path, const std::string& text);
+
+// Runs a shell command line, returns its exit status; stdout and stderr are captured.
+struct CommandResult {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+CommandResult runCommand(const std::string& commandLine);
+
+}  // namespace sw::test
