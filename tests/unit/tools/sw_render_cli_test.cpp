@@ -1,0 +1,117 @@
+// sw-render and sw-compare as a user meets them: every bad input is one line on stderr, a
+// non-zero exit and no output file; good input writes the PNG and the stats JSON with the
+// fields CONTRACT.md requires.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/image_io.h"
+#include "test_support.h"
+
+namespace sw {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kRender = std::string(SW_TOOLS_DIR) + "/sw-render/sw-render";
+const std::string kCompare = std::string(SW_TOOLS_DIR) + "/sw-compare/sw-compare";
+
+int lineCount(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(SwRenderCli, RendersASyntheticVolumeAndWritesStats) {
+  test::ScratchDir dir;
+  const auto r = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --renderer raycast"
+                                  " --size 40x30 --eye 0.4,0.3,2 --out " + dir.file("a.png") +
+                                  " --out-float " + dir.file("a.pfm") + " --stats " + dir.file("s.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Image image = readPng(dir.file("a.png"));
+  EXPECT_EQ(image.width(), 40);
+  EXPECT_EQ(image.height(), 30);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a.pfm")));
+  const auto stats = nlohmann::json::parse(test::readBytes(dir.file("s.json")));
+  EXPECT_EQ(stats["renderer"], "raycast");
+  EXPECT_EQ(stats["projection"], "perspective");
+  EXPECT_TRUE(stats.contains("principal_axis"));
+  EXPECT_TRUE(stats.contains("intermediate_image"));
+  EXPECT_GT(stats["samples_composited"].get<int64_t>(), 0);
+  for (const char* stage : {"load", "setup", "render", "write"})
+    EXPECT_TRUE(stats["times_ms"].contains(stage)) << stage;
+  EXPECT_EQ(stats["volume"]["dims"], nlohmann::json({20, 20, 20}));
+}
+
+TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
+  test::ScratchDir dir;
+  test::writeBytes(dir.file("short.den"), std::vector<uint8_t>(30, 0));
+  const std::string out = dir.file("never.png");
+  const std::string base = kRender + " --out " + out + " ";
+  const struct {
+    std::string args;
+    std::string says;
+  } cases[] = {
+      {"--volume /no/such/file.nrrd", "no such file"},
+      {"--volume synthetic:teapot", "teapot"},
+      {"--volume " + dir.file("short.den"), "short.den"},
+      {"--volume synthetic:fog:8x8x8 --size 0x5", "--size"},
+      {"--volume synthetic:fog:8x8x8 --eye 1,2", "--eye"},
+      {"--volume synthetic:fog:8x8x8 --tf 0:1:1", "--tf"},
+      {"--volume synthetic:fog:8x8x8 --renderer foo", "--renderer"},
+      {"--volume synthetic:fog:8x8x8 --fovy 190", "--fovy"},
+      {"--volume synthetic:fog:8x8x8 --ortho -1", "--ortho"},
+      {"--volume synthetic:fog:8x8x8 --screen 0,0,0:1,0,0:2,0,0", "--screen"},
+      {"--volume synthetic:fog:8x8x8 --center 0,0,2.8", "--center"},
+      {"--volume synthetic:fog:8x8x8 --threads -2", "--threads"},
+      {"--volume synthetic:fog:8x8x8 --tf-file /no/tf.txt", "/no/tf.txt"},
+      {"--volume synthetic:fog:8x8x8 --raw-type int7", "--raw-type"},
+      {"--volume synthetic:fog:8x8x8 --stats /no/folder/s.json", "/no/folder"},
+      {"--volume synthetic:fog:4096x4096x4096 --memory-budget 1", "memory budget"},
+      {"--volume synthetic:fog:8x8x8 --bogus", "bogus"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::runCommand(base + c.args);
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_LT(r.status, 128) << "crashed: " << c.args;
+    EXPECT_EQ(lineCount(r.output), 1) << c.args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.says)) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+  // And no temporary files were left behind either.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), "short.den");
+}
+
+TEST(SwRenderCli, MissingOutputFolderFailsBeforeRendering) {
+  const auto r = test::runCommand(kRender + " --volume synthetic:fog:8x8x8 --out /no/such/dir/x.png");
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.output, HasSubstr("/no/such/dir"));
+}
+
+TEST(SwRenderCli, HelpExitsZero) {
+  const auto r = test::runCommand(kRender + " --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_THAT(r.output, HasSubstr("--screen"));
+}
+
+TEST(SwCompareCli, ReportsMetricsAndChecksBounds) {
+  test::ScratchDir dir;
+  const std::string a = dir.file("a.png"), b = dir.file("b.png");
+  ASSERT_EQ(test::runCommand(kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --out " + a).status, 0);
+  ASSERT_EQ(test::runCommand(kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --eye 0.2,0,2.8 --out " + b).status, 0);
+  const auto same = test::runCommand(kCompare + " " + a + " " + a);
+  ASSERT_EQ(same.status, 0) << same.output;
+  const auto json = nlohmann::json::parse(same.output);
+  EXPECT_TRUE(json["psnr"].is_null()) << "identical images have infinite PSNR";
+  EXPECT_EQ(json["ssim"].get<double>(), 1.0);
+  const auto different = test::runCommand(kCompare + " " + a + " " + b + " --min-psnr 200");
+  EXPECT_EQ(different.status, 3) << different.output;
+  const auto missing = test::runCommand(kCompare + " " + a + " " + dir.file("none.png"));
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_THAT(missing.output, HasSubstr("none.png"));
+}
+
+}  // namespace
+}  // namespace sw

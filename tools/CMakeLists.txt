@@ -1,0 +1,2 @@
+add_subdirectory(sw-render)
+add_subdirectory(sw-compare)
