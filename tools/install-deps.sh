@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages shearwall needs to build, test and compare, and nothing
+# else; packages already present are not touched, so a second run is instant and offline.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config           # toolchain
+  libglm-dev libcli11-dev nlohmann-json3-dev # header-only libraries
+  libpng-dev zlib1g-dev                      # image and gzip I/O
+  libgtest-dev libgmock-dev                  # GoogleTest
+  python3 python3-numpy                      # the independent contract renderer (tests/golden)
+  libvolpack1-dev                            # brainsmall.den (and VolPack, the speed peer)
+  mricron-data                               # ch2.nii.gz, ch2better.nii.gz
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+echo "installing: ${missing[*]}"
+$sudo apt-get update -q
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
