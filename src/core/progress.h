@@ -13,7 +13,7 @@ class Progress {
  public:
   // Reports only if total >= minBytes and `stream` is a terminal (or force is set, for tests).
   Progress(std::string label, uint64_t total, std::FILE* stream = stderr,
-           uint64_t minBytes = uint64_t{64} << 20, bool force = false);
+           uint64_t minBytes = uint64_t{16} << 20, bool force = false);
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
