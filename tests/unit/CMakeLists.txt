@@ -31,6 +31,6 @@ function(sw_add_unit_tests folder)
   endforeach()
 endfunction()
 
-sw_add_unit_tests(volume sw_volume sw_core)
+sw_add_unit_tests(volume sw_volume sw_core ZLIB::ZLIB)
 sw_add_unit_tests(reference sw_reference sw_volume sw_core)
 sw_add_unit_tests(tools sw_reference sw_volume sw_core)

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 #include "volume/formats.h"
 
 namespace sw::volume {
@@ -20,12 +21,6 @@ namespace {
 
 using test::writeBytes;
 using testing::HasSubstr;
-
-LoadOptions quiet() {
-  LoadOptions options;
-  options.progress = false;
-  return options;
-}
 
 void appendValue(std::vector<uint8_t>& bytes, uint64_t value, int width, bool big) {
   for (int i = 0; i < width; ++i)

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 #include "volume/formats.h"
 
 namespace sw::volume {
@@ -29,12 +30,6 @@ using testing::AllOf;
 using testing::HasSubstr;
 
 constexpr uint64_t kOneMiB = uint64_t{1} << 20;
-
-LoadOptions quiet() {
-  LoadOptions options;
-  options.progress = false;
-  return options;
-}
 
 LoadOptions smallBudget() {
   LoadOptions options = quiet();
@@ -343,22 +338,6 @@ std::vector<uint8_t> niftiHeader() {
   putFloat(b, 108, 352.0f);
   std::memcpy(b.data() + 344, "n+1", 4);
   return b;
-}
-
-// zlib's gzip (windowBits 15 + 16), independent of the code under test.
-std::vector<uint8_t> gzipBytes(const std::vector<uint8_t>& data) {
-  z_stream zip{};
-  EXPECT_EQ(deflateInit2(&zip, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY),
-            Z_OK);
-  std::vector<uint8_t> out(deflateBound(&zip, static_cast<uLong>(data.size())) + 64);
-  zip.next_in = const_cast<Bytef*>(data.data());
-  zip.avail_in = static_cast<uInt>(data.size());
-  zip.next_out = out.data();
-  zip.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&zip, Z_FINISH), Z_STREAM_END);
-  out.resize(zip.total_out);
-  deflateEnd(&zip);
-  return out;
 }
 
 std::string niftiWith(const test::ScratchDir& dir,

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 #include "volume/formats.h"
 
 namespace sw::volume {
@@ -21,12 +22,6 @@ namespace {
 
 using test::writeBytes;
 using testing::HasSubstr;
-
-LoadOptions quiet() {
-  LoadOptions options;
-  options.progress = false;
-  return options;
-}
 
 // Appends or overwrites little- or big-endian integers in a byte buffer.
 void put(std::vector<uint8_t>& bytes, size_t offset, uint64_t value, int width, bool big) {
@@ -77,21 +72,6 @@ std::vector<uint8_t> header(const NiftiSpec& s) {
     putFloat(b, 280 + 4 * static_cast<size_t>(i), i % 5 == 0 ? 2.0f : 0.0f, s.big);
   std::memcpy(b.data() + 344, s.magic, std::strlen(s.magic) + 1);
   return b;
-}
-
-std::vector<uint8_t> gzipBytes(const std::vector<uint8_t>& data) {
-  z_stream zip{};
-  EXPECT_EQ(deflateInit2(&zip, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY),
-            Z_OK);
-  std::vector<uint8_t> out(deflateBound(&zip, static_cast<uLong>(data.size())) + 64);
-  zip.next_in = const_cast<Bytef*>(data.data());
-  zip.avail_in = static_cast<uInt>(data.size());
-  zip.next_out = out.data();
-  zip.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&zip, Z_FINISH), Z_STREAM_END);
-  out.resize(zip.total_out);
-  deflateEnd(&zip);
-  return out;
 }
 
 std::vector<uint8_t> concat(std::vector<uint8_t> a, const std::vector<uint8_t>& b) {

@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "test_support.h"
+#include "volume_test_support.h"
 #include "volume/formats.h"
 
 namespace sw::volume {
@@ -28,12 +29,6 @@ using test::readBytes;
 using test::writeBytes;
 using test::writeText;
 using testing::HasSubstr;
-
-LoadOptions quiet() {
-  LoadOptions options;
-  options.progress = false;
-  return options;
-}
 
 // A volume whose samples all differ from their neighbours and use both bytes (uint16) or
 // sign, fraction and exponent (float32), so any swap, shift or offset shows.
@@ -62,22 +57,6 @@ void expectSameSamples(const Volume& actual, const Volume& expected) {
   ASSERT_EQ(actual.type(), expected.type());
   ASSERT_EQ(actual.dims(), expected.dims());
   EXPECT_EQ(std::memcmp(actual.data(), expected.data(), expected.byteSize()), 0);
-}
-
-// zlib's own gzip wrapper (windowBits 15 + 16), independent of the writer under test.
-std::vector<uint8_t> gzipBytes(const std::vector<uint8_t>& data) {
-  z_stream zip{};
-  EXPECT_EQ(deflateInit2(&zip, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY),
-            Z_OK);
-  std::vector<uint8_t> out(deflateBound(&zip, static_cast<uLong>(data.size())) + 64);
-  zip.next_in = const_cast<Bytef*>(data.data());
-  zip.avail_in = static_cast<uInt>(data.size());
-  zip.next_out = out.data();
-  zip.avail_out = static_cast<uInt>(out.size());
-  EXPECT_EQ(deflate(&zip, Z_FINISH), Z_STREAM_END);
-  out.resize(zip.total_out);
-  deflateEnd(&zip);
-  return out;
 }
 
 std::vector<uint8_t> textBytes(const std::string& text) { return {text.begin(), text.end()}; }

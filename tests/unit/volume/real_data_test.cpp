@@ -16,18 +16,13 @@
 #include <vector>
 
 #include "test_support.h"
+#include "volume_test_support.h"
 #include "volume/formats.h"
 
 namespace sw::volume {
 namespace {
 
 using testing::HasSubstr;
-
-LoadOptions quiet() {
-  LoadOptions options;
-  options.progress = false;
-  return options;
-}
 
 bool present(const std::string& path, const std::string& package) {
   if (std::filesystem::is_regular_file(path)) return true;
