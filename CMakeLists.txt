@@ -24,6 +24,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(src/core)
 add_subdirectory(src/volume)
 add_subdirectory(src/reference)
+add_subdirectory(src/compositor)
 add_subdirectory(tools)
 
 option(SW_BUILD_TESTS "Build the test suite" ON)

@@ -33,4 +33,5 @@ endfunction()
 
 sw_add_unit_tests(volume sw_volume sw_core ZLIB::ZLIB)
 sw_add_unit_tests(reference sw_reference sw_volume sw_core)
+sw_add_unit_tests(compositor sw_compositor sw_reference sw_volume sw_core)
 sw_add_unit_tests(tools sw_reference sw_volume sw_core)

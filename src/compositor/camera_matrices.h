@@ -1,0 +1,25 @@
+#pragma once
+// The 4x4 matrices of a CameraSpec (CONTRACT.md), built camera-relative: the eye is the
+// origin of the "relative" frame (relative = world - eye), so a scene far from the world
+// origin (a CAVE's room frame, offsets of 1e6) loses no precision in float or double.
+//   perspective: glm::lookAt + glm::perspective
+//   parallel:    glm::lookAt + glm::ortho over the view height
+//   off-axis:    the generalized perspective projection (Kooima) of a screen rectangle
+// NDC follows OpenGL: x right, y up, z from -1 (near) to +1 (far).
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/camera_spec.h"
+
+namespace sw::compositor {
+
+struct CameraMatrices {
+  glm::dvec3 eyeWorld;
+  glm::dmat4 clipFromRelative;  // clip coordinates of a point given as (world - eyeWorld)
+};
+
+// Throws sw::Error for an invalid camera (core/camera_spec.h validateCamera).
+CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height);
+
+}  // namespace sw::compositor

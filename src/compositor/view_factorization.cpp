@@ -1,0 +1,216 @@
+#include "compositor/view_factorization.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/matrix.hpp>
+
+#include "core/error.h"
+
+namespace sw::compositor {
+
+namespace {
+
+// An eye farther than this many volume lengths is at infinity (parallel projection): beyond
+// it 1 + sW k differs from 1 by less than double precision resolves across the volume.
+constexpr double kParallelDistance = 1e12;
+
+bool finiteMatrix(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+double det3(const std::array<std::array<double, 3>, 3>& a) {
+  return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+glm::dvec3 dimsVector(const volume::Dims& d) {
+  return {static_cast<double>(d.x), static_cast<double>(d.y), static_cast<double>(d.z)};
+}
+
+}  // namespace
+
+glm::dmat4 relativeFromIndex(const volume::Dims& dims, const glm::dvec3& spacing,
+                             const glm::dvec3& volumeCenterWorld, const glm::dvec3& eyeWorld) {
+  const glm::dvec3 extent = dimsVector(dims) * spacing;
+  const double m = std::max({extent.x, extent.y, extent.z});
+  const glm::dvec3 scale = spacing / m;
+  // world = (index + 0.5) s / m - E / (2m) + centre; subtract the eye before adding so the
+  // translation is a small number whenever the eye is near the volume.
+  const glm::dvec3 translation =
+      (0.5 * spacing - extent / 2.0) / m + (volumeCenterWorld - eyeWorld);
+  glm::dmat4 result(1.0);
+  for (int a = 0; a < 3; ++a) {
+    result[a][a] = scale[a];
+    result[3][a] = translation[a];
+  }
+  return result;
+}
+
+glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex) {
+  const int rows[3] = {0, 1, 3};
+  glm::dvec4 e;
+  for (int skip = 0; skip < 4; ++skip) {
+    std::array<std::array<double, 3>, 3> minor{};
+    for (int r = 0; r < 3; ++r) {
+      int column = 0;
+      for (int c = 0; c < 4; ++c) {
+        if (c == skip) continue;
+        minor[r][column++] = clipFromIndex[c][rows[r]];
+      }
+    }
+    e[skip] = ((skip % 2) ? -1.0 : 1.0) * det3(minor);
+  }
+  const double length = glm::length(glm::dvec3(e));
+  if (!(length > 0.0) && e.w == 0.0) fail("view", "the view matrix is singular (no eye point)");
+  const double extentScale = std::max({std::abs(e.x), std::abs(e.y), std::abs(e.z)});
+  if (std::abs(e.w) * kParallelDistance > extentScale) return e / e.w;
+  // Parallel: orient the direction away from the viewer, where clip depth grows.
+  glm::dvec3 direction = glm::dvec3(e) / length;
+  const double depthRate = clipFromIndex[0][2] * direction.x + clipFromIndex[1][2] * direction.y +
+                           clipFromIndex[2][2] * direction.z;
+  if (depthRate < 0.0) direction = -direction;
+  return glm::dvec4(direction, 0.0);
+}
+
+int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,
+                        const glm::dvec3& spacing) {
+  if (eyeIndex.w == 0.0) {
+    const glm::dvec3 physical = glm::abs(glm::dvec3(eyeIndex) * spacing);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (physical[a] > physical[axis]) axis = a;
+    return axis;
+  }
+  const glm::dvec3 eye(eyeIndex);
+  const glm::dvec3 upper = dimsVector(dims) - 1.0;
+  int votes[3] = {0, 0, 0};
+  double weight[3] = {0.0, 0.0, 0.0};
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 c((corner & 1) ? upper.x : 0.0, (corner & 2) ? upper.y : 0.0,
+                       (corner & 4) ? upper.z : 0.0);
+    const glm::dvec3 physical = glm::abs((c - eye) * spacing);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (physical[a] > physical[axis]) axis = a;
+    ++votes[axis];
+    for (int a = 0; a < 3; ++a) weight[a] += physical[a];
+  }
+  int best = 0;
+  for (int a = 1; a < 3; ++a)
+    if (votes[a] > votes[best] || (votes[a] == votes[best] && weight[a] > weight[best])) best = a;
+  return best;
+}
+
+glm::dvec2 Factorization::screenOf(double u, double v) const {
+  const glm::dvec3 p = screenFromIntermediate * glm::dvec3(u, v, 1.0);
+  return {p.x / p.z, p.y / p.z};
+}
+
+Factorization factorize(const ViewInput& view, const volume::Dims& dims,
+                        const glm::dvec3& spacing) {
+  if (!finiteMatrix(view.clipFromIndex)) fail("view", "the view matrix has non-finite entries");
+  if (view.width < 1 || view.height < 1)
+    fail("view", "the viewport " + std::to_string(view.width) + "x" + std::to_string(view.height) +
+                     " is empty");
+  if (!(std::isfinite(view.quality) && view.quality > 0.0))
+    fail("--quality", "the quality (pixels per voxel) must be finite and > 0");
+  if (dims.x < 1 || dims.y < 1 || dims.z < 1) fail("volume", "the volume is empty");
+
+  Factorization f;
+  f.quality = view.quality;
+  f.eyeIndex = eyeFromMatrix(view.clipFromIndex);
+  f.perspective = f.eyeIndex.w != 0.0;
+  const int c = choosePrincipalAxis(f.eyeIndex, dims, spacing);
+  f.principalAxis = c;
+  const int ai = (c + 1) % 3, aj = (c + 2) % 3;
+  f.ni = dims[ai];
+  f.nj = dims[aj];
+  f.nk = dims[c];
+
+  // Which end of the k axis faces the eye.
+  const double kUpper = static_cast<double>(f.nk - 1);
+  if (f.perspective) {
+    const double eyeK = f.eyeIndex[c];
+    if (eyeK >= 0.0 && eyeK <= kUpper)
+      fail("view", "the eye lies between slices along the principal axis (inside or beside "
+                   "the volume); this view needs the pyramid split");
+    f.reversed = eyeK > kUpper;
+  } else {
+    f.reversed = f.eyeIndex[c] < 0.0;  // looking towards -k: the front is the last slice
+  }
+
+  // indexFromPermuted: (i, j, k, 1) -> (x, y, z, 1).
+  glm::dmat4 indexFromPermuted(0.0);
+  indexFromPermuted[0][ai] = 1.0;
+  indexFromPermuted[1][aj] = 1.0;
+  indexFromPermuted[2][c] = f.reversed ? -1.0 : 1.0;
+  indexFromPermuted[3][c] = f.reversed ? kUpper : 0.0;
+  indexFromPermuted[3][3] = 1.0;
+  f.indexFromPermuted = indexFromPermuted;
+
+  // Eye in permuted homogeneous coordinates, then the shear that sends it to infinity
+  // along k: Ms * e = (0, 0, e_k, 0).
+  const glm::dvec4 e = glm::inverse(indexFromPermuted) * f.eyeIndex;
+  f.shearI = -e.x / e.z;
+  f.shearJ = -e.y / e.z;
+  f.shearW = -e.w / e.z;
+
+  // Footprint: u(k) is monotone in k for fixed (i, j), so the 8 corners bound every slice.
+  double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double i = (corner & 1) ? static_cast<double>(f.ni - 1) : 0.0;
+    const double j = (corner & 2) ? static_cast<double>(f.nj - 1) : 0.0;
+    const double k = (corner & 4) ? kUpper : 0.0;
+    const double a = f.sliceScale(k);
+    uMin = std::min(uMin, a * (i + f.shearI * k));
+    uMax = std::max(uMax, a * (i + f.shearI * k));
+    vMin = std::min(vMin, a * (j + f.shearJ * k));
+    vMax = std::max(vMax, a * (j + f.shearJ * k));
+  }
+  // Half a pixel of margin on each side keeps every footprint pixel centre inside.
+  f.offsetU = 0.5 - uMin;
+  f.offsetV = 0.5 - vMin;
+  const double kMaxSide = 1 << 15;
+  if (!(uMax - uMin + 1.0 < kMaxSide && vMax - vMin + 1.0 < kMaxSide))
+    fail("view", "the intermediate image would exceed 32768 pixels per side; lower --quality");
+  f.imageWidth = static_cast<int>(std::ceil(uMax - uMin + 1.0));
+  f.imageHeight = static_cast<int>(std::ceil(vMax - vMin + 1.0));
+
+  // Warp: clip = clipFromIndex * indexFromPermuted * G^-1 * (u w, v w, k, w), with
+  // G = image(q, t) * shear. Column k of the product vanishes in rows x, y, w.
+  glm::dmat4 shear(1.0);
+  shear[2][0] = f.shearI;
+  shear[2][1] = f.shearJ;
+  shear[2][3] = f.shearW;
+  glm::dmat4 image(1.0);
+  image[0][0] = image[1][1] = f.quality;
+  image[3][0] = f.offsetU;
+  image[3][1] = f.offsetV;
+  const glm::dmat4 clipFromIntermediate4 =
+      view.clipFromIndex * indexFromPermuted * glm::inverse(image * shear);
+  const int keep[3] = {0, 1, 3};
+  glm::dmat3 clipFromIntermediate;
+  for (int col = 0; col < 3; ++col)
+    for (int row = 0; row < 3; ++row)
+      clipFromIntermediate[col][row] = clipFromIntermediate4[keep[col]][keep[row]];
+  // NDC to continuous screen pixels: x from 0 (left) to W, y from 0 (top) to H.
+  glm::dmat3 screenFromClip(0.0);
+  screenFromClip[0][0] = view.width / 2.0;
+  screenFromClip[2][0] = view.width / 2.0;
+  screenFromClip[1][1] = -view.height / 2.0;
+  screenFromClip[2][1] = view.height / 2.0;
+  screenFromClip[2][2] = 1.0;
+  f.screenFromIntermediate = screenFromClip * clipFromIntermediate;
+  return f;
+}
+
+}  // namespace sw::compositor

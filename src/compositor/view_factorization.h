@@ -1,0 +1,95 @@
+#pragma once
+// Factorization of a view into a 3D shear with per-slice scale and a 2D projective warp
+// (Lacroute & Levoy 1994; the perspective form of Schulze, Niemeier & Lang 2001, used by
+// Schulze & Lang's parallel renderer; see SHEARWARP-NOTES.md). Everything here is double.
+//
+// Frames:
+//   index     voxel (x, y, z) of the volume, centred at integer coordinates.
+//   permuted  (i, j, k) = (x_{c+1}, x_{c+2}, x_c) for principal axis c, with k reversed when
+//             needed so that slice k = 0 is the front slice (nearest the eye) and k grows
+//             away from it.
+//   intermediate  the sheared image: slice k's voxel (i, j) lands at
+//             u = a_k (i + sI k) + tU,  v = a_k (j + sJ k) + tV,  a_k = q / (1 + sW k),
+//             continuous coordinates, pixel (x, y) covering [x, x+1) x [y, y+1).
+//   screen    output pixels, continuous, pixel (px, py) centred at (px + 0.5, py + 0.5),
+//             row 0 at the top (CONTRACT.md).
+// In the sheared frame every viewing ray runs along k: a ray is one intermediate pixel, and
+// the warp screenFromIntermediate maps it to the screen.
+
+#include <cstdint>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "volume/volume.h"
+
+namespace sw::compositor {
+
+struct ViewInput {
+  glm::dmat4 clipFromIndex;  // compose camera-relative (see relativeFromIndex)
+  int width = 0;             // screen pixels
+  int height = 0;
+  double quality = 1.0;      // q: intermediate pixels per voxel on the front slice
+};
+
+struct Factorization {
+  bool perspective = true;
+  // Eye in index space, homogeneous: a point (w = 1) in perspective, the viewing direction
+  // (w = 0, pointing away from the viewer) in parallel projection.
+  glm::dvec4 eyeIndex{0.0};
+  int principalAxis = 2;  // c: 0 = x, 1 = y, 2 = z
+  bool reversed = false;  // k = n_c - 1 - x_c
+  int64_t ni = 0, nj = 0, nk = 0;
+  double shearI = 0.0, shearJ = 0.0, shearW = 0.0;  // sI, sJ, sW
+  double quality = 1.0;
+  double offsetU = 0.0, offsetV = 0.0;  // tU, tV
+  int imageWidth = 0, imageHeight = 0;  // intermediate image, in pixels
+  glm::dmat4 indexFromPermuted{1.0};
+  glm::dmat3 screenFromIntermediate{1.0};  // homogeneous (u, v, 1) -> screen pixel
+
+  double sliceScale(double k) const { return quality / (1.0 + shearW * k); }
+  // Intermediate position of permuted point (i, j) on slice k.
+  glm::dvec2 intermediateOf(double i, double j, double k) const {
+    const double a = sliceScale(k);
+    return {a * (i + shearI * k) + offsetU, a * (j + shearJ * k) + offsetV};
+  }
+  // Permuted (i, j) on slice k seen by intermediate position (u, v): the inverse of the above.
+  glm::dvec2 sliceOf(double u, double v, double k) const {
+    const double w = 1.0 + shearW * k;
+    return {(u - offsetU) * w / quality - shearI * k, (v - offsetV) * w / quality - shearJ * k};
+  }
+  // Change of permuted (i, j) per slice along the ray through (u, v); the ray's step between
+  // slices is (di, dj, 1) in permuted index units.
+  glm::dvec2 rayStepPerSlice(double u, double v) const {
+    return {(u - offsetU) * shearW / quality - shearI, (v - offsetV) * shearW / quality - shearJ};
+  }
+  glm::dvec2 screenOf(double u, double v) const;
+};
+
+// relative = world - eyeWorld for the contract's placement of `volume` (centred at
+// volumeCenterWorld, longest edge 1), composed so that no large number appears when the eye
+// and the volume are both far from the world origin.
+glm::dmat4 relativeFromIndex(const volume::Dims& dims, const glm::dvec3& spacing,
+                             const glm::dvec3& volumeCenterWorld, const glm::dvec3& eyeWorld);
+
+// The eye as the right null vector of rows {0, 1, 3} of clipFromIndex (no inverse needed;
+// robust to a degenerate depth row), normalised: w = 1 for a point, or w = 0 and a unit
+// direction pointing away from the viewer.
+glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex);
+
+// Single principal axis factorization. The axis is the vote of the 8 domain corners (in
+// physical units, so anisotropic voxels count right), ties going to the lower axis; the eye
+// must lie outside the slab of slices along that axis (no slice on both sides of the eye).
+// Throws sw::Error for non-finite matrices, an empty viewport, q <= 0, or an eye inside the
+// slab (that case needs the pyramid split).
+Factorization factorize(const ViewInput& view, const volume::Dims& dims,
+                        const glm::dvec3& spacing);
+
+// Principal axis alone, as factorize() chooses it (exposed for tests and hysteresis).
+int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,
+                        const glm::dvec3& spacing);
+
+}  // namespace sw::compositor
