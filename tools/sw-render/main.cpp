@@ -2,11 +2,18 @@
 // every check and comparison calls. Stages are timed separately so that setup (loading,
 // classification) never hides inside per-frame numbers.
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <thread>
+#include <vector>
 #include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
 
+#include "compositor/camera_matrices.h"
+#include "compositor/shear_warp_renderer.h"
+#include "compositor/view_factorization.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -41,6 +48,108 @@ nlohmann::json volumeJson(const sw::volume::Volume& volume) {
   return json;
 }
 
+struct Rendered {
+  sw::Image image;
+  nlohmann::json stats;  // renderer-specific fields
+  double setupMs = 0.0;
+  double renderMs = 0.0;
+};
+
+Rendered renderRaycast(const sw::tools::RenderSettings& settings, const sw::volume::Volume& volume,
+                       const sw::volume::TransferFunction& tf) {
+  Rendered result;
+  const auto start = Clock::now();
+  sw::reference::RayCastStats rayStats;
+  result.image = sw::reference::rayCast(volume, tf, settings.camera, settings.width,
+                                        settings.height, settings.rayCast, &rayStats);
+  result.renderMs = millisecondsSince(start);
+  result.stats = {{"renderer", "raycast"},
+                  {"principal_axis", nullptr},
+                  {"intermediate_image", nullptr},
+                  {"samples_composited", rayStats.samples},
+                  {"rays", rayStats.rays},
+                  {"rays_terminated_early", rayStats.terminatedEarly},
+                  {"step",
+                   {{"mode", settings.rayCast.step == 0.0 ? "auto" : "fixed"},
+                    {"voxels", settings.rayCast.step},
+                    {"finest_used_voxels", rayStats.finestStepUsed},
+                    {"rays_at_min_step", rayStats.raysAtMinStep}}}};
+  return result;
+}
+
+Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
+                         const sw::volume::Volume& volume, const sw::volume::TransferFunction& tf) {
+  namespace swc = sw::compositor;
+  Rendered result;
+  const auto setupStart = Clock::now();
+  const swc::CameraMatrices matrices = swc::cameraMatrices(settings.camera, settings.width, settings.height);
+  const swc::ViewInput view{
+      matrices.clipFromRelative * swc::relativeFromIndex(volume.dims(), volume.spacing(),
+                                                          glm::dvec3(0.0), matrices.eyeWorld),
+      settings.width, settings.height, settings.quality};
+  const swc::Factorization f = swc::factorize(view, volume.dims(), volume.spacing());
+  swc::ShearWarpRenderer renderer(volume, tf);
+  renderer.prepare(f);
+  result.setupMs = millisecondsSince(setupStart);
+
+  swc::CompositeOptions options;
+  options.interpolation =
+      settings.interp == "nearest" ? swc::Interpolation::kNearest : swc::Interpolation::kBilinear;
+  options.earlyTermination = static_cast<float>(settings.earlyTermination);
+  options.opacityCorrection = settings.opacityCorrection;
+
+  const auto compositeStart = Clock::now();
+  swc::IntermediateImage intermediate(f.imageWidth, f.imageHeight);
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::max(1, settings.threads > 0 ? settings.threads : hardware);
+  constexpr int kRowsPerTask = 8;
+  std::atomic<int> nextRow{0};
+  std::vector<swc::CompositeStats> perThread(static_cast<size_t>(threads));
+  const auto worker = [&](size_t id) {
+    for (int first = nextRow.fetch_add(kRowsPerTask); first < f.imageHeight;
+         first = nextRow.fetch_add(kRowsPerTask))
+      renderer.compositeRows(f, options, intermediate, first,
+                             std::min(first + kRowsPerTask, f.imageHeight), &perThread[id]);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, static_cast<size_t>(t));
+  worker(0);
+  for (std::thread& t : pool) t.join();
+  const double compositeMs = millisecondsSince(compositeStart);
+  swc::CompositeStats total;
+  for (const auto& s : perThread) total.add(s);
+
+  const auto warpStart = Clock::now();
+  result.image = swc::warpToScreen(f, intermediate, settings.width, settings.height,
+                                   settings.rayCast.background);
+  const double warpMs = millisecondsSince(warpStart);
+  result.renderMs = compositeMs + warpMs;
+
+  const swc::PixelWindow window = intermediate.touchedWindow();
+  const char* axisNames[] = {"x", "y", "z"};
+  result.stats = {
+      {"renderer", "shearwarp"},
+      {"principal_axis", axisNames[f.principalAxis]},
+      {"slice_order", f.reversed ? "descending" : "ascending"},
+      {"intermediate_image",
+       {{"width", f.imageWidth},
+        {"height", f.imageHeight},
+        {"texture", {swc::IntermediateImage::textureSize(f.imageWidth),
+                     swc::IntermediateImage::textureSize(f.imageHeight)}},
+        {"window", {window.x0, window.y0, window.x1, window.y1}}}},
+      {"quality", f.quality},
+      {"interpolation", settings.interp},
+      {"early_termination", settings.earlyTermination},
+      {"opacity_correction", settings.opacityCorrection},
+      {"samples_composited", total.samples},
+      {"samples_skipped_rle", total.skippedByRle},
+      {"samples_skipped_opaque", total.skippedOpaque},
+      {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
+      {"composite_ms", compositeMs},
+      {"warp_ms", warpMs}};
+  return result;
+}
+
 int run(const sw::tools::RenderSettings& settings) {
   const auto loadStart = Clock::now();
   const sw::volume::TransferFunction tf =
@@ -49,38 +158,28 @@ int run(const sw::tools::RenderSettings& settings) {
   const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume, settings.load);
   const double loadMs = millisecondsSince(loadStart);
 
-  const auto renderStart = Clock::now();
-  sw::reference::RayCastStats rayStats;
-  const sw::Image image = sw::reference::rayCast(volume, tf, settings.camera, settings.width,
-                                                 settings.height, settings.rayCast, &rayStats);
-  const double renderMs = millisecondsSince(renderStart);
+  const Rendered rendered = settings.renderer == sw::tools::Renderer::kShearWarp
+                                ? renderShearWarp(settings, volume, tf)
+                                : renderRaycast(settings, volume, tf);
 
   const auto writeStart = Clock::now();
-  sw::writePng(image, settings.out);
-  if (!settings.outFloat.empty()) sw::writePfm(image, settings.outFloat);
+  sw::writePng(rendered.image, settings.out);
+  if (!settings.outFloat.empty()) sw::writePfm(rendered.image, settings.outFloat);
   const double writeMs = millisecondsSince(writeStart);
 
   if (!settings.stats.empty()) {
     const auto& camera = settings.camera;
-    nlohmann::json stats = {
-        {"renderer", "raycast"},
-        {"projection", sw::projectionName(camera.projection)},
-        {"principal_axis", nullptr},
-        {"intermediate_image", nullptr},
-        {"image", {{"width", settings.width}, {"height", settings.height}}},
-        {"eye", {camera.eye.x, camera.eye.y, camera.eye.z}},
-        {"volume", volumeJson(volume)},
-        {"transfer_function", tf.text()},
-        {"threads", settings.threads},
-        {"times_ms", {{"load", loadMs}, {"setup", 0.0}, {"render", renderMs}, {"write", writeMs}}},
-        {"samples_composited", rayStats.samples},
-        {"rays", rayStats.rays},
-        {"rays_terminated_early", rayStats.terminatedEarly},
-        {"step",
-         {{"mode", settings.rayCast.step == 0.0 ? "auto" : "fixed"},
-          {"voxels", settings.rayCast.step},
-          {"finest_used_voxels", rayStats.finestStepUsed},
-          {"rays_at_min_step", rayStats.raysAtMinStep}}}};
+    nlohmann::json stats = rendered.stats;
+    stats["projection"] = sw::projectionName(camera.projection);
+    stats["image"] = {{"width", settings.width}, {"height", settings.height}};
+    stats["eye"] = {camera.eye.x, camera.eye.y, camera.eye.z};
+    stats["volume"] = volumeJson(volume);
+    stats["transfer_function"] = tf.text();
+    stats["threads"] = settings.threads;
+    stats["times_ms"] = {{"load", loadMs},
+                         {"setup", rendered.setupMs},
+                         {"render", rendered.renderMs},
+                         {"write", writeMs}};
     const std::string text = stats.dump(2) + "\n";
     sw::writeFileAtomically(settings.stats, [&](std::FILE* file) {
       std::fwrite(text.data(), 1, text.size(), file);

@@ -54,10 +54,15 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   app.add_option("--screen", screen, "off-axis screen corners LL:LR:UL, each X,Y,Z");
   app.add_option("--near", near, "near plane distance from the eye along the view direction");
   app.add_option("--size", size, "output image WxH (default 512x512)");
-  app.add_option("--renderer", renderer, "shearwarp | raycast (default raycast for now)");
+  app.add_option("--renderer", renderer, "shearwarp | raycast (default raycast until the shear-warp renderer handles every view)");
   app.add_option("--threads", settings.threads, "threads to use (default: all cores)");
   app.add_option("--quality", settings.quality, "shear-warp intermediate pixels per voxel");
   app.add_option("--interp", settings.interp, "shear-warp in-slice resampling: nearest | bilinear");
+  app.add_option("--early-termination", settings.earlyTermination,
+                 "shear-warp: opacity at which a pixel is finished (default 0.99)");
+  std::string opacityCorrection = "on";
+  app.add_option("--opacity-correction", opacityCorrection,
+                 "shear-warp: per-ray opacity correction on | off (default on)");
   app.add_option("--background", background, "background colour R,G,B in [0,1] (default 0,0,0)");
   app.add_option("--step", settings.rayCast.step,
                  "raycast: fixed step in voxels (default 0: per ray, halved until 8-bit stable)");
@@ -87,8 +92,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   if (renderer == "raycast") {
     settings.renderer = Renderer::kRaycast;
   } else if (renderer == "shearwarp") {
-    fail("--renderer", "the shear-warp renderer is not part of this build yet (issue 3); use "
-                       "--renderer raycast");
+    settings.renderer = Renderer::kShearWarp;
   } else {
     fail("--renderer", "expected shearwarp or raycast, got '" + renderer + "'");
   }
@@ -131,6 +135,11 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
     fail("--threads", "expected a thread count in [1, 1024] (0: all cores)");
   if (!(std::isfinite(settings.quality) && settings.quality > 0.0 && settings.quality <= 16.0))
     fail("--quality", "expected a number of pixels per voxel in (0, 16]");
+  if (!(settings.earlyTermination > 0.0 && settings.earlyTermination <= 1.0))
+    fail("--early-termination", "expected an opacity in (0, 1]");
+  if (opacityCorrection != "on" && opacityCorrection != "off")
+    fail("--opacity-correction", "expected on or off, got '" + opacityCorrection + "'");
+  settings.opacityCorrection = opacityCorrection == "on";
   if (settings.interp != "nearest" && settings.interp != "bilinear")
     fail("--interp", "expected nearest or bilinear, got '" + settings.interp + "'");
   if (!background.empty()) {

@@ -25,6 +25,8 @@ struct RenderSettings {
   int threads = 0;
   double quality = 1.0;
   std::string interp = "bilinear";
+  double earlyTermination = 0.99;
+  bool opacityCorrection = true;
   reference::RayCastOptions rayCast;
   std::string out;
   std::string outFloat;

@@ -1,0 +1,112 @@
+#include "compositor/classified_volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sw::compositor {
+
+uint16_t tfIndex(double v) {
+  if (std::isnan(v)) return kNanIndex;
+  return static_cast<uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * (kTableSize - 1)));
+}
+
+TfTable::TfTable(const volume::TransferFunction& tf)
+    : red(kTableSize + 1), green(kTableSize + 1), blue(kTableSize + 1),
+      logTransparency(kTableSize + 1), opaquePrefix(kTableSize + 2) {
+  for (int i = 0; i < kTableSize; ++i) {
+    const glm::dvec4 c = tf.evaluate(static_cast<double>(i) / (kTableSize - 1));
+    red[i] = static_cast<float>(c.r);
+    green[i] = static_cast<float>(c.g);
+    blue[i] = static_cast<float>(c.b);
+    logTransparency[i] =
+        c.a >= 1.0 ? -std::numeric_limits<float>::infinity() : static_cast<float>(std::log1p(-c.a));
+    opaquePrefix[i + 1] = opaquePrefix[i] + (c.a > 0.0 ? 1u : 0u);
+  }
+  // The NaN entry is transparent, so anyVisible() over a range reaching it says "yes" only
+  // through real entries; cells touching NaN are excluded separately.
+  red[kNanIndex] = green[kNanIndex] = blue[kNanIndex] = 0.0f;
+  logTransparency[kNanIndex] = 0.0f;
+  opaquePrefix[kTableSize + 1] = opaquePrefix[kTableSize];
+}
+
+namespace {
+
+template <class T>
+uint16_t indexOf(const volume::Volume& volume, const T* data, int64_t linear) {
+  if constexpr (std::is_same_v<T, uint16_t>) {
+    // v = x / 65535 lands exactly between entries; round to the nearest.
+    return tfIndex(static_cast<double>(data[linear]) / 65535.0);
+  } else if constexpr (std::is_same_v<T, uint8_t>) {
+    return tfIndex(static_cast<double>(data[linear]) / 255.0);
+  } else {
+    return tfIndex(volume.normalized(linear));
+  }
+}
+
+template <class T>
+void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out) {
+  const T* data = volume.samples<T>();
+  const volume::Dims& d = volume.dims();
+  const int ai = (axis + 1) % 3, aj = (axis + 2) % 3;
+  const int64_t ni = d[ai], nj = d[aj], nk = d[axis];
+  const int64_t stride[3] = {1, d.x, d.x * d.y};
+  out.resize(static_cast<size_t>(ni * nj * nk));
+  size_t o = 0;
+  for (int64_t k = 0; k < nk; ++k)
+    for (int64_t j = 0; j < nj; ++j)
+      for (int64_t i = 0; i < ni; ++i)
+        out[o++] = indexOf(volume, data, i * stride[ai] + j * stride[aj] + k * stride[axis]);
+}
+
+}  // namespace
+
+ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& table, int axis)
+    : mAxis(axis) {
+  const volume::Dims& d = volume.dims();
+  mNi = d[(axis + 1) % 3];
+  mNj = d[(axis + 2) % 3];
+  mNk = d[axis];
+  switch (volume.type()) {
+    case volume::SampleType::kUint8: permute<uint8_t>(volume, axis, mSamples); break;
+    case volume::SampleType::kUint16: permute<uint16_t>(volume, axis, mSamples); break;
+    case volume::SampleType::kFloat32: permute<float>(volume, axis, mSamples); break;
+  }
+  // Cells: [i, i+1] x [j, j+1]; a one-sample axis has one degenerate cell along it.
+  const int64_t cellsI = std::max<int64_t>(1, mNi - 1);
+  mCellRows = std::max<int64_t>(1, mNj - 1);
+  const int64_t di = mNi > 1 ? 1 : 0;
+  const int64_t dj = mNj > 1 ? mNi : 0;
+  mRowStart.assign(static_cast<size_t>(mNk * mCellRows + 1), 0);
+  for (int64_t k = 0; k < mNk; ++k) {
+    for (int64_t j = 0; j < mCellRows; ++j) {
+      const uint16_t* r = row(k, j);
+      bool open = false;
+      uint32_t begin = 0;
+      for (int64_t i = 0; i < cellsI; ++i) {
+        const uint16_t a = r[i], b = r[i + di], c = r[i + dj], e = r[i + di + dj];
+        const bool nan = a == kNanIndex || b == kNanIndex || c == kNanIndex || e == kNanIndex;
+        const bool visible =
+            !nan && table.anyVisible(std::min({a, b, c, e}), std::max({a, b, c, e}));
+        if (visible && !open) {
+          begin = static_cast<uint32_t>(i);
+          open = true;
+        } else if (!visible && open) {
+          mRuns.push_back({begin, static_cast<uint32_t>(i)});
+          open = false;
+        }
+        mVisibleCells += visible;
+      }
+      if (open) mRuns.push_back({begin, static_cast<uint32_t>(cellsI)});
+      mRowStart[static_cast<size_t>(k * mCellRows + j + 1)] = mRuns.size();
+    }
+  }
+  mTotalCells = cellsI * mCellRows * mNk;
+}
+
+size_t ClassifiedVolume::memoryBytes() const {
+  return mSamples.size() * sizeof(uint16_t) + mRuns.size() * sizeof(CellRun) +
+         mRowStart.size() * sizeof(uint64_t);
+}
+
+}  // namespace sw::compositor
