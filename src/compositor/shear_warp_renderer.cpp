@@ -48,7 +48,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   const TfTable& table = *mTable;
   const int64_t ni = f.ni, nj = f.nj, nk = f.nk;
   // A one-sample axis leaves a flat domain (CONTRACT.md): nothing to composite.
-  if (nk < 2 || ni < 2 || nj < 2) {
+  const volume::Dims& dims = mVolume.dims();
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2 || nk < 1) {
     if (stats) stats->add(local);
     return;
   }
@@ -83,10 +84,12 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
       if (jf < 0.0 || jf > static_cast<double>(nj - 1)) continue;
       const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(jf), nj - 2);
       const float fy = static_cast<float>(jf - static_cast<double>(j0));
-      const int64_t kOriginal = f.reversed ? nk - 1 - ks : ks;
+      const int64_t kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
       const uint16_t* row0 = classified->row(kOriginal, j0);
       const uint16_t* row1 = classified->row(kOriginal, j0 + 1);
-      const float sliceWeight = (ks == 0 || ks == nk - 1) ? 0.5f : 1.0f;
+      // The domain length this slice stands for, in slices: half the gap to each neighbour,
+      // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
+      const float sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
       const double a = q / w;
       const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
       // Footprint of the whole slice row, for the RLE statistics.
@@ -138,13 +141,10 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   if (stats) stats->add(local);
 }
 
-Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
-                   const glm::dvec3& background) {
-  Image out(width, height);
-  const glm::dmat3 intermediateFromScreen = glm::inverse(f.screenFromIntermediate);
-  const glm::vec3 bg(background);
-  for (int py = 0; py < height; ++py) {
-    for (int px = 0; px < width; ++px) {
+namespace {
+
+glm::vec4 sampleWarped(const glm::dmat3& intermediateFromScreen, const IntermediateImage& image,
+                       int px, int py) {
       const glm::dvec3 h = intermediateFromScreen * glm::dvec3(px + 0.5, py + 0.5, 1.0);
       glm::vec4 sample(0.0f);
       if (h.z > 0.0) {
@@ -162,6 +162,39 @@ Image warpToScreen(const Factorization& f, const IntermediateImage& image, int w
           sample = top + ty * (bottom - top);
         }
       }
+      return sample;
+}
+
+}  // namespace
+
+Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
+                   const glm::dvec3& background) {
+  Image out(width, height);
+  const glm::dmat3 intermediateFromScreen = glm::inverse(f.screenFromIntermediate);
+  const glm::vec3 bg(background);
+  for (int py = 0; py < height; ++py) {
+    for (int px = 0; px < width; ++px) {
+      const glm::vec4 sample = sampleWarped(intermediateFromScreen, image, px, py);
+      out.at(px, py) = glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * bg, sample.a);
+    }
+  }
+  return out;
+}
+
+Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                       int width, int height, const glm::dvec3& background) {
+  SW_CHECK_EQ(images.size(), plan.parts.size());
+  Image out(width, height);
+  std::vector<glm::dmat3> intermediateFromScreen;
+  for (const Factorization& f : plan.parts) intermediateFromScreen.push_back(glm::inverse(f.screenFromIntermediate));
+  const glm::vec3 bg(background);
+  for (int py = 0; py < height; ++py) {
+    for (int px = 0; px < width; ++px) {
+      const int part = plan.partForScreen(px + 0.5, py + 0.5, width, height);
+      glm::vec4 sample(0.0f);
+      if (part >= 0)
+        sample = sampleWarped(intermediateFromScreen[static_cast<size_t>(part)],
+                              images[static_cast<size_t>(part)], px, py);
       out.at(px, py) = glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * bg, sample.a);
     }
   }

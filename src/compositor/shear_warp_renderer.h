@@ -14,7 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
-#include <mutex>
+#include <vector>
 
 #include "compositor/classified_volume.h"
 #include "compositor/intermediate_image.h"
@@ -78,5 +78,8 @@ class ShearWarpRenderer {
 // (zero outside); the result is composited over `background`.
 Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
                    const glm::dvec3& background);
+// The same for a split view: each screen pixel samples the part its ray belongs to.
+Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                       int width, int height, const glm::dvec3& background);
 
 }  // namespace sw::compositor

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
 
+#include "core/check.h"
 #include "core/error.h"
 
 namespace sw::compositor {
@@ -115,8 +116,9 @@ glm::dvec2 Factorization::screenOf(double u, double v) const {
   return {p.x / p.z, p.y / p.z};
 }
 
-Factorization factorize(const ViewInput& view, const volume::Dims& dims,
-                        const glm::dvec3& spacing) {
+namespace {
+
+void checkView(const ViewInput& view, const volume::Dims& dims) {
   if (!finiteMatrix(view.clipFromIndex)) fail("view", "the view matrix has non-finite entries");
   if (view.width < 1 || view.height < 1)
     fail("view", "the viewport " + std::to_string(view.width) + "x" + std::to_string(view.height) +
@@ -124,47 +126,68 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
   if (!(std::isfinite(view.quality) && view.quality > 0.0))
     fail("--quality", "the quality (pixels per voxel) must be finite and > 0");
   if (dims.x < 1 || dims.y < 1 || dims.z < 1) fail("volume", "the volume is empty");
+}
 
+// The slices one factorization composites: along `axis`, starting at original slice `base`
+// and stepping away from the eye (downwards when reversed), `count` of them.
+struct SliceRange {
+  int axis;
+  bool reversed;
+  int64_t base;
+  int64_t count;
+};
+
+// Margin, in intermediate pixels, composited around a pyramid's own rays so that the warp's
+// bilinear filter finds valid neighbours at the seams between pyramids.
+constexpr double kPyramidMargin = 2.0;
+
+Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing,
+                    const glm::dvec4& eyeIndex, const SliceRange& range, bool pyramid) {
   Factorization f;
-  f.quality = view.quality;
-  f.eyeIndex = eyeFromMatrix(view.clipFromIndex);
-  f.perspective = f.eyeIndex.w != 0.0;
-  const int c = choosePrincipalAxis(f.eyeIndex, dims, spacing);
-  f.principalAxis = c;
+  f.eyeIndex = eyeIndex;
+  f.perspective = eyeIndex.w != 0.0;
+  const int c = range.axis;
   const int ai = (c + 1) % 3, aj = (c + 2) % 3;
+  f.principalAxis = c;
+  f.reversed = range.reversed;
+  f.sliceBase = range.base;
   f.ni = dims[ai];
   f.nj = dims[aj];
-  f.nk = dims[c];
+  f.nk = range.count;
+  f.pyramid = pyramid;
 
-  // Which end of the k axis faces the eye.
-  const double kUpper = static_cast<double>(f.nk - 1);
-  if (f.perspective) {
-    const double eyeK = f.eyeIndex[c];
-    if (eyeK >= 0.0 && eyeK <= kUpper)
-      fail("view", "the eye lies between slices along the principal axis (inside or beside "
-                   "the volume); this view needs the pyramid split");
-    f.reversed = eyeK > kUpper;
-  } else {
-    f.reversed = f.eyeIndex[c] < 0.0;  // looking towards -k: the front is the last slice
-  }
-
-  // indexFromPermuted: (i, j, k, 1) -> (x, y, z, 1).
+  // indexFromPermuted: (i, j, k, 1) -> (x, y, z, 1), x_c = base +- k.
   glm::dmat4 indexFromPermuted(0.0);
   indexFromPermuted[0][ai] = 1.0;
   indexFromPermuted[1][aj] = 1.0;
-  indexFromPermuted[2][c] = f.reversed ? -1.0 : 1.0;
-  indexFromPermuted[3][c] = f.reversed ? kUpper : 0.0;
+  indexFromPermuted[2][c] = range.reversed ? -1.0 : 1.0;
+  indexFromPermuted[3][c] = static_cast<double>(range.base);
   indexFromPermuted[3][3] = 1.0;
   f.indexFromPermuted = indexFromPermuted;
 
   // Eye in permuted homogeneous coordinates, then the shear that sends it to infinity
   // along k: Ms * e = (0, 0, e_k, 0).
-  const glm::dvec4 e = glm::inverse(indexFromPermuted) * f.eyeIndex;
+  const glm::dvec4 e = glm::inverse(indexFromPermuted) * eyeIndex;
   f.shearI = -e.x / e.z;
   f.shearJ = -e.y / e.z;
   f.shearW = -e.w / e.z;
+  f.quality = view.quality;
+  if (f.perspective) {
+    SW_CHECK(e.z < 0.0);  // every slice of the range lies in front of the eye
+    const double front = -e.z;
+    const double far = front + static_cast<double>(range.count - 1);
+    // q pixels per voxel on the front slice; for an eye close to that slice (inside or at
+    // a face) the front slice would be magnified without bound and every other slice
+    // starved, so the reference distance is capped at half the range's depth.
+    const double reference = std::max(front, 0.5 * far);
+    f.quality = view.quality * reference / front;
+    f.frontMagnification = view.quality * reference / front;
+    const bool startsAtDomainFace = range.reversed ? range.base == dims[c] - 1 : range.base == 0;
+    f.leadIn = startsAtDomainFace ? 0.0 : std::min(front, 1.0);
+  }
 
   // Footprint: u(k) is monotone in k for fixed (i, j), so the 8 corners bound every slice.
+  const double kUpper = static_cast<double>(f.nk - 1);
   double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
   for (int corner = 0; corner < 8; ++corner) {
     const double i = (corner & 1) ? static_cast<double>(f.ni - 1) : 0.0;
@@ -175,6 +198,20 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
     uMax = std::max(uMax, a * (i + f.shearI * k));
     vMin = std::min(vMin, a * (j + f.shearJ * k));
     vMax = std::max(vMax, a * (j + f.shearJ * k));
+  }
+  if (pyramid) {
+    // The pyramid's own rays: per-slice steps with |di si| <= sk and |dj sj| <= sk. The step
+    // is affine in u: di = (u - tU) sW / q - sI, so the rays form a rectangle.
+    const double si = spacing[ai], sj = spacing[aj], sk = spacing[c];
+    const double scale = f.quality / f.shearW;
+    uMin = std::max(uMin, scale * (f.shearI - sk / si) - kPyramidMargin);
+    uMax = std::min(uMax, scale * (f.shearI + sk / si) + kPyramidMargin);
+    vMin = std::max(vMin, scale * (f.shearJ - sk / sj) - kPyramidMargin);
+    vMax = std::min(vMax, scale * (f.shearJ + sk / sj) + kPyramidMargin);
+    if (!(uMax > uMin && vMax > vMin)) {
+      f.imageWidth = f.imageHeight = 0;
+      return f;
+    }
   }
   // Half a pixel of margin on each side keeps every footprint pixel centre inside.
   f.offsetU = 0.5 - uMin;
@@ -211,6 +248,106 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
   screenFromClip[2][2] = 1.0;
   f.screenFromIntermediate = screenFromClip * clipFromIntermediate;
   return f;
+}
+
+// The dominant axis of a direction in physical units, ties to the lower axis, and its sign:
+// the pyramid a ray belongs to. Returns axis * 2 + (negative ? 1 : 0).
+int pyramidOf(const glm::dvec3& directionIndex, const glm::dvec3& spacing) {
+  const glm::dvec3 physical = glm::abs(directionIndex * spacing);
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (physical[a] > physical[axis]) axis = a;
+  return axis * 2 + (directionIndex[axis] < 0.0 ? 1 : 0);
+}
+
+}  // namespace
+
+Factorization factorize(const ViewInput& view, const volume::Dims& dims,
+                        const glm::dvec3& spacing) {
+  checkView(view, dims);
+  const glm::dvec4 eye = eyeFromMatrix(view.clipFromIndex);
+  const int c = choosePrincipalAxis(eye, dims, spacing);
+  const int64_t n = dims[c];
+  bool reversed;
+  if (eye.w != 0.0) {
+    const double eyeK = eye[c];
+    if (eyeK >= 0.0 && eyeK <= static_cast<double>(n - 1))
+      fail("view", "the eye lies between slices along the principal axis (inside or beside "
+                   "the volume); this view needs the pyramid split (planView)");
+    reversed = eyeK > static_cast<double>(n - 1);
+  } else {
+    reversed = eye[c] < 0.0;  // looking towards -x_c: the front is the last slice
+  }
+  return build(view, dims, spacing, eye, {c, reversed, reversed ? n - 1 : 0, n}, false);
+}
+
+ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing) {
+  checkView(view, dims);
+  ViewPlan plan;
+  plan.spacing = spacing;
+  plan.eyeIndex = eyeFromMatrix(view.clipFromIndex);
+  plan.indexFromClip = glm::inverse(view.clipFromIndex);
+  plan.partOfPyramid.fill(-1);
+  const glm::dvec4& eye = plan.eyeIndex;
+  if (eye.w == 0.0) {
+    plan.parts.push_back(factorize(view, dims, spacing));
+    return plan;
+  }
+  // One axis serves every ray when all 8 domain corners lie in one pyramid of the eye
+  // (the pyramids are convex cones, so then the whole domain does) and no slice lies
+  // behind the eye.
+  const glm::dvec3 upper(static_cast<double>(dims.x - 1), static_cast<double>(dims.y - 1),
+                         static_cast<double>(dims.z - 1));
+  int first = -1;
+  bool single = true;
+  for (int corner = 0; corner < 8 && single; ++corner) {
+    const glm::dvec3 p((corner & 1) ? upper.x : 0.0, (corner & 2) ? upper.y : 0.0,
+                       (corner & 4) ? upper.z : 0.0);
+    const int pyramid = pyramidOf(p - glm::dvec3(eye), spacing);
+    if (first < 0) first = pyramid;
+    single = pyramid == first;
+  }
+  if (single) {
+    const int c = first / 2;
+    const double eyeK = eye[c];
+    if (!(eyeK >= 0.0 && eyeK <= upper[c])) {
+      const bool reversed = eyeK > upper[c];
+      plan.parts.push_back(build(view, dims, spacing, eye,
+                                 {c, reversed, reversed ? dims[c] - 1 : 0, dims[c]}, false));
+      plan.partOfPyramid[static_cast<size_t>(first)] = 0;
+      plan.single = true;
+      return plan;
+    }
+  }
+  // The exact answer (SHEARWARP-NOTES.md): the pyramids with apex at the eye, each with its
+  // own axis and only the slices in front of the eye; every ray lies in exactly one.
+  for (int c = 0; c < 3; ++c) {
+    const double eyeK = eye[c];
+    for (int negative = 0; negative < 2; ++negative) {
+      SliceRange range{c, negative == 1, 0, 0};
+      if (!negative) {
+        range.base = std::max<int64_t>(0, static_cast<int64_t>(std::floor(eyeK)) + 1);
+        range.count = dims[c] - range.base;
+      } else {
+        range.base = std::min<int64_t>(dims[c] - 1, static_cast<int64_t>(std::ceil(eyeK)) - 1);
+        range.count = range.base + 1;
+      }
+      if (range.count <= 0) continue;
+      Factorization f = build(view, dims, spacing, eye, range, true);
+      if (f.imageWidth <= 0 || f.imageHeight <= 0) continue;
+      plan.partOfPyramid[static_cast<size_t>(c * 2 + negative)] = static_cast<int>(plan.parts.size());
+      plan.parts.push_back(f);
+    }
+  }
+  return plan;
+}
+
+int ViewPlan::partForScreen(double px, double py, int width, int height) const {
+  if (single || parts.size() == 1) return parts.empty() ? -1 : 0;
+  // The screen pixel's ray: unproject one point of it and take the direction from the eye.
+  const glm::dvec4 point = indexFromClip * glm::dvec4(2.0 * px / width - 1.0, 1.0 - 2.0 * py / height, 0.5, 1.0);
+  const glm::dvec3 direction = glm::dvec3(point) / point.w - glm::dvec3(eyeIndex);
+  return partOfPyramid[static_cast<size_t>(pyramidOf(direction, spacing))];
 }
 
 }  // namespace sw::compositor

@@ -16,7 +16,9 @@
 // In the sheared frame every viewing ray runs along k: a ray is one intermediate pixel, and
 // the warp screenFromIntermediate maps it to the screen.
 
+#include <array>
 #include <cstdint>
+#include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -41,8 +43,14 @@ struct Factorization {
   // (w = 0, pointing away from the viewer) in parallel projection.
   glm::dvec4 eyeIndex{0.0};
   int principalAxis = 2;  // c: 0 = x, 1 = y, 2 = z
-  bool reversed = false;  // k = n_c - 1 - x_c
-  int64_t ni = 0, nj = 0, nk = 0;
+  bool reversed = false;    // slices step towards -x_c
+  int64_t sliceBase = 0;    // original x_c of slice k = 0: x_c = sliceBase +- k
+  int64_t ni = 0, nj = 0, nk = 0;  // nk: slices of this factorization, front to back
+  bool pyramid = false;     // one of the pyramids of a split view
+  // Slice units of domain in front of slice 0 that slice 0 stands for: 0 when the domain
+  // starts at slice 0, the eye's distance (at most 1) when the eye is inside the domain.
+  double leadIn = 0.0;
+  double frontMagnification = 1.0;  // pixels per voxel on slice 0 (q unless capped)
   double shearI = 0.0, shearJ = 0.0, shearW = 0.0;  // sI, sJ, sW
   double quality = 1.0;
   double offsetU = 0.0, offsetV = 0.0;  // tU, tV
@@ -87,6 +95,25 @@ glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex);
 // slab (that case needs the pyramid split).
 Factorization factorize(const ViewInput& view, const volume::Dims& dims,
                         const glm::dvec3& spacing);
+
+// A view as the set of factorizations that together cover every ray: one when a single
+// principal axis serves the whole volume (parallel projection, or all 8 domain corners in one
+// pyramid of the eye with no slice behind it), otherwise one per pyramid with apex at the
+// eye (SHEARWARP-NOTES.md): the eye close to a face or inside the volume. Every screen ray
+// belongs to exactly one part; neighbouring parts overlap by a margin of intermediate pixels
+// so the warp can filter across the seams.
+struct ViewPlan {
+  std::vector<Factorization> parts;
+  bool single = false;
+  glm::dvec4 eyeIndex{0.0};
+  glm::dmat4 indexFromClip{1.0};
+  glm::dvec3 spacing{1.0};
+  std::array<int, 6> partOfPyramid{};  // pyramid (axis * 2 + negative) -> part, -1 if none
+  // The part whose rays include screen point (px, py) (continuous pixels), -1 for none.
+  int partForScreen(double px, double py, int width, int height) const;
+};
+
+ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing);
 
 // Principal axis alone, as factorize() chooses it (exposed for tests and hysteresis).
 int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,

@@ -87,9 +87,9 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
       matrices.clipFromRelative * swc::relativeFromIndex(volume.dims(), volume.spacing(),
                                                           glm::dvec3(0.0), matrices.eyeWorld),
       settings.width, settings.height, settings.quality};
-  const swc::Factorization f = swc::factorize(view, volume.dims(), volume.spacing());
+  const swc::ViewPlan plan = swc::planView(view, volume.dims(), volume.spacing());
   swc::ShearWarpRenderer renderer(volume, tf);
-  renderer.prepare(f);
+  for (const swc::Factorization& f : plan.parts) renderer.prepare(f);
   result.setupMs = millisecondsSince(setupStart);
 
   swc::CompositeOptions options;
@@ -99,17 +99,26 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   options.opacityCorrection = settings.opacityCorrection;
 
   const auto compositeStart = Clock::now();
-  swc::IntermediateImage intermediate(f.imageWidth, f.imageHeight);
+  std::vector<swc::IntermediateImage> images;
+  for (const swc::Factorization& f : plan.parts) images.emplace_back(f.imageWidth, f.imageHeight);
+  // Tasks are blocks of rows of any part; each worker keeps its own statistics.
+  constexpr int kRowsPerTask = 8;
+  struct Task {
+    size_t part;
+    int first, last;
+  };
+  std::vector<Task> tasks;
+  for (size_t p = 0; p < plan.parts.size(); ++p)
+    for (int first = 0; first < plan.parts[p].imageHeight; first += kRowsPerTask)
+      tasks.push_back({p, first, std::min(first + kRowsPerTask, plan.parts[p].imageHeight)});
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::max(1, settings.threads > 0 ? settings.threads : hardware);
-  constexpr int kRowsPerTask = 8;
-  std::atomic<int> nextRow{0};
+  std::atomic<size_t> nextTask{0};
   std::vector<swc::CompositeStats> perThread(static_cast<size_t>(threads));
   const auto worker = [&](size_t id) {
-    for (int first = nextRow.fetch_add(kRowsPerTask); first < f.imageHeight;
-         first = nextRow.fetch_add(kRowsPerTask))
-      renderer.compositeRows(f, options, intermediate, first,
-                             std::min(first + kRowsPerTask, f.imageHeight), &perThread[id]);
+    for (size_t t = nextTask++; t < tasks.size(); t = nextTask++)
+      renderer.compositeRows(plan.parts[tasks[t].part], options, images[tasks[t].part],
+                             tasks[t].first, tasks[t].last, &perThread[id]);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, static_cast<size_t>(t));
@@ -120,30 +129,42 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   for (const auto& s : perThread) total.add(s);
 
   const auto warpStart = Clock::now();
-  result.image = swc::warpToScreen(f, intermediate, settings.width, settings.height,
-                                   settings.rayCast.background);
+  result.image = swc::warpPlanToScreen(plan, images, settings.width, settings.height,
+                                       settings.rayCast.background);
   const double warpMs = millisecondsSince(warpStart);
   result.renderMs = compositeMs + warpMs;
 
-  const swc::PixelWindow window = intermediate.touchedWindow();
   const char* axisNames[] = {"x", "y", "z"};
+  nlohmann::json parts = nlohmann::json::array();
+  nlohmann::json axes = nlohmann::json::array();
+  for (size_t p = 0; p < plan.parts.size(); ++p) {
+    const swc::Factorization& f = plan.parts[p];
+    const swc::PixelWindow window = images[p].touchedWindow();
+    axes.push_back(std::string(f.reversed ? "-" : "+") + axisNames[f.principalAxis]);
+    parts.push_back({{"principal_axis", axisNames[f.principalAxis]},
+                     {"slice_order", f.reversed ? "descending" : "ascending"},
+                     {"slices", f.nk},
+                     {"width", f.imageWidth},
+                     {"height", f.imageHeight},
+                     {"texture", {swc::IntermediateImage::textureSize(f.imageWidth),
+                                  swc::IntermediateImage::textureSize(f.imageHeight)}},
+                     {"window", {window.x0, window.y0, window.x1, window.y1}},
+                     {"front_pixels_per_voxel", f.frontMagnification}});
+  }
   result.stats = {
       {"renderer", "shearwarp"},
-      {"principal_axis", axisNames[f.principalAxis]},
-      {"slice_order", f.reversed ? "descending" : "ascending"},
-      {"intermediate_image",
-       {{"width", f.imageWidth},
-        {"height", f.imageHeight},
-        {"texture", {swc::IntermediateImage::textureSize(f.imageWidth),
-                     swc::IntermediateImage::textureSize(f.imageHeight)}},
-        {"window", {window.x0, window.y0, window.x1, window.y1}}}},
-      {"quality", f.quality},
+      {"principal_axis", plan.single ? nlohmann::json(axisNames[plan.parts[0].principalAxis])
+                                     : nlohmann::json(axes)},
+      {"pyramid_split", !plan.single && plan.parts.size() > 0 && plan.parts[0].pyramid},
+      {"intermediate_image", plan.parts.size() == 1 ? parts[0] : parts},
+      {"quality", settings.quality},
       {"interpolation", settings.interp},
       {"early_termination", settings.earlyTermination},
       {"opacity_correction", settings.opacityCorrection},
       {"samples_composited", total.samples},
       {"samples_skipped_rle", total.skippedByRle},
       {"samples_skipped_opaque", total.skippedOpaque},
+      {"classified_axes", renderer.builtAxes()},
       {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
       {"composite_ms", compositeMs},
       {"warp_ms", warpMs}};
