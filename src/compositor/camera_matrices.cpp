@@ -2,6 +2,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 
 namespace sw::compositor {
 
@@ -49,6 +50,19 @@ CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height) {
   return {camera.eye, glm::ortho(-halfHeight * aspect, halfHeight * aspect, -halfHeight,
                                  halfHeight, -kFar, kFar) *
                           eyeFromRelative};
+}
+
+std::optional<glm::dvec4> compositeHalfSpace(const CameraSpec& camera,
+                                             const glm::dmat4& relativeFromIndex) {
+  if (camera.projection == Projection::kPerspective && !camera.near) return std::nullopt;
+  if (camera.projection == Projection::kOffAxis && !camera.near) return std::nullopt;
+  const glm::dvec3 forward =
+      camera.projection == Projection::kOffAxis
+          ? -glm::normalize(glm::cross(camera.screenLR - camera.screenLL, camera.screenUL - camera.screenLL))
+          : glm::normalize(camera.center - camera.eye);
+  // forward . relative >= near, with relative = relativeFromIndex * X (the eye at 0).
+  const glm::dvec4 row = glm::transpose(relativeFromIndex) * glm::dvec4(forward, 0.0);
+  return glm::dvec4(glm::dvec3(row), row.w - camera.near.value_or(0.0));
 }
 
 }  // namespace sw::compositor

@@ -7,6 +7,8 @@
 //   off-axis:    the generalized perspective projection (Kooima) of a screen rectangle
 // NDC follows OpenGL: x right, y up, z from -1 (near) to +1 (far).
 
+#include <optional>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -21,5 +23,11 @@ struct CameraMatrices {
 
 // Throws sw::Error for an invalid camera (core/camera_spec.h validateCamera).
 CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height);
+
+// The half-space of index space that may be composited, as (n, d) with n . X + d >= 0: in
+// front of the near plane (CONTRACT.md), and for parallel projection in front of the plane
+// through the eye where parallel rays start. Unset for a perspective camera without a near
+// plane: its pyramids already hold only what lies in front of the eye.
+std::optional<glm::dvec4> compositeHalfSpace(const CameraSpec& camera, const glm::dmat4& relativeFromIndex);
 
 }  // namespace sw::compositor

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
 #include "core/check.h"
@@ -96,10 +97,27 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
       const int64_t footprint =
           std::max<int64_t>(0, static_cast<int64_t>(std::floor(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
                                    static_cast<int64_t>(std::ceil(uOrigin - 0.5)) + 1);
+      // The near plane, restricted to this slice row, is a bound on i: g0 + gi i >= 0.
+      double iLow = -INFINITY, iHigh = INFINITY;
+      if (options.halfSpace) {
+        const glm::dvec4 n = *options.halfSpace;
+        const glm::dvec4 origin = f.indexFromPermuted * glm::dvec4(0.0, jf, kd, 1.0);
+        const double g0 = glm::dot(glm::dvec3(n), glm::dvec3(origin)) + n.w;
+        const double gi = glm::dot(glm::dvec3(n), glm::dvec3(f.indexFromPermuted[0]));
+        if (gi > 0.0) {
+          iLow = -g0 / gi;
+        } else if (gi < 0.0) {
+          iHigh = -g0 / gi;
+        } else if (g0 < 0.0) {
+          continue;
+        }
+      }
       int64_t visited = 0;
       for (const CellRun* run = classified->runsBegin(kOriginal, j0);
            run != classified->runsEnd(kOriginal, j0); ++run) {
-        const double iBegin = run->begin, iEnd = run->end;
+        const double iBegin = std::max<double>(run->begin, iLow);
+        const double iEnd = std::min<double>(run->end, iHigh);
+        if (iBegin > iEnd) continue;
         const int x0 = std::max(0, static_cast<int>(std::ceil(a * iBegin + uOrigin - 0.5)));
         const int x1 = std::min(width - 1, static_cast<int>(std::floor(a * iEnd + uOrigin - 0.5)));
         for (int x = x0; x <= x1; ++x) {
@@ -109,7 +127,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
             ++local.skippedOpaque;
             continue;
           }
-          const double iFloat = std::clamp((x + 0.5 - uOrigin) / a, iBegin, iEnd);
+          const double iFloat = std::clamp((x + 0.5 - uOrigin) / a, static_cast<double>(run->begin),
+                                           static_cast<double>(run->end));
           const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), ni - 2);
           const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
           uint16_t index;

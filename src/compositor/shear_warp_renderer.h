@@ -14,6 +14,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "compositor/classified_volume.h"
@@ -33,6 +34,9 @@ struct CompositeOptions {
   // can lose at most 0.01 of its final value.
   float earlyTermination = 0.99f;
   bool opacityCorrection = true;
+  // Index-space half-space n . X + d >= 0 outside which nothing is composited (near plane;
+  // see camera_matrices.h compositeHalfSpace). Unset: no such limit.
+  std::optional<glm::dvec4> halfSpace;
 };
 
 struct CompositeStats {

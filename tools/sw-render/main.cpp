@@ -83,10 +83,10 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   Rendered result;
   const auto setupStart = Clock::now();
   const swc::CameraMatrices matrices = swc::cameraMatrices(settings.camera, settings.width, settings.height);
-  const swc::ViewInput view{
-      matrices.clipFromRelative * swc::relativeFromIndex(volume.dims(), volume.spacing(),
-                                                          glm::dvec3(0.0), matrices.eyeWorld),
-      settings.width, settings.height, settings.quality};
+  const glm::dmat4 relativeFromIndex =
+      swc::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), matrices.eyeWorld);
+  const swc::ViewInput view{matrices.clipFromRelative * relativeFromIndex, settings.width,
+                            settings.height, settings.quality};
   const swc::ViewPlan plan = swc::planView(view, volume.dims(), volume.spacing());
   swc::ShearWarpRenderer renderer(volume, tf);
   for (const swc::Factorization& f : plan.parts) renderer.prepare(f);
@@ -97,6 +97,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
       settings.interp == "nearest" ? swc::Interpolation::kNearest : swc::Interpolation::kBilinear;
   options.earlyTermination = static_cast<float>(settings.earlyTermination);
   options.opacityCorrection = settings.opacityCorrection;
+  options.halfSpace = swc::compositeHalfSpace(settings.camera, relativeFromIndex);
 
   const auto compositeStart = Clock::now();
   std::vector<swc::IntermediateImage> images;
