@@ -32,18 +32,8 @@ TfTable::TfTable(const volume::TransferFunction& tf)
 
 namespace {
 
-template <class T>
-uint16_t indexOf(const volume::Volume& volume, const T* data, int64_t linear) {
-  if constexpr (std::is_same_v<T, uint16_t>) {
-    // v = x / 65535 lands exactly between entries; round to the nearest.
-    return tfIndex(static_cast<double>(data[linear]) / 65535.0);
-  } else if constexpr (std::is_same_v<T, uint8_t>) {
-    return tfIndex(static_cast<double>(data[linear]) / 255.0);
-  } else {
-    return tfIndex(volume.normalized(linear));
-  }
-}
-
+// Table index of every stored value: integer samples map through a table built once (256 or
+// 65536 entries), float samples through the volume's min/max normalisation.
 template <class T>
 void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out) {
   const T* data = volume.samples<T>();
@@ -51,12 +41,28 @@ void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out)
   const int ai = (axis + 1) % 3, aj = (axis + 2) % 3;
   const int64_t ni = d[ai], nj = d[aj], nk = d[axis];
   const int64_t stride[3] = {1, d.x, d.x * d.y};
+  std::vector<uint16_t> map;
+  if constexpr (!std::is_same_v<T, float>) {
+    const size_t values = size_t{1} << (8 * sizeof(T));
+    map.resize(values);
+    for (size_t x = 0; x < values; ++x)
+      map[x] = tfIndex(static_cast<double>(x) / static_cast<double>(values - 1));
+  }
   out.resize(static_cast<size_t>(ni * nj * nk));
   size_t o = 0;
-  for (int64_t k = 0; k < nk; ++k)
-    for (int64_t j = 0; j < nj; ++j)
-      for (int64_t i = 0; i < ni; ++i)
-        out[o++] = indexOf(volume, data, i * stride[ai] + j * stride[aj] + k * stride[axis]);
+  for (int64_t k = 0; k < nk; ++k) {
+    for (int64_t j = 0; j < nj; ++j) {
+      const int64_t rowStart = j * stride[aj] + k * stride[axis];
+      for (int64_t i = 0; i < ni; ++i) {
+        const int64_t linear = rowStart + i * stride[ai];
+        if constexpr (std::is_same_v<T, float>) {
+          out[o++] = tfIndex(volume.normalized(linear));
+        } else {
+          out[o++] = map[data[linear]];
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

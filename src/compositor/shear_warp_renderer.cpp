@@ -61,12 +61,27 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   const double minSpacing = std::min({s.x, s.y, s.z});
   const int width = f.imageWidth;
   std::vector<float> exponent(static_cast<size_t>(width));
+  // Opaque-pixel skipping (Lacroute's run links): nextOpen[x] leads, through path-compressed
+  // links, to the first pixel at or after x that is not yet opaque, so finished pixels cost
+  // nothing in later slices. nextOpen[width] is the sentinel.
+  std::vector<int> nextOpen(static_cast<size_t>(width) + 1);
+  const auto findOpen = [&nextOpen](int x) {
+    int root = x;
+    while (nextOpen[static_cast<size_t>(root)] != root) root = nextOpen[static_cast<size_t>(root)];
+    while (nextOpen[static_cast<size_t>(x)] != root) {
+      const int next = nextOpen[static_cast<size_t>(x)];
+      nextOpen[static_cast<size_t>(x)] = root;
+      x = next;
+    }
+    return root;
+  };
   const float threshold = options.earlyTermination;
   const bool bilinear = options.interpolation == Interpolation::kBilinear;
   const double q = f.quality;
 
   for (int y = first; y < last; ++y) {
     glm::vec4* out = image.row(y);
+    for (int x = 0; x <= width; ++x) nextOpen[static_cast<size_t>(x)] = x;
     const double v = y + 0.5;
     for (int x = 0; x < width; ++x) {
       if (!options.opacityCorrection) {
@@ -120,13 +135,11 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         if (iBegin > iEnd) continue;
         const int x0 = std::max(0, static_cast<int>(std::ceil(a * iBegin + uOrigin - 0.5)));
         const int x1 = std::min(width - 1, static_cast<int>(std::floor(a * iEnd + uOrigin - 0.5)));
-        for (int x = x0; x <= x1; ++x) {
-          ++visited;
+        if (x0 > x1) continue;
+        int processed = 0;
+        for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
+          ++processed;
           glm::vec4& pixel = out[x];
-          if (pixel.a >= threshold) {
-            ++local.skippedOpaque;
-            continue;
-          }
           const double iFloat = std::clamp((x + 0.5 - uOrigin) / a, static_cast<double>(run->begin),
                                            static_cast<double>(run->end));
           const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), ni - 2);
@@ -152,7 +165,10 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
           pixel.g += weight * table.green[index];
           pixel.b += weight * table.blue[index];
           pixel.a += weight;
+          if (pixel.a >= threshold) nextOpen[static_cast<size_t>(x)] = x + 1;
         }
+        visited += x1 - x0 + 1;
+        local.skippedOpaque += x1 - x0 + 1 - processed;
       }
       local.skippedByRle += std::max<int64_t>(0, footprint - visited);
     }

@@ -34,8 +34,8 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   RenderSettings settings;
   CLI::App app{
       "sw-render: render one image of a volume as CONTRACT.md specifies.\n"
-      "Example: sw-render --volume synthetic:engine --renderer raycast --out engine.png"};
-  std::string eye, center, up, screen, size, background, renderer = "raycast";
+      "Example: sw-render --volume synthetic:engine --eye 1.6,1.2,1.9 --out engine.png"};
+  std::string eye, center, up, screen, size, background, renderer = "shearwarp";
   std::string rawDims, rawType, rawSpacing, rawEndian = "little";
   double fovy = 30.0, ortho = 0.0, near = -1.0, memoryBudgetGib = 0.0;
   uint64_t rawOffset = 0;
@@ -54,7 +54,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   app.add_option("--screen", screen, "off-axis screen corners LL:LR:UL, each X,Y,Z");
   app.add_option("--near", near, "near plane distance from the eye along the view direction");
   app.add_option("--size", size, "output image WxH (default 512x512)");
-  app.add_option("--renderer", renderer, "shearwarp | raycast (default raycast until the shear-warp renderer handles every view)");
+  app.add_option("--renderer", renderer, "shearwarp (default) | raycast (the reference)");
   app.add_option("--threads", settings.threads, "threads to use (default: all cores)");
   app.add_option("--quality", settings.quality, "shear-warp intermediate pixels per voxel");
   app.add_option("--interp", settings.interp, "shear-warp in-slice resampling: nearest | bilinear");

@@ -21,7 +21,7 @@ struct RenderSettings {
   CameraSpec camera;
   int width = 512;
   int height = 512;
-  Renderer renderer = Renderer::kRaycast;
+  Renderer renderer = Renderer::kShearWarp;
   int threads = 0;
   double quality = 1.0;
   std::string interp = "bilinear";
