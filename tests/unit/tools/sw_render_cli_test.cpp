@@ -44,6 +44,31 @@ TEST(SwRenderCli, RendersASyntheticVolumeAndWritesStats) {
   EXPECT_EQ(stats["volume"]["dims"], nlohmann::json({20, 20, 20}));
 }
 
+TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
+  test::ScratchDir dir;
+  const auto r = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
+                                  " --out " + dir.file("a.png") + " --stats " + dir.file("s.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto stats = nlohmann::json::parse(test::readBytes(dir.file("s.json")));
+  EXPECT_EQ(stats["renderer"], "shearwarp");
+  EXPECT_TRUE(stats["principal_axis"].is_string());
+  for (const char* key : {"width", "height", "texture", "window"})
+    EXPECT_TRUE(stats["intermediate_image"].contains(key)) << key;
+  EXPECT_GT(stats["samples_composited"].get<int64_t>(), 0);
+  EXPECT_TRUE(stats.contains("samples_skipped_rle"));
+  EXPECT_TRUE(stats.contains("samples_skipped_opaque"));
+  EXPECT_GT(stats["times_ms"]["setup"].get<double>(), 0.0);
+  EXPECT_GT(stats["classified_memory_bytes"].get<int64_t>(), 0);
+  // From inside the volume the view splits into pyramids, one axis each.
+  const auto inside = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --size 40x30"
+                                       " --eye 0.05,0.02,0.1 --fovy 120 --out " + dir.file("b.png") +
+                                       " --stats " + dir.file("t.json"));
+  ASSERT_EQ(inside.status, 0) << inside.output;
+  const auto split = nlohmann::json::parse(test::readBytes(dir.file("t.json")));
+  EXPECT_TRUE(split["pyramid_split"].get<bool>());
+  EXPECT_GE(split["principal_axis"].size(), 2u);
+}
+
 TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
   test::ScratchDir dir;
   test::writeBytes(dir.file("short.den"), std::vector<uint8_t>(30, 0));
@@ -70,6 +95,10 @@ TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
       {"--volume synthetic:fog:8x8x8 --stats /no/folder/s.json", "/no/folder"},
       {"--volume synthetic:fog:4096x4096x4096 --memory-budget 1", "memory budget"},
       {"--volume synthetic:fog:8x8x8 --bogus", "bogus"},
+      {"--volume synthetic:fog:8x8x8 --quality 0", "--quality"},
+      {"--volume synthetic:fog:8x8x8 --interp cubic", "--interp"},
+      {"--volume synthetic:fog:8x8x8 --early-termination 1.5", "--early-termination"},
+      {"--volume synthetic:fog:8x8x8 --opacity-correction maybe", "--opacity-correction"},
   };
   for (const auto& c : cases) {
     const auto r = test::runCommand(base + c.args);
