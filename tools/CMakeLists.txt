@@ -1,2 +1,3 @@
 add_subdirectory(sw-render)
 add_subdirectory(sw-compare)
+add_subdirectory(sw-bench)

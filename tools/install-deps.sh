@@ -9,7 +9,7 @@ packages=(
   libpng-dev zlib1g-dev                      # image and gzip I/O
   libgtest-dev libgmock-dev                  # GoogleTest
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
-  libvolpack1-dev                            # brainsmall.den (and VolPack, the speed peer)
+  libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz
 )
 

@@ -12,21 +12,17 @@ uint16_t tfIndex(double v) {
 }
 
 TfTable::TfTable(const volume::TransferFunction& tf)
-    : red(kTableSize + 1), green(kTableSize + 1), blue(kTableSize + 1),
-      logTransparency(kTableSize + 1), opaquePrefix(kTableSize + 2) {
+    : entries(kTableSize + 1), opaquePrefix(kTableSize + 2) {
   for (int i = 0; i < kTableSize; ++i) {
     const glm::dvec4 c = tf.evaluate(static_cast<double>(i) / (kTableSize - 1));
-    red[i] = static_cast<float>(c.r);
-    green[i] = static_cast<float>(c.g);
-    blue[i] = static_cast<float>(c.b);
-    logTransparency[i] =
-        c.a >= 1.0 ? -std::numeric_limits<float>::infinity() : static_cast<float>(std::log1p(-c.a));
+    entries[i] = {static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b),
+                  c.a >= 1.0 ? -std::numeric_limits<float>::infinity()
+                             : static_cast<float>(std::log1p(-c.a))};
     opaquePrefix[i + 1] = opaquePrefix[i] + (c.a > 0.0 ? 1u : 0u);
   }
   // The NaN entry is transparent, so anyVisible() over a range reaching it says "yes" only
   // through real entries; cells touching NaN are excluded separately.
-  red[kNanIndex] = green[kNanIndex] = blue[kNanIndex] = 0.0f;
-  logTransparency[kNanIndex] = 0.0f;
+  entries[kNanIndex] = {0.0f, 0.0f, 0.0f, 0.0f};
   opaquePrefix[kTableSize + 1] = opaquePrefix[kTableSize];
 }
 

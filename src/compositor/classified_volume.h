@@ -24,9 +24,14 @@ namespace sw::compositor {
 inline constexpr uint16_t kNanIndex = 65535;
 inline constexpr int kTableSize = 65535;  // entries 0 .. 65534 cover v = 0 .. 1
 
+struct TfEntry {
+  float red, green, blue;  // not premultiplied
+  float logTransparency;   // ln(1 - a) per one-voxel segment (-inf for a = 1)
+};
+
 struct TfTable {
-  std::vector<float> red, green, blue;  // not premultiplied
-  std::vector<float> logTransparency;   // ln(1 - a) per one-voxel segment (-inf for a = 1)
+  // One 16-byte entry per index, so a classification touches one cache line.
+  std::vector<TfEntry> entries;
   std::vector<uint32_t> opaquePrefix;   // count of entries with a > 0 among [0, i)
   explicit TfTable(const volume::TransferFunction& tf);
   bool anyVisible(uint16_t lo, uint16_t hi) const { return opaquePrefix[hi + 1u] > opaquePrefix[lo]; }

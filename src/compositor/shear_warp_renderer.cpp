@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "compositor/opacity_math.h"
 #include "core/check.h"
 
 namespace sw::compositor {
@@ -108,6 +109,7 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
       const float sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
       const double a = q / w;
       const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
+      const double inverseScale = w / q;                      // voxels per pixel: 1 / a
       // Footprint of the whole slice row, for the RLE statistics.
       const int64_t footprint =
           std::max<int64_t>(0, static_cast<int64_t>(std::floor(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
@@ -140,7 +142,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
           ++processed;
           glm::vec4& pixel = out[x];
-          const double iFloat = std::clamp((x + 0.5 - uOrigin) / a, static_cast<double>(run->begin),
+          const double iFloat = std::clamp((x + 0.5 - uOrigin) * inverseScale,
+                                           static_cast<double>(run->begin),
                                            static_cast<double>(run->end));
           const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), ni - 2);
           const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
@@ -156,14 +159,15 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
             index = (fy < 0.5f ? row0 : row1)[ix];
           }
           ++local.samples;
-          const float logT = table.logTransparency[index];
+          const TfEntry& entry = table.entries[index];
+          const float logT = entry.logTransparency;
           if (logT == 0.0f) continue;
           const float alpha =
-              -std::expm1(exponent[static_cast<size_t>(x)] * sliceWeight * logT);
+              opacityFromLogTransparency(exponent[static_cast<size_t>(x)] * sliceWeight * logT);
           const float weight = (1.0f - pixel.a) * alpha;
-          pixel.r += weight * table.red[index];
-          pixel.g += weight * table.green[index];
-          pixel.b += weight * table.blue[index];
+          pixel.r += weight * entry.red;
+          pixel.g += weight * entry.green;
+          pixel.b += weight * entry.blue;
           pixel.a += weight;
           if (pixel.a >= threshold) nextOpen[static_cast<size_t>(x)] = x + 1;
         }
@@ -178,26 +182,64 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
 
 namespace {
 
-glm::vec4 sampleWarped(const glm::dmat3& intermediateFromScreen, const IntermediateImage& image,
-                       int px, int py) {
-      const glm::dvec3 h = intermediateFromScreen * glm::dvec3(px + 0.5, py + 0.5, 1.0);
-      glm::vec4 sample(0.0f);
-      if (h.z > 0.0) {
-        // Pixel centres sit at +0.5: shift to the sample grid, then bilinear with zero outside.
-        const double gx = h.x / h.z - 0.5, gy = h.y / h.z - 0.5;
-        if (gx > -1.0 && gy > -1.0 && gx < image.width() && gy < image.height()) {
-          const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
-          const float tx = static_cast<float>(gx - x0), ty = static_cast<float>(gy - y0);
-          const auto texel = [&](int x, int y) {
-            return (x < 0 || y < 0 || x >= image.width() || y >= image.height()) ? glm::vec4(0.0f)
-                                                                                : image.at(x, y);
-          };
-          const glm::vec4 top = texel(x0, y0) + tx * (texel(x0 + 1, y0) - texel(x0, y0));
-          const glm::vec4 bottom = texel(x0, y0 + 1) + tx * (texel(x0 + 1, y0 + 1) - texel(x0, y0 + 1));
-          sample = top + ty * (bottom - top);
-        }
+// Bilinear sample of the intermediate image at continuous position (u, v), pixel centres at
+// +0.5, zero outside. Positions a whole pixel outside return early.
+glm::vec4 sampleIntermediate(const IntermediateImage& image, double u, double v) {
+  const double gx = u - 0.5, gy = v - 0.5;
+  const int w = image.width(), h = image.height();
+  if (!(gx > -1.0 && gy > -1.0 && gx < w && gy < h)) return glm::vec4(0.0f);
+  const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
+  const float tx = static_cast<float>(gx - x0), ty = static_cast<float>(gy - y0);
+  glm::vec4 c00(0.0f), c10(0.0f), c01(0.0f), c11(0.0f);
+  if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {
+    const glm::vec4* r0 = image.row(y0) + x0;
+    const glm::vec4* r1 = image.row(y0 + 1) + x0;
+    c00 = r0[0];
+    c10 = r0[1];
+    c01 = r1[0];
+    c11 = r1[1];
+  } else {
+    const auto texel = [&](int x, int y) {
+      return (x < 0 || y < 0 || x >= w || y >= h) ? glm::vec4(0.0f) : image.at(x, y);
+    };
+    c00 = texel(x0, y0);
+    c10 = texel(x0 + 1, y0);
+    c01 = texel(x0, y0 + 1);
+    c11 = texel(x0 + 1, y0 + 1);
+  }
+  const glm::vec4 top = c00 + tx * (c10 - c00);
+  const glm::vec4 bottom = c01 + tx * (c11 - c01);
+  return top + ty * (bottom - top);
+}
+
+// Warps every pixel of `out` whose part (by choosePart) has an image; the homogeneous
+// intermediate position advances by one column of the inverse warp per pixel.
+template <class ChoosePart>
+void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
+              const std::vector<const IntermediateImage*>& images, Image& out,
+              const glm::vec3& background, ChoosePart choosePart) {
+  const glm::vec4 empty(background, 0.0f);
+  for (int py = 0; py < out.height(); ++py) {
+    glm::vec4* row = &out.at(0, py);
+    for (int px = 0; px < out.width(); ++px) {
+      const int part = choosePart(px, py);
+      if (part < 0) {
+        row[px] = empty;
+        continue;
       }
-      return sample;
+      const glm::dmat3& m = intermediateFromScreen[static_cast<size_t>(part)];
+      const glm::dvec3 h = m[0] * (px + 0.5) + m[1] * (py + 0.5) + m[2];
+      if (!(h.z > 0.0)) {
+        row[px] = empty;
+        continue;
+      }
+      const double inverseW = 1.0 / h.z;
+      const glm::vec4 sample =
+          sampleIntermediate(*images[static_cast<size_t>(part)], h.x * inverseW, h.y * inverseW);
+      row[px] = sample.a > 0.0f ? glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * background, sample.a)
+                                : empty;
+    }
+  }
 }
 
 }  // namespace
@@ -205,35 +247,35 @@ glm::vec4 sampleWarped(const glm::dmat3& intermediateFromScreen, const Intermedi
 Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
                    const glm::dvec3& background) {
   Image out(width, height);
-  const glm::dmat3 intermediateFromScreen = glm::inverse(f.screenFromIntermediate);
-  const glm::vec3 bg(background);
-  for (int py = 0; py < height; ++py) {
-    for (int px = 0; px < width; ++px) {
-      const glm::vec4 sample = sampleWarped(intermediateFromScreen, image, px, py);
-      out.at(px, py) = glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * bg, sample.a);
-    }
-  }
+  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image}, out, glm::vec3(background),
+           [](int, int) { return 0; });
   return out;
 }
 
 Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
                        int width, int height, const glm::dvec3& background) {
-  SW_CHECK_EQ(images.size(), plan.parts.size());
   Image out(width, height);
-  std::vector<glm::dmat3> intermediateFromScreen;
-  for (const Factorization& f : plan.parts) intermediateFromScreen.push_back(glm::inverse(f.screenFromIntermediate));
-  const glm::vec3 bg(background);
-  for (int py = 0; py < height; ++py) {
-    for (int px = 0; px < width; ++px) {
-      const int part = plan.partForScreen(px + 0.5, py + 0.5, width, height);
-      glm::vec4 sample(0.0f);
-      if (part >= 0)
-        sample = sampleWarped(intermediateFromScreen[static_cast<size_t>(part)],
-                              images[static_cast<size_t>(part)], px, py);
-      out.at(px, py) = glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * bg, sample.a);
-    }
-  }
+  warpPlanToScreen(plan, images, background, out);
   return out;
+}
+
+void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                      const glm::dvec3& background, Image& out) {
+  SW_CHECK_EQ(images.size(), plan.parts.size());
+  const int width = out.width(), height = out.height();
+  std::vector<glm::dmat3> intermediateFromScreen;
+  std::vector<const IntermediateImage*> pointers;
+  for (size_t p = 0; p < plan.parts.size(); ++p) {
+    intermediateFromScreen.push_back(glm::inverse(plan.parts[p].screenFromIntermediate));
+    pointers.push_back(&images[p]);
+  }
+  if (plan.parts.size() == 1) {
+    warpRows(intermediateFromScreen, pointers, out, glm::vec3(background), [](int, int) { return 0; });
+  } else {
+    warpRows(intermediateFromScreen, pointers, out, glm::vec3(background), [&](int px, int py) {
+      return plan.partForScreen(px + 0.5, py + 0.5, width, height);
+    });
+  }
 }
 
 }  // namespace sw::compositor

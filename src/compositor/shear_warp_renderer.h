@@ -85,5 +85,8 @@ Image warpToScreen(const Factorization& f, const IntermediateImage& image, int w
 // The same for a split view: each screen pixel samples the part its ray belongs to.
 Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
                        int width, int height, const glm::dvec3& background);
+// Into an existing image (every pixel is written), so a frame loop allocates nothing.
+void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                      const glm::dvec3& background, Image& out);
 
 }  // namespace sw::compositor

@@ -1,0 +1,25 @@
+# VolPack comparison peer (Debian libvolpack1-dev). Optional: without VolPack the targets are
+# skipped and the rest of the build is unaffected.
+find_path(VOLPACK_INCLUDE_DIR volpack.h)
+find_library(VOLPACK_LIBRARY volpack)
+if(NOT VOLPACK_INCLUDE_DIR OR NOT VOLPACK_LIBRARY)
+  message(STATUS "VolPack not found (apt-get install libvolpack1-dev): skipping sw-volpack-bench")
+  return()
+endif()
+message(STATUS "VolPack: ${VOLPACK_LIBRARY}")
+
+add_library(sw_volpack_peer STATIC volpack_peer.cpp)
+target_include_directories(sw_volpack_peer PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_include_directories(sw_volpack_peer SYSTEM PUBLIC ${VOLPACK_INCLUDE_DIR})
+target_link_libraries(sw_volpack_peer PUBLIC sw_volume sw_core ${VOLPACK_LIBRARY})
+sw_set_warnings(sw_volpack_peer)
+
+add_executable(sw-volpack-bench volpack_peer_main.cpp)
+target_link_libraries(sw-volpack-bench PRIVATE sw_volpack_peer sw_volume sw_core CLI11::CLI11
+                                               nlohmann_json::nlohmann_json)
+sw_set_warnings(sw-volpack-bench)
+
+add_executable(sw-bench sw_bench_main.cpp)
+target_link_libraries(sw-bench PRIVATE sw_volpack_peer sw_compositor sw_reference sw_volume sw_core
+                                       CLI11::CLI11 nlohmann_json::nlohmann_json)
+sw_set_warnings(sw-bench)
