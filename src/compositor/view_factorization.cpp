@@ -83,12 +83,15 @@ glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex) {
 }
 
 int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,
-                        const glm::dvec3& spacing) {
+                        const glm::dvec3& spacing, int previousAxis, double hysteresis) {
   if (eyeIndex.w == 0.0) {
     const glm::dvec3 physical = glm::abs(glm::dvec3(eyeIndex) * spacing);
     int axis = 0;
     for (int a = 1; a < 3; ++a)
       if (physical[a] > physical[axis]) axis = a;
+    if (previousAxis >= 0 && previousAxis < 3 && physical[previousAxis] > 0.0 &&
+        physical[previousAxis] * (1.0 + hysteresis) >= physical[axis])
+      return previousAxis;
     return axis;
   }
   const glm::dvec3 eye(eyeIndex);
@@ -266,7 +269,7 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
                         const glm::dvec3& spacing) {
   checkView(view, dims);
   const glm::dvec4 eye = eyeFromMatrix(view.clipFromIndex);
-  const int c = choosePrincipalAxis(eye, dims, spacing);
+  const int c = choosePrincipalAxis(eye, dims, spacing, view.previousAxis, view.axisHysteresis);
   const int64_t n = dims[c];
   bool reversed;
   if (eye.w != 0.0) {

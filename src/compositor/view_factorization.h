@@ -35,6 +35,11 @@ struct ViewInput {
   int width = 0;             // screen pixels
   int height = 0;
   double quality = 1.0;      // q: intermediate pixels per voxel on the front slice
+  // Axis hysteresis for a single principal axis (parallel projection): the previous frame's
+  // axis is kept until another axis leads it by this fraction, so tracker noise around a
+  // 45-degree view cannot make the axis flicker. -1: no previous frame.
+  int previousAxis = -1;
+  double axisHysteresis = 0.02;
 };
 
 struct Factorization {
@@ -117,6 +122,7 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
 
 // Principal axis alone, as factorize() chooses it (exposed for tests and hysteresis).
 int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,
-                        const glm::dvec3& spacing);
+                        const glm::dvec3& spacing, int previousAxis = -1,
+                        double hysteresis = 0.0);
 
 }  // namespace sw::compositor

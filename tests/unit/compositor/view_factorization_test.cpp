@@ -238,6 +238,21 @@ TEST(ViewFactorization, ExactDiagonalIsDeterministicAndFinite) {
   expectIdentities(diagonal, s);
 }
 
+TEST(ViewFactorization, HysteresisKeepsTheAxisThroughTrackerNoise) {
+  // Parallel views jittering around the x/z diagonal: without a previous axis the choice
+  // follows the larger component; with one, it stays until another leads by 2%.
+  const volume::Dims dims{32, 32, 32};
+  const glm::dvec3 spacing{1, 1, 1};
+  for (double jitter : {-0.005, 0.0, 0.005}) {
+    const glm::dvec4 direction(1.0 + jitter, 0.1, 1.0, 0.0);
+    EXPECT_EQ(choosePrincipalAxis(direction, dims, spacing, 0, 0.02), 0) << jitter;
+    EXPECT_EQ(choosePrincipalAxis(direction, dims, spacing, 2, 0.02), 2) << jitter;
+  }
+  EXPECT_EQ(choosePrincipalAxis(glm::dvec4(1.05, 0.1, 1.0, 0.0), dims, spacing, 2, 0.02), 0);
+  EXPECT_EQ(choosePrincipalAxis(glm::dvec4(1.0, 0.1, 1.0, 0.0), dims, spacing), 0)
+      << "an exact tie goes to the lower axis";
+}
+
 TEST(ViewFactorization, BadInputsAreErrors) {
   const Scene s;
   ViewInput view = viewFor(perspective({0.3, 0.2, 2.8}), s);
