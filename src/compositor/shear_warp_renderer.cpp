@@ -61,59 +61,56 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   const double si = s[(c + 1) % 3], sj = s[(c + 2) % 3], sk = s[c];
   const double minSpacing = std::min({s.x, s.y, s.z});
   const int width = f.imageWidth;
-  std::vector<float> exponent(static_cast<size_t>(width));
-  // Opaque-pixel skipping (Lacroute's run links): nextOpen[x] leads, through path-compressed
-  // links, to the first pixel at or after x that is not yet opaque, so finished pixels cost
-  // nothing in later slices. nextOpen[width] is the sentinel.
-  std::vector<int> nextOpen(static_cast<size_t>(width) + 1);
-  const auto findOpen = [&nextOpen](int x) {
-    int root = x;
-    while (nextOpen[static_cast<size_t>(root)] != root) root = nextOpen[static_cast<size_t>(root)];
-    while (nextOpen[static_cast<size_t>(x)] != root) {
-      const int next = nextOpen[static_cast<size_t>(x)];
-      nextOpen[static_cast<size_t>(x)] = root;
-      x = next;
+  const int rows = last - first;
+  const size_t stride = static_cast<size_t>(width) + 1;
+  // Per pixel of the range: the opacity-correction exponent (constant along a ray) and the
+  // opaque-pixel run links (Lacroute): nextOpen leads, through path-compressed links, to the
+  // first pixel at or after x that is not yet opaque, so finished pixels cost nothing in
+  // later slices; entry `width` of each row is its sentinel.
+  std::vector<float> exponent(static_cast<size_t>(rows) * static_cast<size_t>(width));
+  std::vector<int> nextOpen(static_cast<size_t>(rows) * stride);
+  for (int r = 0; r < rows; ++r) {
+    const double v = first + r + 0.5;
+    for (int x = 0; x <= width; ++x) nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
+    for (int x = 0; x < width; ++x) {
+      float e = 1.0f;
+      if (options.opacityCorrection) {
+        const glm::dvec2 step = f.rayStepPerSlice(x + 0.5, v);
+        const double di = step.x * si, dj = step.y * sj;
+        e = static_cast<float>(std::sqrt(di * di + dj * dj + sk * sk) / minSpacing);
+      }
+      exponent[static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x)] = e;
     }
-    return root;
-  };
+  }
   const float threshold = options.earlyTermination;
   const bool bilinear = options.interpolation == Interpolation::kBilinear;
   const double q = f.quality;
 
-  for (int y = first; y < last; ++y) {
-    glm::vec4* out = image.row(y);
-    for (int x = 0; x <= width; ++x) nextOpen[static_cast<size_t>(x)] = x;
-    const double v = y + 0.5;
-    for (int x = 0; x < width; ++x) {
-      if (!options.opacityCorrection) {
-        exponent[static_cast<size_t>(x)] = 1.0f;
-        continue;
-      }
-      const glm::dvec2 step = f.rayStepPerSlice(x + 0.5, v);
-      const double di = step.x * si, dj = step.y * sj;
-      exponent[static_cast<size_t>(x)] =
-          static_cast<float>(std::sqrt(di * di + dj * dj + sk * sk) / minSpacing);
-    }
-    for (int64_t ks = 0; ks < nk; ++ks) {
-      const double kd = static_cast<double>(ks);
-      const double w = 1.0 + f.shearW * kd;
+  // Slices outermost, as Lacroute composites: each slice streams through memory once for
+  // the whole row range. Every pixel still meets its slices front to back, in the same
+  // order and with the same arithmetic, so the image does not depend on the row range.
+  for (int64_t ks = 0; ks < nk; ++ks) {
+    const double kd = static_cast<double>(ks);
+    const double w = 1.0 + f.shearW * kd;
+    const int64_t kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
+    // The domain length this slice stands for, in slices: half the gap to each neighbour,
+    // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
+    const float sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
+    const double a = q / w;
+    const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
+    const double inverseScale = w / q;                      // voxels per pixel: 1 / a
+    // Footprint of the whole slice row, for the RLE statistics.
+    const int64_t footprint =
+        std::max<int64_t>(0, static_cast<int64_t>(std::floor(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
+                                 static_cast<int64_t>(std::ceil(uOrigin - 0.5)) + 1);
+    for (int r = 0; r < rows; ++r) {
+      const double v = first + r + 0.5;
       const double jf = (v - f.offsetV) * w / q - f.shearJ * kd;
       if (jf < 0.0 || jf > static_cast<double>(nj - 1)) continue;
       const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(jf), nj - 2);
       const float fy = static_cast<float>(jf - static_cast<double>(j0));
-      const int64_t kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
       const uint16_t* row0 = classified->row(kOriginal, j0);
       const uint16_t* row1 = classified->row(kOriginal, j0 + 1);
-      // The domain length this slice stands for, in slices: half the gap to each neighbour,
-      // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
-      const float sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
-      const double a = q / w;
-      const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
-      const double inverseScale = w / q;                      // voxels per pixel: 1 / a
-      // Footprint of the whole slice row, for the RLE statistics.
-      const int64_t footprint =
-          std::max<int64_t>(0, static_cast<int64_t>(std::floor(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
-                                   static_cast<int64_t>(std::ceil(uOrigin - 0.5)) + 1);
       // The near plane, restricted to this slice row, is a bound on i: g0 + gi i >= 0.
       double iLow = -INFINITY, iHigh = INFINITY;
       if (options.halfSpace) {
@@ -129,6 +126,19 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
           continue;
         }
       }
+      glm::vec4* out = image.row(first + r);
+      int* links = nextOpen.data() + static_cast<size_t>(r) * stride;
+      const float* rowExponent = exponent.data() + static_cast<size_t>(r) * static_cast<size_t>(width);
+      const auto findOpen = [links](int x) {
+        int root = x;
+        while (links[root] != root) root = links[root];
+        while (links[x] != root) {
+          const int next = links[x];
+          links[x] = root;
+          x = next;
+        }
+        return root;
+      };
       int64_t visited = 0;
       for (const CellRun* run = classified->runsBegin(kOriginal, j0);
            run != classified->runsEnd(kOriginal, j0); ++run) {
@@ -162,14 +172,13 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
           const TfEntry& entry = table.entries[index];
           const float logT = entry.logTransparency;
           if (logT == 0.0f) continue;
-          const float alpha =
-              opacityFromLogTransparency(exponent[static_cast<size_t>(x)] * sliceWeight * logT);
+          const float alpha = opacityFromLogTransparency(rowExponent[x] * sliceWeight * logT);
           const float weight = (1.0f - pixel.a) * alpha;
           pixel.r += weight * entry.red;
           pixel.g += weight * entry.green;
           pixel.b += weight * entry.blue;
           pixel.a += weight;
-          if (pixel.a >= threshold) nextOpen[static_cast<size_t>(x)] = x + 1;
+          if (pixel.a >= threshold) links[x] = x + 1;
         }
         visited += x1 - x0 + 1;
         local.skippedOpaque += x1 - x0 + 1 - processed;

@@ -102,18 +102,21 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   const auto compositeStart = Clock::now();
   std::vector<swc::IntermediateImage> images;
   for (const swc::Factorization& f : plan.parts) images.emplace_back(f.imageWidth, f.imageHeight);
-  // Tasks are blocks of rows of any part; each worker keeps its own statistics.
-  constexpr int kRowsPerTask = 8;
+  // Tasks are blocks of rows of any part, about four per thread and part so the slices
+  // stream through memory once per block; each worker keeps its own statistics.
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::max(1, settings.threads > 0 ? settings.threads : hardware);
   struct Task {
     size_t part;
     int first, last;
   };
   std::vector<Task> tasks;
-  for (size_t p = 0; p < plan.parts.size(); ++p)
-    for (int first = 0; first < plan.parts[p].imageHeight; first += kRowsPerTask)
-      tasks.push_back({p, first, std::min(first + kRowsPerTask, plan.parts[p].imageHeight)});
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, settings.threads > 0 ? settings.threads : hardware);
+  for (size_t p = 0; p < plan.parts.size(); ++p) {
+    const int height = plan.parts[p].imageHeight;
+    const int rowsPerTask = std::max(8, height / (4 * threads));
+    for (int first = 0; first < height; first += rowsPerTask)
+      tasks.push_back({p, first, std::min(first + rowsPerTask, height)});
+  }
   std::atomic<size_t> nextTask{0};
   std::vector<swc::CompositeStats> perThread(static_cast<size_t>(threads));
   const auto worker = [&](size_t id) {
