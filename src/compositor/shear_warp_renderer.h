@@ -8,8 +8,10 @@
 // Per sample: bilinear (or nearest) interpolation of the scalar inside the slice at the
 // ray's sub-pixel position (post-classification, like the reference), the transfer function,
 // and opacity correction 1 - (1 - a)^(delta / d0) with delta that ray's own world distance
-// between slices (it varies per pixel in perspective). The first and last slice weigh half,
-// so a ray crossing the whole stack integrates over exactly the domain's length.
+// between slices (it varies per pixel in perspective). Each slice stands for half the gap to
+// each neighbour: the domain's first and last slices weigh half, so a ray crossing the whole
+// stack integrates exactly the domain's length, and the first slice of a pyramid that starts
+// inside the domain also stands for the lead-in from the eye (Factorization::leadIn).
 
 #include <array>
 #include <cstdint>
