@@ -12,6 +12,21 @@
 
 namespace sw::compositor {
 
+namespace {
+
+// floor and ceil for the finite, moderate values of pixel bounds, without the libm call that
+// x86-64's baseline instruction set needs for std::floor (it runs once per cell run).
+int64_t floorToInt(double x) {
+  const int64_t t = static_cast<int64_t>(x);
+  return t - (static_cast<double>(t) > x ? 1 : 0);
+}
+int64_t ceilToInt(double x) {
+  const int64_t t = static_cast<int64_t>(x);
+  return t + (static_cast<double>(t) < x ? 1 : 0);
+}
+
+}  // namespace
+
 ShearWarpRenderer::ShearWarpRenderer(const volume::Volume& volume,
                                      const volume::TransferFunction& tf)
     : mVolume(volume), mTable(std::make_unique<TfTable>(tf)) {}
@@ -101,8 +116,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
     const double inverseScale = w / q;                      // voxels per pixel: 1 / a
     // Footprint of the whole slice row, for the RLE statistics.
     const int64_t footprint =
-        std::max<int64_t>(0, static_cast<int64_t>(std::floor(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
-                                 static_cast<int64_t>(std::ceil(uOrigin - 0.5)) + 1);
+        std::max<int64_t>(0, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5) -
+                                 ceilToInt(uOrigin - 0.5) + 1);
     for (int r = 0; r < rows; ++r) {
       const double v = first + r + 0.5;
       const double jf = (v - f.offsetV) * w / q - f.shearJ * kd;
@@ -145,8 +160,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         const double iBegin = std::max<double>(run->begin, iLow);
         const double iEnd = std::min<double>(run->end, iHigh);
         if (iBegin > iEnd) continue;
-        const int x0 = std::max(0, static_cast<int>(std::ceil(a * iBegin + uOrigin - 0.5)));
-        const int x1 = std::min(width - 1, static_cast<int>(std::floor(a * iEnd + uOrigin - 0.5)));
+        const int x0 = static_cast<int>(std::max<int64_t>(0, ceilToInt(a * iBegin + uOrigin - 0.5)));
+        const int x1 = static_cast<int>(std::min<int64_t>(width - 1, floorToInt(a * iEnd + uOrigin - 0.5)));
         if (x0 > x1) continue;
         int processed = 0;
         for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
@@ -197,7 +212,9 @@ glm::vec4 sampleIntermediate(const IntermediateImage& image, double u, double v)
   const double gx = u - 0.5, gy = v - 0.5;
   const int w = image.width(), h = image.height();
   if (!(gx > -1.0 && gy > -1.0 && gx < w && gy < h)) return glm::vec4(0.0f);
-  const int x0 = static_cast<int>(std::floor(gx)), y0 = static_cast<int>(std::floor(gy));
+  // gx, gy > -1 here, so truncating gx + 1 floors without a libm call (x86-64's baseline
+  // has no rounding instruction).
+  const int x0 = static_cast<int>(gx + 1.0) - 1, y0 = static_cast<int>(gy + 1.0) - 1;
   const float tx = static_cast<float>(gx - x0), ty = static_cast<float>(gy - y0);
   glm::vec4 c00(0.0f), c10(0.0f), c01(0.0f), c11(0.0f);
   if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {
@@ -223,14 +240,45 @@ glm::vec4 sampleIntermediate(const IntermediateImage& image, double u, double v)
 
 // Warps every pixel of `out` whose part (by choosePart) has an image; the homogeneous
 // intermediate position advances by one column of the inverse warp per pixel.
+// Screen pixels [x0, x1) x [y0, y1) that can see an intermediate image: its four corners
+// warped to the screen (the warp is projective, so the image of the rectangle is the convex
+// quadrilateral of the corners), or the whole screen if a corner maps behind the eye.
+PixelWindow screenBounds(const Factorization& f, const IntermediateImage& image, int width,
+                         int height) {
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (int corner = 0; corner < 4; ++corner) {
+    const double u = (corner & 1) ? image.width() : 0.0, v = (corner & 2) ? image.height() : 0.0;
+    const glm::dvec3 h = f.screenFromIntermediate * glm::dvec3(u, v, 1.0);
+    if (!(h.z > 0.0)) return {0, 0, width, height};
+    x0 = std::min(x0, h.x / h.z);
+    x1 = std::max(x1, h.x / h.z);
+    y0 = std::min(y0, h.y / h.z);
+    y1 = std::max(y1, h.y / h.z);
+  }
+  const auto clampTo = [](double value, int limit) {
+    return static_cast<int>(std::clamp(value, 0.0, static_cast<double>(limit)));
+  };
+  // One pixel of slack on each side covers the bilinear filter's reach.
+  return {clampTo(std::floor(x0) - 1.0, width), clampTo(std::floor(y0) - 1.0, height),
+          clampTo(std::ceil(x1) + 1.0, width), clampTo(std::ceil(y1) + 1.0, height)};
+}
+
+// Warps every pixel of `out`: pixels outside the union of the parts' screen bounds are
+// background; inside, each pixel samples the part choosePart names (-1: none).
 template <class ChoosePart>
 void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
-              const std::vector<const IntermediateImage*>& images, Image& out,
-              const glm::vec3& background, ChoosePart choosePart) {
+              const std::vector<const IntermediateImage*>& images, const PixelWindow& bounds,
+              Image& out, const glm::vec3& background, ChoosePart choosePart) {
   const glm::vec4 empty(background, 0.0f);
   for (int py = 0; py < out.height(); ++py) {
     glm::vec4* row = &out.at(0, py);
-    for (int px = 0; px < out.width(); ++px) {
+    if (py < bounds.y0 || py >= bounds.y1) {
+      std::fill(row, row + out.width(), empty);
+      continue;
+    }
+    std::fill(row, row + bounds.x0, empty);
+    std::fill(row + bounds.x1, row + out.width(), empty);
+    for (int px = bounds.x0; px < bounds.x1; ++px) {
       const int part = choosePart(px, py);
       if (part < 0) {
         row[px] = empty;
@@ -256,8 +304,8 @@ void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
 Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
                    const glm::dvec3& background) {
   Image out(width, height);
-  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image}, out, glm::vec3(background),
-           [](int, int) { return 0; });
+  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image}, screenBounds(f, image, width, height),
+           out, glm::vec3(background), [](int, int) { return 0; });
   return out;
 }
 
@@ -274,14 +322,20 @@ void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>
   const int width = out.width(), height = out.height();
   std::vector<glm::dmat3> intermediateFromScreen;
   std::vector<const IntermediateImage*> pointers;
+  PixelWindow bounds{width, height, 0, 0};
   for (size_t p = 0; p < plan.parts.size(); ++p) {
     intermediateFromScreen.push_back(glm::inverse(plan.parts[p].screenFromIntermediate));
     pointers.push_back(&images[p]);
+    const PixelWindow b = screenBounds(plan.parts[p], images[p], width, height);
+    bounds = {std::min(bounds.x0, b.x0), std::min(bounds.y0, b.y0), std::max(bounds.x1, b.x1),
+              std::max(bounds.y1, b.y1)};
   }
+  if (bounds.empty()) bounds = {0, 0, 0, 0};
   if (plan.parts.size() == 1) {
-    warpRows(intermediateFromScreen, pointers, out, glm::vec3(background), [](int, int) { return 0; });
+    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background),
+             [](int, int) { return 0; });
   } else {
-    warpRows(intermediateFromScreen, pointers, out, glm::vec3(background), [&](int px, int py) {
+    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background), [&](int px, int py) {
       return plan.partForScreen(px + 0.5, py + 0.5, width, height);
     });
   }
