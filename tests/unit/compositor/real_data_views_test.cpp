@@ -1,0 +1,67 @@
+// ch2.nii.gz (Debian mricron-data, MRI 181x217x181) through shear-warp from every kind of
+// view the issue lists, against the reference ray caster. brainsmall.den has its own cases in
+// shear_warp_accuracy_test.cpp. Thresholds sit 2 dB under the PSNR measured here at 96x96
+// (printed by the test); the error is the method's one-sample-per-slice approximation.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "reference/image_metrics.h"
+#include "shear_warp_test_support.h"
+#include "volume/volume_loader.h"
+
+namespace sw {
+namespace {
+
+CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center = glm::dvec3(0.0), double fovy = 30.0) {
+  CameraSpec c;
+  c.eye = eye;
+  c.center = center;
+  c.fovyDeg = fovy;
+  return c;
+}
+
+TEST(RealDataViews, Ch2FromEveryKindOfView) {
+  ASSERT_TRUE(std::filesystem::exists(SW_CH2_NII))
+      << SW_CH2_NII << " is missing: apt-get install mricron-data (tools/install-deps.sh)";
+  volume::LoadOptions load;
+  load.progress = false;
+  const volume::Volume volume = volume::loadVolume(SW_CH2_NII, load);
+  const auto tf = volume::TransferFunction::parse("0:0:0:0:0,0.2:0:0:0:0,0.5:1:0.8:0.6:0.1,1:1:1:1:0.6");
+  CameraSpec parallel = lookAt({-2.0, 0.5, 1.0});
+  parallel.projection = Projection::kParallel;
+  parallel.orthoHeight = 1.3;
+  CameraSpec offAxis;
+  offAxis.projection = Projection::kOffAxis;
+  offAxis.eye = {0.2, 0.1, 1.5};
+  offAxis.screenLL = {-0.6, -0.45, 0.6};
+  offAxis.screenLR = {0.5, -0.45, 0.6};
+  offAxis.screenUL = {-0.6, 0.4, 0.6};
+  const struct {
+    const char* name;
+    CameraSpec camera;
+    double minPsnr;
+  } cases[] = {
+      {"front", lookAt({0, 0, 2.8}), 44.4},
+      {"oblique", lookAt({1.5, 1.0, 2.0}), 43.2},
+      {"parallel", parallel, 40.8},
+      {"diagonal", lookAt({1.7, 1.7, 1.7}), 42.9},
+      {"face", lookAt({0.05, 0.02, 0.43}, {0, 0, -1}, 100.0), 41.1},
+      {"inside", lookAt({0.1, 0.05, 0.1}, {0.6, 0.3, -0.6}, 120.0), 48.4},
+      {"fov150", lookAt({0.3, 0.2, 0.9}, {0, 0, 0}, 150.0), 57.2},
+      {"off-axis", offAxis, 42.7},
+  };
+  for (const auto& c : cases) {
+    const auto result = test::renderShearWarp(volume, tf, c.camera, 96, 96);
+    const Image reference = test::renderReference(volume, tf, c.camera, 96, 96);
+    const auto cmp = reference::compareImages(reference, result.image);
+    std::printf("%-9s %zu part(s): PSNR %.2f dB, masked %.2f dB, SSIM %.4f\n", c.name,
+                result.plan.parts.size(), cmp.psnr, cmp.psnrMasked, cmp.ssim);
+    EXPECT_GT(cmp.psnr, c.minPsnr) << c.name;
+  }
+}
+
+}  // namespace
+}  // namespace sw
