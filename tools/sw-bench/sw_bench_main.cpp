@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_support.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -273,15 +275,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-volpack", noVolpack, "skip VolPack");
   app.add_option("--json", s.json, "also write the result here");
   app.add_option("--frames-dir", s.framesDir, "write the reference frames' images here");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "sw-bench: %s (see --help)\n", e.what());
-    return 1;
-  }
+  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-bench")) return *status;
   try {
     int64_t w = 0, h = 0;
     sw::parseSize2(size, "--size", 16384, w, h);

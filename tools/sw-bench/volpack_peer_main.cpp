@@ -7,6 +7,8 @@
 #include <volpack.h>
 
 #include <CLI/CLI.hpp>
+
+#include "cli_support.h"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -150,15 +152,7 @@ int main(int argc, char** argv) {
   app.add_flag("--grey", settings.peer.grey, "one colour channel (needs a grey TF such as ramp)");
   app.add_option("--out-frame0", settings.outFrame0, "write frame 0 as PNG");
   app.add_option("--out-frame45", settings.outFrame45, "write frame 45 as PNG");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "sw-volpack-bench: %s (see --help)\n", e.what());
-    return 1;
-  }
+  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-volpack-bench")) return *status;
   settings.peer.roundOpacity = !truncateOpacity;
   try {
     return run(settings);

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_support.h"
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -31,15 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-psnr", minPsnr, "fail (exit 3) if whole-image PSNR is below this, dB");
   app.add_option("--min-psnr-masked", minPsnrMasked, "fail (exit 3) if masked PSNR is below this");
   app.add_option("--min-ssim", minSsim, "fail (exit 3) if SSIM is below this");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "sw-compare: %s (see --help)\n", e.what());
-    return 1;
-  }
+  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-compare")) return *status;
   try {
     const sw::Image a = sw::readPng(pathA);
     const sw::Image b = sw::readPng(pathB);
