@@ -114,10 +114,10 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
     const double a = q / w;
     const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
     const double inverseScale = w / q;                      // voxels per pixel: 1 / a
-    // Footprint of the whole slice row, for the RLE statistics.
-    const int64_t footprint =
-        std::max<int64_t>(0, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5) -
-                                 ceilToInt(uOrigin - 0.5) + 1);
+    // Footprint of the whole slice row inside this image, for the RLE statistics.
+    const int64_t footprint = std::max<int64_t>(
+        0, std::min<int64_t>(width - 1, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
+               std::max<int64_t>(0, ceilToInt(uOrigin - 0.5)) + 1);
     for (int r = 0; r < rows; ++r) {
       const double v = first + r + 0.5;
       const double jf = (v - f.offsetV) * w / q - f.shearJ * kd;
