@@ -3,7 +3,6 @@
 // error is one line on stderr ("PROGRAM: what (see --help)") and exit status 1.
 
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <optional>

@@ -38,8 +38,7 @@ CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height) {
       eyeFromRelative[c][1] = up[c];
       eyeFromRelative[c][2] = normal[c];
     }
-    return {camera.eye,
-            glm::frustum(left, rightEdge, bottom, top, kNear, kFar) * eyeFromRelative};
+    return {camera.eye, glm::frustum(left, rightEdge, bottom, top, kNear, kFar) * eyeFromRelative};
   }
   const glm::dmat4 eyeFromRelative = glm::lookAt(origin, camera.center - camera.eye, camera.up);
   if (camera.projection == Projection::kPerspective) {
@@ -47,8 +46,8 @@ CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height) {
             glm::perspective(glm::radians(camera.fovyDeg), aspect, kNear, kFar) * eyeFromRelative};
   }
   const double halfHeight = camera.orthoHeight / 2.0;
-  return {camera.eye, glm::ortho(-halfHeight * aspect, halfHeight * aspect, -halfHeight,
-                                 halfHeight, -kFar, kFar) *
+  return {camera.eye, glm::ortho(-halfHeight * aspect, halfHeight * aspect, -halfHeight, halfHeight,
+                                 -kFar, kFar) *
                           eyeFromRelative};
 }
 
@@ -56,10 +55,10 @@ std::optional<glm::dvec4> compositeHalfSpace(const CameraSpec& camera,
                                              const glm::dmat4& relativeFromIndex) {
   if (camera.projection == Projection::kPerspective && !camera.near) return std::nullopt;
   if (camera.projection == Projection::kOffAxis && !camera.near) return std::nullopt;
-  const glm::dvec3 forward =
-      camera.projection == Projection::kOffAxis
-          ? -glm::normalize(glm::cross(camera.screenLR - camera.screenLL, camera.screenUL - camera.screenLL))
-          : glm::normalize(camera.center - camera.eye);
+  const glm::dvec3 forward = camera.projection == Projection::kOffAxis
+                                 ? -glm::normalize(glm::cross(camera.screenLR - camera.screenLL,
+                                                              camera.screenUL - camera.screenLL))
+                                 : glm::normalize(camera.center - camera.eye);
   // forward . relative >= near, with relative = relativeFromIndex * X (the eye at 0).
   const glm::dvec4 row = glm::transpose(relativeFromIndex) * glm::dvec4(forward, 0.0);
   return glm::dvec4(glm::dvec3(row), row.w - camera.near.value_or(0.0));

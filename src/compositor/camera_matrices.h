@@ -7,10 +7,9 @@
 //   off-axis:    the generalized perspective projection (Kooima) of a screen rectangle
 // NDC follows OpenGL: x right, y up, z from -1 (near) to +1 (far).
 
-#include <optional>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
 
 #include "core/camera_spec.h"
 
@@ -28,6 +27,7 @@ CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height);
 // front of the near plane (CONTRACT.md), and for parallel projection in front of the plane
 // through the eye where parallel rays start. Unset for a perspective camera without a near
 // plane: its pyramids already hold only what lies in front of the eye.
-std::optional<glm::dvec4> compositeHalfSpace(const CameraSpec& camera, const glm::dmat4& relativeFromIndex);
+std::optional<glm::dvec4> compositeHalfSpace(const CameraSpec& camera,
+                                             const glm::dmat4& relativeFromIndex);
 
 }  // namespace sw::compositor

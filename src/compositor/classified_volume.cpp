@@ -70,9 +70,15 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
   mNj = d[(axis + 2) % 3];
   mNk = d[axis];
   switch (volume.type()) {
-    case volume::SampleType::kUint8: permute<uint8_t>(volume, axis, mSamples); break;
-    case volume::SampleType::kUint16: permute<uint16_t>(volume, axis, mSamples); break;
-    case volume::SampleType::kFloat32: permute<float>(volume, axis, mSamples); break;
+    case volume::SampleType::kUint8:
+      permute<uint8_t>(volume, axis, mSamples);
+      break;
+    case volume::SampleType::kUint16:
+      permute<uint16_t>(volume, axis, mSamples);
+      break;
+    case volume::SampleType::kFloat32:
+      permute<float>(volume, axis, mSamples);
+      break;
   }
   // Cells: [i, i+1] x [j, j+1]; a one-sample axis has one degenerate cell along it.
   const int64_t cellsI = std::max<int64_t>(1, mNi - 1);

@@ -32,9 +32,11 @@ struct TfEntry {
 struct TfTable {
   // One 16-byte entry per index, so a classification touches one cache line.
   std::vector<TfEntry> entries;
-  std::vector<uint32_t> opaquePrefix;   // count of entries with a > 0 among [0, i)
+  std::vector<uint32_t> opaquePrefix;  // count of entries with a > 0 among [0, i)
   explicit TfTable(const volume::TransferFunction& tf);
-  bool anyVisible(uint16_t lo, uint16_t hi) const { return opaquePrefix[hi + 1u] > opaquePrefix[lo]; }
+  bool anyVisible(uint16_t lo, uint16_t hi) const {
+    return opaquePrefix[hi + 1u] > opaquePrefix[lo];
+  }
 };
 
 struct CellRun {
@@ -52,8 +54,12 @@ class ClassifiedVolume {
   // Sample (i, j) of slice k in un-reversed permuted order (k = x_axis).
   const uint16_t* row(int64_t k, int64_t j) const { return mSamples.data() + (k * mNj + j) * mNi; }
   // Runs of cell row j (between voxel rows j and j + 1; j = 0 when nj == 1) of slice k.
-  const CellRun* runsBegin(int64_t k, int64_t j) const { return mRuns.data() + mRowStart[cellRow(k, j)]; }
-  const CellRun* runsEnd(int64_t k, int64_t j) const { return mRuns.data() + mRowStart[cellRow(k, j) + 1]; }
+  const CellRun* runsBegin(int64_t k, int64_t j) const {
+    return mRuns.data() + mRowStart[cellRow(k, j)];
+  }
+  const CellRun* runsEnd(int64_t k, int64_t j) const {
+    return mRuns.data() + mRowStart[cellRow(k, j) + 1];
+  }
 
   size_t memoryBytes() const;
   int64_t visibleCells() const { return mVisibleCells; }

@@ -5,9 +5,8 @@
 // Pixel (x, y) covers [x, x+1) x [y, y+1) of the factorization's intermediate coordinates.
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec4.hpp>
+#include <vector>
 
 namespace sw::compositor {
 

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
+#include <vector>
 
 #include "compositor/opacity_math.h"
 #include "core/check.h"
@@ -50,7 +49,8 @@ size_t ShearWarpRenderer::classifiedMemoryBytes() const {
 }
 
 int ShearWarpRenderer::builtAxes() const {
-  return static_cast<int>(std::count_if(mAxes.begin(), mAxes.end(), [](const auto& a) { return a != nullptr; }));
+  return static_cast<int>(
+      std::count_if(mAxes.begin(), mAxes.end(), [](const auto& a) { return a != nullptr; }));
 }
 
 void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOptions& options,
@@ -86,7 +86,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   std::vector<int> nextOpen(static_cast<size_t>(rows) * stride);
   for (int r = 0; r < rows; ++r) {
     const double v = first + r + 0.5;
-    for (int x = 0; x <= width; ++x) nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
+    for (int x = 0; x <= width; ++x)
+      nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
     for (int x = 0; x < width; ++x) {
       float e = 1.0f;
       if (options.opacityCorrection) {
@@ -110,14 +111,16 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
     const int64_t kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
     // The domain length this slice stands for, in slices: half the gap to each neighbour,
     // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
-    const float sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
+    const float sliceWeight =
+        static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
     const double a = q / w;
     const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
-    const double inverseScale = w / q;                      // voxels per pixel: 1 / a
+    const double inverseScale = w / q;                     // voxels per pixel: 1 / a
     // Footprint of the whole slice row inside this image, for the RLE statistics.
     const int64_t footprint = std::max<int64_t>(
-        0, std::min<int64_t>(width - 1, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
-               std::max<int64_t>(0, ceilToInt(uOrigin - 0.5)) + 1);
+        0,
+        std::min<int64_t>(width - 1, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
+            std::max<int64_t>(0, ceilToInt(uOrigin - 0.5)) + 1);
     for (int r = 0; r < rows; ++r) {
       const double v = first + r + 0.5;
       const double jf = (v - f.offsetV) * w / q - f.shearJ * kd;
@@ -143,7 +146,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
       }
       glm::vec4* out = image.row(first + r);
       int* links = nextOpen.data() + static_cast<size_t>(r) * stride;
-      const float* rowExponent = exponent.data() + static_cast<size_t>(r) * static_cast<size_t>(width);
+      const float* rowExponent =
+          exponent.data() + static_cast<size_t>(r) * static_cast<size_t>(width);
       const auto findOpen = [links](int x) {
         int root = x;
         while (links[root] != root) root = links[root];
@@ -160,24 +164,28 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         const double iBegin = std::max<double>(run->begin, iLow);
         const double iEnd = std::min<double>(run->end, iHigh);
         if (iBegin > iEnd) continue;
-        const int x0 = static_cast<int>(std::max<int64_t>(0, ceilToInt(a * iBegin + uOrigin - 0.5)));
-        const int x1 = static_cast<int>(std::min<int64_t>(width - 1, floorToInt(a * iEnd + uOrigin - 0.5)));
+        const int x0 =
+            static_cast<int>(std::max<int64_t>(0, ceilToInt(a * iBegin + uOrigin - 0.5)));
+        const int x1 =
+            static_cast<int>(std::min<int64_t>(width - 1, floorToInt(a * iEnd + uOrigin - 0.5)));
         if (x0 > x1) continue;
         int processed = 0;
         for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
           ++processed;
           glm::vec4& pixel = out[x];
-          const double iFloat = std::clamp((x + 0.5 - uOrigin) * inverseScale,
-                                           static_cast<double>(run->begin),
-                                           static_cast<double>(run->end));
+          const double iFloat =
+              std::clamp((x + 0.5 - uOrigin) * inverseScale, static_cast<double>(run->begin),
+                         static_cast<double>(run->end));
           const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), ni - 2);
           const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
           uint16_t index;
           if (bilinear) {
-            const float top = static_cast<float>(row0[i0]) +
-                              fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
-            const float bottom = static_cast<float>(row1[i0]) +
-                                 fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
+            const float top =
+                static_cast<float>(row0[i0]) +
+                fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
+            const float bottom =
+                static_cast<float>(row1[i0]) +
+                fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
             index = static_cast<uint16_t>(top + fy * (bottom - top) + 0.5f);
           } else {
             const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
@@ -293,8 +301,9 @@ void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
       const double inverseW = 1.0 / h.z;
       const glm::vec4 sample =
           sampleIntermediate(*images[static_cast<size_t>(part)], h.x * inverseW, h.y * inverseW);
-      row[px] = sample.a > 0.0f ? glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * background, sample.a)
-                                : empty;
+      row[px] = sample.a > 0.0f
+                    ? glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * background, sample.a)
+                    : empty;
     }
   }
 }
@@ -304,8 +313,9 @@ void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
 Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
                    const glm::dvec3& background) {
   Image out(width, height);
-  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image}, screenBounds(f, image, width, height),
-           out, glm::vec3(background), [](int, int) { return 0; });
+  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image},
+           screenBounds(f, image, width, height), out, glm::vec3(background),
+           [](int, int) { return 0; });
   return out;
 }
 
@@ -335,9 +345,8 @@ void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>
     warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background),
              [](int, int) { return 0; });
   } else {
-    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background), [&](int px, int py) {
-      return plan.partForScreen(px + 0.5, py + 0.5, width, height);
-    });
+    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background),
+             [&](int px, int py) { return plan.partForScreen(px + 0.5, py + 0.5, width, height); });
   }
 }
 

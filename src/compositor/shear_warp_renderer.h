@@ -42,9 +42,9 @@ struct CompositeOptions {
 };
 
 struct CompositeStats {
-  int64_t samples = 0;         // samples classified and composited
-  int64_t skippedByRle = 0;    // footprint pixels of transparent cells, never visited
-  int64_t skippedOpaque = 0;   // samples skipped because their pixel was already opaque
+  int64_t samples = 0;        // samples classified and composited
+  int64_t skippedByRle = 0;   // footprint pixels of transparent cells, never visited
+  int64_t skippedOpaque = 0;  // samples skipped because their pixel was already opaque
   void add(const CompositeStats& o) {
     samples += o.samples;
     skippedByRle += o.skippedByRle;

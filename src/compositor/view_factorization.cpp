@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <string>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
+#include <string>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -275,8 +274,9 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
   if (eye.w != 0.0) {
     const double eyeK = eye[c];
     if (eyeK >= 0.0 && eyeK <= static_cast<double>(n - 1))
-      fail("view", "the eye lies between slices along the principal axis (inside or beside "
-                   "the volume); this view needs the pyramid split (planView)");
+      fail("view",
+           "the eye lies between slices along the principal axis (inside or beside "
+           "the volume); this view needs the pyramid split (planView)");
     reversed = eyeK > static_cast<double>(n - 1);
   } else {
     reversed = eye[c] < 0.0;  // looking towards -x_c: the front is the last slice
@@ -338,7 +338,8 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
       if (range.count <= 0) continue;
       Factorization f = build(view, dims, spacing, eye, range, true);
       if (f.imageWidth <= 0 || f.imageHeight <= 0) continue;
-      plan.partOfPyramid[static_cast<size_t>(c * 2 + negative)] = static_cast<int>(plan.parts.size());
+      plan.partOfPyramid[static_cast<size_t>(c * 2 + negative)] =
+          static_cast<int>(plan.parts.size());
       plan.parts.push_back(f);
     }
   }
@@ -348,7 +349,8 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
 int ViewPlan::partForScreen(double px, double py, int width, int height) const {
   if (single || parts.size() == 1) return parts.empty() ? -1 : 0;
   // The screen pixel's ray: unproject one point of it and take the direction from the eye.
-  const glm::dvec4 point = indexFromClip * glm::dvec4(2.0 * px / width - 1.0, 1.0 - 2.0 * py / height, 0.5, 1.0);
+  const glm::dvec4 point =
+      indexFromClip * glm::dvec4(2.0 * px / width - 1.0, 1.0 - 2.0 * py / height, 0.5, 1.0);
   const glm::dvec3 direction = glm::dvec3(point) / point.w - glm::dvec3(eyeIndex);
   return partOfPyramid[static_cast<size_t>(pyramidOf(direction, spacing))];
 }

@@ -18,13 +18,12 @@
 
 #include <array>
 #include <cstdint>
-#include <vector>
-
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <vector>
 
 #include "volume/volume.h"
 
@@ -34,7 +33,7 @@ struct ViewInput {
   glm::dmat4 clipFromIndex;  // compose camera-relative (see relativeFromIndex)
   int width = 0;             // screen pixels
   int height = 0;
-  double quality = 1.0;      // q: intermediate pixels per voxel on the front slice
+  double quality = 1.0;  // q: intermediate pixels per voxel on the front slice
   // Axis hysteresis for a single principal axis (parallel projection): the previous frame's
   // axis is kept until another axis leads it by this fraction, so tracker noise around a
   // 45-degree view cannot make the axis flicker. -1: no previous frame.
@@ -47,15 +46,15 @@ struct Factorization {
   // Eye in index space, homogeneous: a point (w = 1) in perspective, the viewing direction
   // (w = 0, pointing away from the viewer) in parallel projection.
   glm::dvec4 eyeIndex{0.0};
-  int principalAxis = 2;  // c: 0 = x, 1 = y, 2 = z
-  bool reversed = false;    // slices step towards -x_c
-  int64_t sliceBase = 0;    // original x_c of slice k = 0: x_c = sliceBase +- k
+  int principalAxis = 2;           // c: 0 = x, 1 = y, 2 = z
+  bool reversed = false;           // slices step towards -x_c
+  int64_t sliceBase = 0;           // original x_c of slice k = 0: x_c = sliceBase +- k
   int64_t ni = 0, nj = 0, nk = 0;  // nk: slices of this factorization, front to back
-  bool pyramid = false;     // one of the pyramids of a split view
+  bool pyramid = false;            // one of the pyramids of a split view
   // Slice units of domain in front of slice 0 that slice 0 stands for: 0 when the domain
   // starts at slice 0, the eye's distance (at most 1) when the eye is inside the domain.
   double leadIn = 0.0;
-  double frontMagnification = 1.0;  // pixels per voxel on slice 0 (q unless capped)
+  double frontMagnification = 1.0;                  // pixels per voxel on slice 0 (q unless capped)
   double shearI = 0.0, shearJ = 0.0, shearW = 0.0;  // sI, sJ, sW
   double quality = 1.0;
   double offsetU = 0.0, offsetV = 0.0;  // tU, tV
@@ -98,8 +97,7 @@ glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex);
 // must lie outside the slab of slices along that axis (no slice on both sides of the eye).
 // Throws sw::Error for non-finite matrices, an empty viewport, q <= 0, or an eye inside the
 // slab (that case needs the pyramid split).
-Factorization factorize(const ViewInput& view, const volume::Dims& dims,
-                        const glm::dvec3& spacing);
+Factorization factorize(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing);
 
 // A view as the set of factorizations that together cover every ray: one when a single
 // principal axis serves the whole volume (parallel projection, or all 8 domain corners in one
@@ -122,7 +120,6 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
 
 // Principal axis alone, as factorize() chooses it (exposed for tests and hysteresis).
 int choosePrincipalAxis(const glm::dvec4& eyeIndex, const volume::Dims& dims,
-                        const glm::dvec3& spacing, int previousAxis = -1,
-                        double hysteresis = 0.0);
+                        const glm::dvec3& spacing, int previousAxis = -1, double hysteresis = 0.0);
 
 }  // namespace sw::compositor

@@ -9,8 +9,7 @@
 
 namespace sw {
 
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::FILE*)>& write) {
+void writeFileAtomically(const std::string& path, const std::function<void(std::FILE*)>& write) {
   const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
   std::FILE* file = std::fopen(temporary.c_str(), "wb");
   if (!file) fail(path, std::string("cannot create output file: ") + std::strerror(errno));

@@ -1,7 +1,6 @@
 #include "core/camera_spec.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
@@ -10,9 +9,12 @@ namespace sw {
 
 const char* projectionName(Projection projection) {
   switch (projection) {
-    case Projection::kPerspective: return "perspective";
-    case Projection::kParallel: return "parallel";
-    case Projection::kOffAxis: return "off-axis";
+    case Projection::kPerspective:
+      return "perspective";
+    case Projection::kParallel:
+      return "parallel";
+    case Projection::kOffAxis:
+      return "off-axis";
   }
   return "unknown";
 }
@@ -39,8 +41,9 @@ void validateCamera(const CameraSpec& camera) {
       fail("--screen", "the screen edges LL->LR and LL->UL are not perpendicular");
     const double eyeDistance = glm::dot(camera.eye - camera.screenLL, glm::normalize(normal));
     if (!(eyeDistance > 0.0))
-      fail("--screen", "the eye must be in front of the screen (on the side its normal "
-                       "(LR-LL) x (UL-LL) points to)");
+      fail("--screen",
+           "the eye must be in front of the screen (on the side its normal "
+           "(LR-LL) x (UL-LL) points to)");
     return;
   }
   if (!finite(camera.center) || !finite(camera.up)) fail("--center/--up", "not finite");

@@ -4,9 +4,8 @@
 // own way; this header carries no projection math so that the reference ray caster and the
 // renderers it judges share no camera code.
 
-#include <optional>
-
 #include <glm/vec3.hpp>
+#include <optional>
 
 namespace sw {
 

@@ -18,16 +18,16 @@ template <class A, class B>
 }
 }  // namespace sw::detail
 
-#define SW_CHECK(cond)                                             \
-  do {                                                             \
+#define SW_CHECK(cond)                                                 \
+  do {                                                                 \
     if (!(cond)) ::sw::detail::checkFailed(__FILE__, __LINE__, #cond); \
   } while (0)
 
-#define SW_CHECK_OP(a, op, b)                                                         \
-  do {                                                                                \
-    const auto& swCheckA = (a);                                                       \
-    const auto& swCheckB = (b);                                                       \
-    if (!(swCheckA op swCheckB))                                                      \
+#define SW_CHECK_OP(a, op, b)                                                                 \
+  do {                                                                                        \
+    const auto& swCheckA = (a);                                                               \
+    const auto& swCheckB = (b);                                                               \
+    if (!(swCheckA op swCheckB))                                                              \
       ::sw::detail::checkOpFailed(__FILE__, __LINE__, #a " " #op " " #b, swCheckA, swCheckB); \
   } while (0)
 

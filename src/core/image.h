@@ -4,10 +4,9 @@
 // written as 8-bit quantise each channel to round(255 * clamp(x, 0, 1)).
 
 #include <cstdint>
+#include <glm/vec4.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec4.hpp>
 
 namespace sw {
 

@@ -20,9 +20,9 @@ constexpr uint64_t kMaxPngPixels = uint64_t{1} << 28;
 void writeLittleEndianFloat(std::FILE* file, float value) {
   uint32_t bits;
   std::memcpy(&bits, &value, sizeof bits);
-  const unsigned char bytes[4] = {static_cast<unsigned char>(bits), static_cast<unsigned char>(bits >> 8),
-                                  static_cast<unsigned char>(bits >> 16),
-                                  static_cast<unsigned char>(bits >> 24)};
+  const unsigned char bytes[4] = {
+      static_cast<unsigned char>(bits), static_cast<unsigned char>(bits >> 8),
+      static_cast<unsigned char>(bits >> 16), static_cast<unsigned char>(bits >> 24)};
   std::fwrite(bytes, 1, 4, file);
 }
 
@@ -71,7 +71,8 @@ Image readPng(const std::string& path) {
   }
   Image image(static_cast<int>(png.width), static_cast<int>(png.height));
   for (size_t i = 0; i < image.pixels().size(); ++i)
-    for (int c = 0; c < 4; ++c) image.pixels()[i][c] = static_cast<float>(bytes[4 * i + c]) / 255.0f;
+    for (int c = 0; c < 4; ++c)
+      image.pixels()[i][c] = static_cast<float>(bytes[4 * i + c]) / 255.0f;
   return image;
 }
 

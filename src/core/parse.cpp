@@ -54,15 +54,15 @@ int64_t parseInt(std::string_view text, const std::string& where) {
 glm::dvec3 parseVec3(std::string_view text, const std::string& where) {
   const auto parts = split(text, ',');
   if (parts.size() != 3) fail(where, "expected X,Y,Z, got '" + std::string(text) + "'");
-  return {parseDouble(parts[0], where), parseDouble(parts[1], where),
-          parseDouble(parts[2], where)};
+  return {parseDouble(parts[0], where), parseDouble(parts[1], where), parseDouble(parts[2], where)};
 }
 
 namespace {
 void parseSizeN(std::string_view text, const std::string& where, int64_t maxEach, int64_t* out,
                 size_t count, const char* form) {
   const auto parts = split(text, 'x');
-  if (parts.size() != count) fail(where, std::string("expected ") + form + ", got '" + std::string(text) + "'");
+  if (parts.size() != count)
+    fail(where, std::string("expected ") + form + ", got '" + std::string(text) + "'");
   for (size_t i = 0; i < count; ++i) {
     out[i] = parseInt(parts[i], where);
     if (out[i] < 1 || out[i] > maxEach)

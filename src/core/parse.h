@@ -4,11 +4,10 @@
 // trailing garbage, and numbers must be finite.
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 namespace sw {
 

@@ -40,8 +40,11 @@ template <class T>
 class Sampler {
  public:
   explicit Sampler(const Volume& volume)
-      : mData(volume.samples<T>()), mNx(volume.dims().x), mNy(volume.dims().y),
-        mNz(volume.dims().z), mVolume(volume) {
+      : mData(volume.samples<T>()),
+        mNx(volume.dims().x),
+        mNy(volume.dims().y),
+        mNz(volume.dims().z),
+        mVolume(volume) {
     if constexpr (std::is_same_v<T, uint8_t>) mScale = 1.0 / 255.0;
     if constexpr (std::is_same_v<T, uint16_t>) mScale = 1.0 / 65535.0;
   }
@@ -193,7 +196,8 @@ Image render(const Volume& volume, const volume::TransferFunction& tf, const Cam
         double step = kAutoFirstStep;
         RayResult coarse = integrate(segment, step * d0, d0, sampler, tf, local.samples);
         while (true) {
-          const RayResult fine = integrate(segment, step * 0.5 * d0, d0, sampler, tf, local.samples);
+          const RayResult fine =
+              integrate(segment, step * 0.5 * d0, d0, sampler, tf, local.samples);
           if (same8Bit(pixelOf(coarse, options.background), pixelOf(fine, options.background)))
             break;
           coarse = fine;
@@ -204,7 +208,8 @@ Image render(const Volume& volume, const volume::TransferFunction& tf, const Cam
           }
         }
         local.terminatedEarly += coarse.terminatedEarly;
-        local.finestStepUsed = local.finestStepUsed == 0.0 ? step : std::min(local.finestStepUsed, step);
+        local.finestStepUsed =
+            local.finestStepUsed == 0.0 ? step : std::min(local.finestStepUsed, step);
         image.at(x, y) = pixelOf(coarse, options.background);
       }
     }

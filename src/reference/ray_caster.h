@@ -17,7 +17,6 @@
 // minStep are counted in the stats (and keep the minStep result).
 
 #include <cstdint>
-
 #include <glm/vec3.hpp>
 
 #include "core/camera_spec.h"

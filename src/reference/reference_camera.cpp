@@ -1,9 +1,8 @@
 #include "reference/reference_camera.h"
 
 #include <cmath>
-#include <numbers>
-
 #include <glm/geometric.hpp>
+#include <numbers>
 
 namespace sw::reference {
 
@@ -39,8 +38,8 @@ Ray ReferenceCamera::ray(int px, int py) const {
   const double ndcY = 1.0 - 2.0 * sy;
   const double aspect = mWidth / mHeight;
   if (mCamera.projection == Projection::kPerspective) {
-    const glm::dvec3 direction = glm::normalize(
-        mForward + ndcX * mHalfHeight * aspect * mRight + ndcY * mHalfHeight * mUp);
+    const glm::dvec3 direction =
+        glm::normalize(mForward + ndcX * mHalfHeight * aspect * mRight + ndcY * mHalfHeight * mUp);
     return {mCamera.eye, direction, near / glm::dot(direction, mForward)};
   }
   const glm::dvec3 origin =

@@ -2,10 +2,9 @@
 // What every reader needs besides the path.
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
-
-#include <glm/vec3.hpp>
 
 #include "volume/memory_budget.h"
 #include "volume/volume.h"

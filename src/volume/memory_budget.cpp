@@ -37,7 +37,8 @@ uint64_t checkMemoryBudget(const Dims& dims, SampleType type, uint64_t budgetByt
     fail(where, "dimensions " + dimsText(dims) + " must all be positive");
   uint64_t bytes = 0;
   const bool overflow =
-      __builtin_mul_overflow(static_cast<uint64_t>(dims.x), static_cast<uint64_t>(dims.y), &bytes) ||
+      __builtin_mul_overflow(static_cast<uint64_t>(dims.x), static_cast<uint64_t>(dims.y),
+                             &bytes) ||
       __builtin_mul_overflow(bytes, static_cast<uint64_t>(dims.z), &bytes) ||
       __builtin_mul_overflow(bytes, static_cast<uint64_t>(bytesPerSample(type)), &bytes);
   if (overflow || bytes > budgetBytes) {

@@ -35,8 +35,7 @@ TransferFunction::TransferFunction(std::vector<TfPoint> points, const std::strin
     const TfPoint& p = mPoints[i];
     const std::string which = "control point " + std::to_string(i + 1);
     for (double x : {p.v, p.r, p.g, p.b, p.a})
-      if (!(x >= 0.0 && x <= 1.0))
-        fail(where, which + ": every value must lie in [0, 1]");
+      if (!(x >= 0.0 && x <= 1.0)) fail(where, which + ": every value must lie in [0, 1]");
     if (i > 0 && p.v < mPoints[i - 1].v)
       fail(where, which + ": v must not decrease (control points are sorted by v)");
     if (i > 1 && p.v == mPoints[i - 2].v)
@@ -44,7 +43,9 @@ TransferFunction::TransferFunction(std::vector<TfPoint> points, const std::strin
   }
 }
 
-TransferFunction TransferFunction::ramp() { return TransferFunction({{0, 0, 0, 0, 0}, {1, 1, 1, 1, 1}}); }
+TransferFunction TransferFunction::ramp() {
+  return TransferFunction({{0, 0, 0, 0, 0}, {1, 1, 1, 1, 1}});
+}
 
 TransferFunction TransferFunction::parse(std::string_view spec, const std::string& where) {
   const std::string_view trimmed = trim(spec);

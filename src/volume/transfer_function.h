@@ -6,11 +6,10 @@
 // values hold (as VTK's piecewise functions clamp). Two points at the same v make a step: v
 // below it takes the left point, v at or above it the right one.
 
+#include <glm/vec4.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/vec4.hpp>
 
 namespace sw::volume {
 

@@ -7,18 +7,24 @@ namespace sw::volume {
 
 size_t bytesPerSample(SampleType type) {
   switch (type) {
-    case SampleType::kUint8: return 1;
-    case SampleType::kUint16: return 2;
-    case SampleType::kFloat32: return 4;
+    case SampleType::kUint8:
+      return 1;
+    case SampleType::kUint16:
+      return 2;
+    case SampleType::kFloat32:
+      return 4;
   }
   return 0;
 }
 
 const char* sampleTypeName(SampleType type) {
   switch (type) {
-    case SampleType::kUint8: return "uint8";
-    case SampleType::kUint16: return "uint16";
-    case SampleType::kFloat32: return "float32";
+    case SampleType::kUint8:
+      return "uint8";
+    case SampleType::kUint16:
+      return "uint16";
+    case SampleType::kFloat32:
+      return "float32";
   }
   return "unknown";
 }

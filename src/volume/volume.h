@@ -10,10 +10,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <string>
-
-#include <glm/vec3.hpp>
 
 #include "core/check.h"
 
@@ -106,10 +105,16 @@ class Volume {
 };
 
 template <>
-inline bool Volume::matches<uint8_t>() const { return mType == SampleType::kUint8; }
+inline bool Volume::matches<uint8_t>() const {
+  return mType == SampleType::kUint8;
+}
 template <>
-inline bool Volume::matches<uint16_t>() const { return mType == SampleType::kUint16; }
+inline bool Volume::matches<uint16_t>() const {
+  return mType == SampleType::kUint16;
+}
 template <>
-inline bool Volume::matches<float>() const { return mType == SampleType::kFloat32; }
+inline bool Volume::matches<float>() const {
+  return mType == SampleType::kFloat32;
+}
 
 }  // namespace sw::volume

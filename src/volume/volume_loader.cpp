@@ -26,15 +26,17 @@ Volume loadVolume(const std::string& spec, const LoadOptions& options) {
   if (spec.empty()) fail("--volume", "no volume given");
   std::error_code error;
   if (!std::filesystem::exists(spec, error))
-    fail(spec, "no such file (or give synthetic:NAME, NAME one of engine, marschner-lobb, "
-               "sphere, fog, shepp-logan)");
+    fail(spec,
+         "no such file (or give synthetic:NAME, NAME one of engine, marschner-lobb, "
+         "sphere, fog, shepp-logan)");
   if (std::filesystem::is_directory(spec, error)) fail(spec, "is a folder, not a volume file");
   if (options.raw.dims || options.raw.type || endsWith(spec, ".raw")) return readRaw(spec, options);
   if (endsWith(spec, ".nrrd") || endsWith(spec, ".nhdr")) return readNrrd(spec, options);
   if (endsWith(spec, ".nii") || endsWith(spec, ".nii.gz")) return readNifti(spec, options);
   if (endsWith(spec, ".den")) return readDen(spec, options);
-  fail(spec, "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .den, or .raw with "
-             "--raw-dims and --raw-type)");
+  fail(spec,
+       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .den, or .raw with "
+       "--raw-dims and --raw-type)");
 }
 
 }  // namespace sw::volume

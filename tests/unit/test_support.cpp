@@ -17,7 +17,9 @@ ScratchDir::ScratchDir() {
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "scratch";
   for (char& c : name)
     if (c == '/') c = '_';
-  mPath = (std::filesystem::temp_directory_path() / ("shearwall-test-" + std::to_string(::getpid()) + "-" + name)).string();
+  mPath = (std::filesystem::temp_directory_path() /
+           ("shearwall-test-" + std::to_string(::getpid()) + "-" + name))
+              .string();
   std::filesystem::remove_all(mPath);
   std::filesystem::create_directories(mPath);
 }
@@ -31,7 +33,8 @@ ScratchDir::~ScratchDir() {
 
 void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 

@@ -6,9 +6,6 @@
 // A benchmark, not a test: it checks nothing and never fails on a number.
 
 #include <CLI/CLI.hpp>
-
-#include "cli_support.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.h"
 #include "compositor/camera_matrices.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_factorization.h"
@@ -94,8 +92,9 @@ ShearWarpFrame renderShearWarp(swc::ShearWarpRenderer& renderer, const sw::Camer
   const swc::CameraMatrices m = swc::cameraMatrices(camera, s.width, s.height);
   const glm::dmat4 relative =
       swc::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), m.eyeWorld);
-  const swc::ViewPlan plan = swc::planView({m.clipFromRelative * relative, s.width, s.height, s.quality},
-                                           volume.dims(), volume.spacing());
+  const swc::ViewPlan plan =
+      swc::planView({m.clipFromRelative * relative, s.width, s.height, s.quality}, volume.dims(),
+                    volume.spacing());
   frame.planMs = millisecondsSince(start);
   start = Clock::now();
   for (const swc::Factorization& f : plan.parts) renderer.prepare(f);
@@ -150,7 +149,8 @@ int run(const Settings& s) {
     sw::CameraSpec camera;
     camera.eye = direction * s.distance;
     camera.fovyDeg = s.fovyDeg;
-    const ShearWarpFrame p = renderShearWarp(renderer, camera, s, setupPerspectiveMs, perspectiveBuffers);
+    const ShearWarpFrame p =
+        renderShearWarp(renderer, camera, s, setupPerspectiveMs, perspectiveBuffers);
     perspective.plan.push_back(p.planMs);
     perspective.composite.push_back(p.compositeMs);
     perspective.warp.push_back(p.warpMs);
@@ -173,7 +173,8 @@ int run(const Settings& s) {
     if (s.referenceEvery > 0 && frame % s.referenceEvery == 0) {
       const auto start = Clock::now();
       sw::reference::RayCastOptions options;
-      const sw::Image reference = sw::reference::rayCast(volume, tf, camera, s.width, s.height, options);
+      const sw::Image reference =
+          sw::reference::rayCast(volume, tf, camera, s.width, s.height, options);
       referenceMs.push_back(millisecondsSince(start));
       const auto c = sw::reference::compareImages(reference, *p.image);
       psnr.push_back(c.psnr);
@@ -198,35 +199,38 @@ int run(const Settings& s) {
   const double perspectiveComposite = median(perspective.composite);
   const double perspectiveFrame =
       median(perspective.composite) + median(perspective.warp) + median(perspective.plan);
-  const double parallelFrame = median(parallel.composite) + median(parallel.warp) + median(parallel.plan);
+  const double parallelFrame =
+      median(parallel.composite) + median(parallel.warp) + median(parallel.plan);
   const double volpack = median(volpackMs);
-  nlohmann::json result = {
-      {"volume", s.volume},
-      {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
-      {"transfer_function", tf.text()},
-      {"size", {s.width, s.height}},
-      {"frames", s.frames},
-      {"step_deg", s.stepDeg},
-      {"eye_distance", s.distance},
-      {"fovy_deg", s.fovyDeg},
-      {"ortho_height", s.orthoHeight},
-      {"quality", s.quality},
-      {"early_termination", s.earlyTermination},
-      {"threads", s.threads},
-      {"setup_ms", {{"classify_perspective_axes", setupPerspectiveMs},
-                    {"classify_parallel_axes", setupParallelMs},
-                    {"volpack_classify", volpackSetupMs}}},
-      {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
-      {"perspective_median_ms", {{"plan", median(perspective.plan)},
-                                 {"composite", perspectiveComposite},
-                                 {"warp", median(perspective.warp)},
-                                 {"frame", perspectiveFrame}}},
-      {"parallel_median_ms", {{"plan", median(parallel.plan)},
-                              {"composite", median(parallel.composite)},
-                              {"warp", median(parallel.warp)},
-                              {"frame", parallelFrame}}},
-      {"perspective_median_samples", median(perspective.samples)},
-      {"parallel_median_samples", median(parallel.samples)}};
+  nlohmann::json result = {{"volume", s.volume},
+                           {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
+                           {"transfer_function", tf.text()},
+                           {"size", {s.width, s.height}},
+                           {"frames", s.frames},
+                           {"step_deg", s.stepDeg},
+                           {"eye_distance", s.distance},
+                           {"fovy_deg", s.fovyDeg},
+                           {"ortho_height", s.orthoHeight},
+                           {"quality", s.quality},
+                           {"early_termination", s.earlyTermination},
+                           {"threads", s.threads},
+                           {"setup_ms",
+                            {{"classify_perspective_axes", setupPerspectiveMs},
+                             {"classify_parallel_axes", setupParallelMs},
+                             {"volpack_classify", volpackSetupMs}}},
+                           {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
+                           {"perspective_median_ms",
+                            {{"plan", median(perspective.plan)},
+                             {"composite", perspectiveComposite},
+                             {"warp", median(perspective.warp)},
+                             {"frame", perspectiveFrame}}},
+                           {"parallel_median_ms",
+                            {{"plan", median(parallel.plan)},
+                             {"composite", median(parallel.composite)},
+                             {"warp", median(parallel.warp)},
+                             {"frame", parallelFrame}}},
+                           {"perspective_median_samples", median(perspective.samples)},
+                           {"parallel_median_samples", median(parallel.samples)}};
   if (peer) {
     result["volpack_median_ms"] = volpack;
     result["ratio_perspective_composite_to_volpack"] = perspectiveComposite / volpack;
@@ -247,7 +251,8 @@ int run(const Settings& s) {
   std::cout << result.dump(2) << "\n";
   if (!s.json.empty()) {
     const std::string text = result.dump(2) + "\n";
-    sw::writeFileAtomically(s.json, [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
+    sw::writeFileAtomically(s.json,
+                            [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
   }
   return 0;
 }
@@ -256,8 +261,9 @@ int run(const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings s;
-  CLI::App app{"sw-bench: shear-warp (perspective and parallel), VolPack and the reference on "
-               "the paper's rotation path; median ms per stage as JSON"};
+  CLI::App app{
+      "sw-bench: shear-warp (perspective and parallel), VolPack and the reference on "
+      "the paper's rotation path; median ms per stage as JSON"};
   std::string size = "512x512";
   bool noVolpack = false;
   app.add_option("--volume", s.volume, "volume (default synthetic:engine)");

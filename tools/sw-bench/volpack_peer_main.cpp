@@ -7,8 +7,6 @@
 #include <volpack.h>
 
 #include <CLI/CLI.hpp>
-
-#include "cli_support.h"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/parse.h"
@@ -152,7 +151,8 @@ int main(int argc, char** argv) {
   app.add_flag("--grey", settings.peer.grey, "one colour channel (needs a grey TF such as ramp)");
   app.add_option("--out-frame0", settings.outFrame0, "write frame 0 as PNG");
   app.add_option("--out-frame45", settings.outFrame45, "write frame 45 as PNG");
-  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-volpack-bench")) return *status;
+  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-volpack-bench"))
+    return *status;
   settings.peer.roundOpacity = !truncateOpacity;
   try {
     return run(settings);

@@ -3,14 +3,12 @@
 // when a score falls below its bound (1 is reserved for errors such as unreadable files).
 
 #include <CLI/CLI.hpp>
-
-#include "cli_support.h"
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "reference/image_metrics.h"
@@ -26,8 +24,9 @@ nlohmann::json finiteOrNull(double value) {
 int main(int argc, char** argv) {
   std::string pathA, pathB;
   double minPsnr = -1.0, minPsnrMasked = -1.0, minSsim = -2.0;
-  CLI::App app{"sw-compare: RMSE, PSNR (whole and alpha-masked) and SSIM of two PNG images.\n"
-               "PSNR is null (infinite) for identical colour channels."};
+  CLI::App app{
+      "sw-compare: RMSE, PSNR (whole and alpha-masked) and SSIM of two PNG images.\n"
+      "PSNR is null (infinite) for identical colour channels."};
   app.add_option("A", pathA, "first PNG")->required();
   app.add_option("B", pathB, "second PNG")->required();
   app.add_option("--min-psnr", minPsnr, "fail (exit 3) if whole-image PSNR is below this, dB");

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <thread>
-#include <vector>
 #include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
 
 #include "compositor/camera_matrices.h"
 #include "compositor/shear_warp_renderer.h"
@@ -82,7 +82,8 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   namespace swc = sw::compositor;
   Rendered result;
   const auto setupStart = Clock::now();
-  const swc::CameraMatrices matrices = swc::cameraMatrices(settings.camera, settings.width, settings.height);
+  const swc::CameraMatrices matrices =
+      swc::cameraMatrices(settings.camera, settings.width, settings.height);
   const glm::dmat4 relativeFromIndex =
       swc::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), matrices.eyeWorld);
   const swc::ViewInput view{matrices.clipFromRelative * relativeFromIndex, settings.width,
@@ -150,15 +151,16 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                      {"slices", f.nk},
                      {"width", f.imageWidth},
                      {"height", f.imageHeight},
-                     {"texture", {swc::IntermediateImage::textureSize(f.imageWidth),
-                                  swc::IntermediateImage::textureSize(f.imageHeight)}},
+                     {"texture",
+                      {swc::IntermediateImage::textureSize(f.imageWidth),
+                       swc::IntermediateImage::textureSize(f.imageHeight)}},
                      {"window", {window.x0, window.y0, window.x1, window.y1}},
                      {"front_pixels_per_voxel", f.frontMagnification}});
   }
   result.stats = {
       {"renderer", "shearwarp"},
-      {"principal_axis", plan.single ? nlohmann::json(axisNames[plan.parts[0].principalAxis])
-                                     : nlohmann::json(axes)},
+      {"principal_axis",
+       plan.single ? nlohmann::json(axisNames[plan.parts[0].principalAxis]) : nlohmann::json(axes)},
       {"pyramid_split", !plan.single && plan.parts.size() > 0 && plan.parts[0].pyramid},
       {"intermediate_image", plan.parts.size() == 1 ? parts[0] : parts},
       {"quality", settings.quality},
@@ -206,9 +208,8 @@ int run(const sw::tools::RenderSettings& settings) {
                          {"render", rendered.renderMs},
                          {"write", writeMs}};
     const std::string text = stats.dump(2) + "\n";
-    sw::writeFileAtomically(settings.stats, [&](std::FILE* file) {
-      std::fwrite(text.data(), 1, text.size(), file);
-    });
+    sw::writeFileAtomically(
+        settings.stats, [&](std::FILE* file) { std::fwrite(text.data(), 1, text.size(), file); });
   }
   return 0;
 }

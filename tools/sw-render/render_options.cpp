@@ -1,7 +1,6 @@
 #include "sw-render/render_options.h"
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -44,7 +43,8 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
                  "PATH (.nrrd .nhdr .nii .nii.gz .den .raw) or synthetic:NAME[:NXxNYxNZ], NAME "
                  "one of engine, marschner-lobb, sphere, fog, shepp-logan")
       ->required();
-  app.add_option("--tf", settings.tfSpec, "transfer function: ramp or v:r:g:b:a,... (default ramp)");
+  app.add_option("--tf", settings.tfSpec,
+                 "transfer function: ramp or v:r:g:b:a,... (default ramp)");
   app.add_option("--tf-file", settings.tfFile, "transfer function file, one v:r:g:b:a per line");
   app.add_option("--eye", eye, "eye position X,Y,Z in world units (default 0,0,2.8)");
   app.add_option("--center", center, "point looked at X,Y,Z (default 0,0,0)");
@@ -74,8 +74,9 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   app.add_option("--raw-spacing", rawSpacing, "raw voxel spacing X,Y,Z (default 1,1,1)");
   app.add_option("--raw-endian", rawEndian, "raw byte order little | big (default little)");
   app.add_option("--raw-offset", rawOffset, "raw header bytes to skip (default 0)");
-  app.add_option("--out", settings.out, "output PNG (RGBA 8-bit; rgb over the background, "
-                                        "alpha = accumulated opacity)")
+  app.add_option("--out", settings.out,
+                 "output PNG (RGBA 8-bit; rgb over the background, "
+                 "alpha = accumulated opacity)")
       ->required();
   app.add_option("--out-float", settings.outFloat, "also write the float RGB image as PFM");
   app.add_option("--stats", settings.stats, "write statistics as JSON");
@@ -103,7 +104,8 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   if (!eye.empty()) camera.eye = parseVec3(eye, "--eye");
   if (!screen.empty()) {
     if (app.count("--center") || app.count("--up") || app.count("--fovy") || app.count("--ortho"))
-      fail("--screen", "an off-axis screen fixes the frustum: drop --center, --up, --fovy, --ortho");
+      fail("--screen",
+           "an off-axis screen fixes the frustum: drop --center, --up, --fovy, --ortho");
     const auto corners = split(screen, ':');
     if (corners.size() != 3) fail("--screen", "expected LL:LR:UL, three X,Y,Z corners");
     camera.projection = Projection::kOffAxis;

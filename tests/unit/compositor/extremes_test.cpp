@@ -19,7 +19,8 @@ namespace {
 TEST(ShearWarpExtremes, EyeApproachingAFaceStaysFiniteAndAccurate) {
   // Marschner-Lobb has material right up to the faces, so the slices next to the eye matter.
   const volume::Volume volume = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-  const volume::TransferFunction tf = volume::TransferFunction::parse("0:0:0:0:0,0.3:0.2:0.3:1:0.05,0.6:1:0.8:0.3:0.2,1:1:1:1:0.5");
+  const volume::TransferFunction tf =
+      volume::TransferFunction::parse("0:0:0:0:0,0.3:0.2:0.3:1:0.05,0.6:1:0.8:0.3:0.2,1:1:1:1:0.5");
   const double voxel = volume.worldScale();
   const double face = 0.5 * static_cast<double>(volume.dims().z - 1) * voxel;  // last slice
   for (double distance : {10.0, 1.0, 1e-2, 1e-4, 1e-6, -1e-6}) {

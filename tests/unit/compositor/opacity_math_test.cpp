@@ -2,12 +2,12 @@
 // double, over the whole range the compositor feeds it (y from -100 to 0, dense near 0 where
 // the series takes over, and the branch points). The bound 3e-7 is what its header promises.
 
+#include "compositor/opacity_math.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
-#include "compositor/opacity_math.h"
 
 namespace sw::compositor {
 namespace {

@@ -29,7 +29,8 @@ TEST(RealDataViews, Ch2FromEveryKindOfView) {
   volume::LoadOptions load;
   load.progress = false;
   const volume::Volume volume = volume::loadVolume(SW_CH2_NII, load);
-  const auto tf = volume::TransferFunction::parse("0:0:0:0:0,0.2:0:0:0:0,0.5:1:0.8:0.6:0.1,1:1:1:1:0.6");
+  const auto tf =
+      volume::TransferFunction::parse("0:0:0:0:0,0.2:0:0:0:0,0.5:1:0.8:0.6:0.1,1:1:1:1:0.6");
   CameraSpec parallel = lookAt({-2.0, 0.5, 1.0});
   parallel.projection = Projection::kParallel;
   parallel.orthoHeight = 1.3;

@@ -25,10 +25,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "core/error.h"
 #include "reference/image_metrics.h"
@@ -120,7 +119,7 @@ bool isFinite(const glm::vec4& p) {
 }
 
 Measured measure(const std::string& volumeName, const Volume& v, const TransferFunction& tf,
-                        const View& view, int size = kSize, double quality = 1.0) {
+                 const View& view, int size = kSize, double quality = 1.0) {
   test::ShearWarpSettings settings;
   settings.quality = quality;
   const auto start = std::chrono::steady_clock::now();

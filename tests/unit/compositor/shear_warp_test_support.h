@@ -7,10 +7,9 @@
 // caster. The volume is centred at the world origin (CONTRACT.md).
 
 #include <algorithm>
-#include <vector>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "compositor/camera_matrices.h"
 #include "compositor/intermediate_image.h"

@@ -36,10 +36,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/geometric.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_factorization.h"

@@ -3,15 +3,15 @@
 // clipFromIndex puts it. All arithmetic is double, so agreement is ~1e-12 relative; 1e-8
 // pixels leaves room for matrix inversion and conditioning at wide fields of view.
 
+#include "compositor/view_factorization.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/trigonometric.hpp>
 #include <random>
 
-#include <glm/trigonometric.hpp>
-
 #include "compositor/camera_matrices.h"
-#include "compositor/view_factorization.h"
 #include "core/error.h"
 
 namespace sw::compositor {
@@ -85,9 +85,9 @@ void expectIdentities(const CameraSpec& camera, const Scene& s) {
     }
     // Every slice's corners land inside the intermediate image.
     for (int corner = 0; corner < 4; ++corner) {
-      const glm::dvec2 uv =
-          f.intermediateOf((corner & 1) ? static_cast<double>(f.ni - 1) : 0.0,
-                           (corner & 2) ? static_cast<double>(f.nj - 1) : 0.0, static_cast<double>(k));
+      const glm::dvec2 uv = f.intermediateOf((corner & 1) ? static_cast<double>(f.ni - 1) : 0.0,
+                                             (corner & 2) ? static_cast<double>(f.nj - 1) : 0.0,
+                                             static_cast<double>(k));
       EXPECT_GE(uv.x, 0.0);
       EXPECT_GE(uv.y, 0.0);
       EXPECT_LE(uv.x, f.imageWidth);
@@ -108,7 +108,8 @@ TEST(ViewFactorization, ParallelIdentities) {
   CameraSpec c;
   c.projection = Projection::kParallel;
   c.orthoHeight = 1.4;
-  for (glm::dvec3 eye : {glm::dvec3(0.3, 0.2, 2.8), glm::dvec3(-2, 0.5, -1), glm::dvec3(0.1, 3, 0.2)}) {
+  for (glm::dvec3 eye :
+       {glm::dvec3(0.3, 0.2, 2.8), glm::dvec3(-2, 0.5, -1), glm::dvec3(0.1, 3, 0.2)}) {
     c.eye = eye;
     expectIdentities(c, s);
     const Factorization f = factorize(viewFor(c, s), s.dims, s.spacing);
@@ -139,7 +140,8 @@ TEST(ViewFactorization, AnisotropicAndQuality) {
 
 TEST(ViewFactorization, FieldOfViewChangesOnlyTheWarp) {
   const Scene s;
-  const Factorization base = factorize(viewFor(perspective({0.5, 0.4, 2.5}, 30.0), s), s.dims, s.spacing);
+  const Factorization base =
+      factorize(viewFor(perspective({0.5, 0.4, 2.5}, 30.0), s), s.dims, s.spacing);
   for (double fovy : {1.0, 90.0, 150.0, 179.0}) {
     const CameraSpec camera = perspective({0.5, 0.4, 2.5}, fovy);
     const Factorization f = factorize(viewFor(camera, s), s.dims, s.spacing);
@@ -196,7 +198,8 @@ TEST(ViewFactorization, EyeAtInfinityConvergesToParallel) {
   double previous = INFINITY;
   for (double distance : {1e1, 1e2, 1e3, 1e4}) {
     const double fovy = glm::degrees(2.0 * std::atan(0.75 / distance));
-    const Factorization f = factorize(viewFor(perspective(direction * distance, fovy), s), s.dims, s.spacing);
+    const Factorization f =
+        factorize(viewFor(perspective(direction * distance, fovy), s), s.dims, s.spacing);
     EXPECT_EQ(f.principalAxis, limit.principalAxis);
     const double error = std::abs(f.shearI - limit.shearI) + std::abs(f.shearJ - limit.shearJ);
     EXPECT_LT(error, 3.0 / distance) << distance;  // L / D with L ~ 1 world unit

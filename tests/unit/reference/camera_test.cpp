@@ -36,8 +36,10 @@ Volume singleVoxel(int64_t i, int64_t j, int64_t k) {
 glm::dvec3 voxelCenterWorld(const Volume& v, int64_t i, int64_t j, int64_t k) {
   const double m = 1.0 / v.worldScale();
   const glm::dvec3 e = v.extent();
-  return (glm::dvec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)) + 0.5) *
-             v.spacing() / m - e / (2.0 * m);
+  return (glm::dvec3(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)) +
+          0.5) *
+             v.spacing() / m -
+         e / (2.0 * m);
 }
 
 Projected projectWithGlm(const CameraSpec& c, int w, int h, glm::dvec3 p) {

@@ -2,12 +2,13 @@
 // is exactly -20 log10(delta); SSIM is 1 for identical images and falls for structural
 // change; masking keeps only pixels with alpha > 0.01 in either image.
 
+#include "reference/image_metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/error.h"
-#include "reference/image_metrics.h"
 
 namespace sw::reference {
 namespace {

@@ -4,6 +4,8 @@
 // floating-point rounding whatever the step: tolerances here are float32 storage (~1e-7)
 // with headroom, not discretisation error.
 
+#include "reference/ray_caster.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <limits>
 
 #include "core/error.h"
-#include "reference/ray_caster.h"
 #include "reference/reference_camera.h"
 #include "volume/synthetic.h"
 #include "volume/transfer_function.h"
@@ -94,7 +95,8 @@ TEST(RayCasterFog, ParallelViewAlongEachAxisMatchesBeerLambert) {
         const Ray ray = rays.ray(x, y);
         const double chord = chordInBox(ray.origin, ray.direction, ray.tMin, half);
         const double want = chord > 0.0 ? 1.0 - std::exp(-sigma * chord) : 0.0;
-        ASSERT_NEAR(image.at(x, y).a, want, kStorageTolerance) << "axis " << axis << " pixel " << x << "," << y;
+        ASSERT_NEAR(image.at(x, y).a, want, kStorageTolerance)
+            << "axis " << axis << " pixel " << x << "," << y;
         // White medium on black: colour equals opacity.
         ASSERT_NEAR(image.at(x, y).r, want, kStorageTolerance);
         if (chord > 0.0) {
@@ -185,7 +187,8 @@ TEST(RayCasterSphere, OpticalDepthThroughTheBall) {
   const Volume ball = volume::makeSynthetic("sphere:64x64x64", volume::LoadOptions{});
   const volume::SphereGeometry g = volume::sphereGeometry(ball.dims());
   const double a = 0.03;
-  const TransferFunction tf({{0, 1, 1, 1, 0}, {0.5, 1, 1, 1, 0}, {0.5, 1, 1, 1, a}, {1, 1, 1, 1, a}});
+  const TransferFunction tf(
+      {{0, 1, 1, 1, 0}, {0.5, 1, 1, 1, 0}, {0.5, 1, 1, 1, a}, {1, 1, 1, 1, a}});
   CameraSpec camera;
   camera.projection = Projection::kParallel;
   camera.eye = {0, 0, 3};
@@ -269,7 +272,8 @@ TEST(RayCasterExtremes, OneVoxelThickVolumeHasAnEmptyDomain) {
   // CONTRACT.md: the domain is the box spanned by voxel centres; with one sample along an
   // axis that box is flat, so no ray has a chord inside it and the image is background.
   const Volume slab = constantVolume({1, 16, 16}, {1, 1, 1}, 255);
-  const Image image = rayCast(slab, TransferFunction::ramp(), CameraSpec{}, 16, 16, RayCastOptions{});
+  const Image image =
+      rayCast(slab, TransferFunction::ramp(), CameraSpec{}, 16, 16, RayCastOptions{});
   for (const glm::vec4& p : image.pixels()) EXPECT_EQ(p.a, 0.0f);
 }
 

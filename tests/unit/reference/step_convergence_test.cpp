@@ -29,8 +29,8 @@ double maxDifference(const Image& a, const Image& b) {
 
 struct Scene {
   volume::Volume volume = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-  volume::TransferFunction tf = volume::TransferFunction::parse(
-      "0:0:0:0:0,0.3:0.2:0.3:1:0.02,0.6:1:0.8:0.3:0.3,1:1:1:1:0.6");
+  volume::TransferFunction tf =
+      volume::TransferFunction::parse("0:0:0:0:0,0.3:0.2:0.3:1:0.02,0.6:1:0.8:0.3:0.3,1:1:1:1:0.6");
   CameraSpec camera;
   Scene() {
     camera.eye = {1.2, 0.9, 2.2};

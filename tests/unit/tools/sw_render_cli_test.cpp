@@ -25,9 +25,11 @@ int lineCount(const std::string& text) {
 
 TEST(SwRenderCli, RendersASyntheticVolumeAndWritesStats) {
   test::ScratchDir dir;
-  const auto r = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --renderer raycast"
-                                  " --size 40x30 --eye 0.4,0.3,2 --out " + dir.file("a.png") +
-                                  " --out-float " + dir.file("a.pfm") + " --stats " + dir.file("s.json"));
+  const auto r = test::runCommand(kRender +
+                                  " --volume synthetic:sphere:20x20x20 --renderer raycast"
+                                  " --size 40x30 --eye 0.4,0.3,2 --out " +
+                                  dir.file("a.png") + " --out-float " + dir.file("a.pfm") +
+                                  " --stats " + dir.file("s.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const Image image = readPng(dir.file("a.png"));
   EXPECT_EQ(image.width(), 40);
@@ -46,8 +48,10 @@ TEST(SwRenderCli, RendersASyntheticVolumeAndWritesStats) {
 
 TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
   test::ScratchDir dir;
-  const auto r = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
-                                  " --out " + dir.file("a.png") + " --stats " + dir.file("s.json"));
+  const auto r = test::runCommand(kRender +
+                                  " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
+                                  " --out " +
+                                  dir.file("a.png") + " --stats " + dir.file("s.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   const auto stats = nlohmann::json::parse(test::readBytes(dir.file("s.json")));
   EXPECT_EQ(stats["renderer"], "shearwarp");
@@ -60,9 +64,10 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
   EXPECT_GT(stats["times_ms"]["setup"].get<double>(), 0.0);
   EXPECT_GT(stats["classified_memory_bytes"].get<int64_t>(), 0);
   // From inside the volume the view splits into pyramids, one axis each.
-  const auto inside = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --size 40x30"
-                                       " --eye 0.05,0.02,0.1 --fovy 120 --out " + dir.file("b.png") +
-                                       " --stats " + dir.file("t.json"));
+  const auto inside = test::runCommand(kRender +
+                                       " --volume synthetic:sphere:20x20x20 --size 40x30"
+                                       " --eye 0.05,0.02,0.1 --fovy 120 --out " +
+                                       dir.file("b.png") + " --stats " + dir.file("t.json"));
   ASSERT_EQ(inside.status, 0) << inside.output;
   const auto split = nlohmann::json::parse(test::readBytes(dir.file("t.json")));
   EXPECT_TRUE(split["pyramid_split"].get<bool>());
@@ -114,7 +119,8 @@ TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
 }
 
 TEST(SwRenderCli, MissingOutputFolderFailsBeforeRendering) {
-  const auto r = test::runCommand(kRender + " --volume synthetic:fog:8x8x8 --out /no/such/dir/x.png");
+  const auto r =
+      test::runCommand(kRender + " --volume synthetic:fog:8x8x8 --out /no/such/dir/x.png");
   EXPECT_NE(r.status, 0);
   EXPECT_THAT(r.output, HasSubstr("/no/such/dir"));
 }
@@ -128,8 +134,15 @@ TEST(SwRenderCli, HelpExitsZero) {
 TEST(SwCompareCli, ReportsMetricsAndChecksBounds) {
   test::ScratchDir dir;
   const std::string a = dir.file("a.png"), b = dir.file("b.png");
-  ASSERT_EQ(test::runCommand(kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --out " + a).status, 0);
-  ASSERT_EQ(test::runCommand(kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --eye 0.2,0,2.8 --out " + b).status, 0);
+  ASSERT_EQ(
+      test::runCommand(kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --out " + a)
+          .status,
+      0);
+  ASSERT_EQ(
+      test::runCommand(
+          kRender + " --volume synthetic:sphere:16x16x16 --size 24x24 --eye 0.2,0,2.8 --out " + b)
+          .status,
+      0);
   const auto same = test::runCommand(kCompare + " " + a + " " + a);
   ASSERT_EQ(same.status, 0) << same.output;
   const auto json = nlohmann::json::parse(same.output);

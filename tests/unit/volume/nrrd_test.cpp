@@ -19,8 +19,8 @@
 
 #include "core/error.h"
 #include "test_support.h"
-#include "volume_test_support.h"
 #include "volume/formats.h"
+#include "volume_test_support.h"
 
 namespace sw::volume {
 namespace {

@@ -2,12 +2,12 @@
 // nothing at all for small jobs or non-terminal streams (so logs stay clean). The oracle is
 // the exact text written to a temporary stream.
 
+#include "core/progress.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
-
-#include "core/progress.h"
 
 namespace sw {
 namespace {
@@ -32,7 +32,8 @@ TEST(Progress, PrintsEachPercentOnceAndFinishesWithANewline) {
     progress.update(3);    // still 1%: nothing new
     progress.update(100);  // 50%
   }                        // destructor finishes at 100%
-  EXPECT_EQ(captured(file), "\rloading x:   0%\rloading x:   1%\rloading x:  50%\rloading x: 100%\n");
+  EXPECT_EQ(captured(file),
+            "\rloading x:   0%\rloading x:   1%\rloading x:  50%\rloading x: 100%\n");
   std::fclose(file);
 }
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "test_support.h"
-#include "volume_test_support.h"
 #include "volume/formats.h"
+#include "volume_test_support.h"
 
 namespace sw::volume {
 namespace {

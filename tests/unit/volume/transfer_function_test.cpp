@@ -1,12 +1,13 @@
 // Transfer functions (CONTRACT.md): piecewise-linear interpolation of control points; the
 // expected values are computed by hand from the points, so tolerances are double rounding.
 
-#include <gtest/gtest.h>
+#include "volume/transfer_function.h"
+
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "test_support.h"
-#include "volume/transfer_function.h"
 
 namespace sw::volume {
 namespace {
@@ -32,7 +33,8 @@ TEST(TransferFunction, InterpolatesBetweenPointsAndHoldsTheEnds) {
 }
 
 TEST(TransferFunction, TwoPointsAtOneValueMakeAStep) {
-  const TransferFunction tf = TransferFunction::parse("0:0:0:0:0,0.5:0:0:0:0,0.5:1:1:1:1,1:1:1:1:1");
+  const TransferFunction tf =
+      TransferFunction::parse("0:0:0:0:0,0.5:0:0:0:0,0.5:1:1:1:1,1:1:1:1:1");
   EXPECT_EQ(tf.evaluate(0.4999).a, 0.0);
   EXPECT_EQ(tf.evaluate(0.5).a, 1.0);
 }
@@ -48,9 +50,11 @@ TEST(TransferFunction, TableHitsEveryUint16ValueExactly) {
 
 TEST(TransferFunction, FileWithCommentsMatchesInlineForm) {
   test::ScratchDir dir;
-  test::writeText(dir.file("tf.txt"), "# bone\n0:0:0:0:0\n\n0.4:1:0.8:0.7:0.2  # soft\n1:1:1:1:0.9\n");
+  test::writeText(dir.file("tf.txt"),
+                  "# bone\n0:0:0:0:0\n\n0.4:1:0.8:0.7:0.2  # soft\n1:1:1:1:0.9\n");
   const TransferFunction fromFile = TransferFunction::fromFile(dir.file("tf.txt"));
-  const TransferFunction inline_ = TransferFunction::parse("0:0:0:0:0,0.4:1:0.8:0.7:0.2,1:1:1:1:0.9");
+  const TransferFunction inline_ =
+      TransferFunction::parse("0:0:0:0:0,0.4:1:0.8:0.7:0.2,1:1:1:1:0.9");
   for (double v = 0.0; v <= 1.0; v += 0.01) EXPECT_EQ(fromFile.evaluate(v), inline_.evaluate(v));
 }
 
