@@ -256,6 +256,23 @@ TEST(ViewFactorization, HysteresisKeepsTheAxisThroughTrackerNoise) {
       << "an exact tie goes to the lower axis";
 }
 
+TEST(ViewFactorization, VeryLargeVolumesUse64BitIndexMath) {
+  // No samples are allocated: the factorization needs only the dimensions. 2048^3 has 2^33
+  // voxels; 65536 x 65536 x 1 has 2^32 in one slice, whose intermediate image at q = 1 would
+  // exceed the 32768-pixel limit, which is a clear error rather than an overflow.
+  Scene big{{2048, 2048, 2048}, {1, 1, 1}, 512, 512, 1.0};
+  EXPECT_EQ(big.dims.count(), int64_t{1} << 33);
+  expectIdentities(perspective({0.4, 0.3, 2.8}), big);
+  Scene sheet{{65536, 65536, 1}, {1, 1, 1}, 512, 512, 1.0};
+  EXPECT_EQ(sheet.dims.count(), int64_t{1} << 32);
+  EXPECT_THROW(factorize(viewFor(perspective({0.1, 0.2, 2.0}), sheet), sheet.dims, sheet.spacing),
+               Error);
+  sheet.quality = 0.25;
+  const Factorization f =
+      factorize(viewFor(perspective({0.1, 0.2, 2.0}), sheet), sheet.dims, sheet.spacing);
+  EXPECT_LE(f.imageWidth, 16385 + 2);
+}
+
 TEST(ViewFactorization, BadInputsAreErrors) {
   const Scene s;
   ViewInput view = viewFor(perspective({0.3, 0.2, 2.8}), s);
