@@ -7,7 +7,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -17,13 +16,13 @@
 #include <vector>
 
 #include "cli_support.h"
-#include "compositor/camera_matrices.h"
+#include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
-#include "compositor/view_factorization.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/parse.h"
+#include "core/stopwatch.h"
 #include "reference/image_metrics.h"
 #include "reference/ray_caster.h"
 #include "sw-bench/volpack_peer.h"
@@ -32,12 +31,7 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 namespace swc = sw::compositor;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
@@ -68,60 +62,28 @@ struct FrameTimes {
   std::vector<double> plan, composite, warp, samples;
 };
 
-struct ShearWarpFrame {
-  const sw::Image* image = nullptr;  // the buffer's screen image, valid until the next frame
-  double planMs = 0, compositeMs = 0, warpMs = 0;
-  int64_t samples = 0;
-  int parts = 0;
-};
-
 // One frame through the same steps as sw-render; classification of a new axis happens in
 // prepare() and is timed apart as setup.
-// Buffers kept across frames, as a display loop keeps them: a fresh 4 MB image per frame
-// would time the kernel's page faults, not the renderer.
-struct Buffers {
-  std::vector<swc::IntermediateImage> intermediate;
-  sw::Image screen;
+struct ShearWarpFrame {
+  const sw::Image* image = nullptr;  // the buffers' screen image, valid until the next frame
+  double planMs = 0, compositeMs = 0, warpMs = 0;
+  int64_t samples = 0;
 };
 
+// One frame through the same code as sw-render (compositor/frame_renderer.h), one thread;
+// classification of a new axis is timed apart as setup. The buffers persist across frames,
+// as a display loop keeps them: a fresh 4 MB image per frame would time page faults.
 ShearWarpFrame renderShearWarp(swc::ShearWarpRenderer& renderer, const sw::CameraSpec& camera,
-                               const Settings& s, double& setupMs, Buffers& buffers) {
-  ShearWarpFrame frame;
-  const sw::volume::Volume& volume = renderer.volume();
-  auto start = Clock::now();
-  const swc::CameraMatrices m = swc::cameraMatrices(camera, s.width, s.height);
-  const glm::dmat4 relative =
-      swc::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), m.eyeWorld);
-  const swc::ViewPlan plan =
-      swc::planView({m.clipFromRelative * relative, s.width, s.height, s.quality}, volume.dims(),
-                    volume.spacing());
-  frame.planMs = millisecondsSince(start);
-  start = Clock::now();
-  for (const swc::Factorization& f : plan.parts) renderer.prepare(f);
-  setupMs += millisecondsSince(start);
-
-  swc::CompositeOptions options;
-  options.earlyTermination = static_cast<float>(s.earlyTermination);
-  options.halfSpace = swc::compositeHalfSpace(camera, relative);
-  std::vector<swc::IntermediateImage>& images = buffers.intermediate;
-  images.resize(plan.parts.size());
-  start = Clock::now();
-  swc::CompositeStats stats;
-  for (size_t p = 0; p < plan.parts.size(); ++p) {
-    const swc::Factorization& f = plan.parts[p];
-    images[p].resize(f.imageWidth, f.imageHeight);
-    renderer.compositeRows(f, options, images[p], 0, f.imageHeight, &stats);
-  }
-  frame.compositeMs = millisecondsSince(start);
-  if (buffers.screen.width() != s.width || buffers.screen.height() != s.height)
-    buffers.screen = sw::Image(s.width, s.height);
-  start = Clock::now();
-  swc::warpPlanToScreen(plan, images, glm::dvec3(0.0), buffers.screen);
-  frame.warpMs = millisecondsSince(start);
-  frame.image = &buffers.screen;
-  frame.samples = stats.samples;
-  frame.parts = static_cast<int>(plan.parts.size());
-  return frame;
+                               const Settings& s, double& setupMs, swc::FrameBuffers& buffers) {
+  swc::FrameSettings settings;
+  settings.width = s.width;
+  settings.height = s.height;
+  settings.quality = s.quality;
+  settings.options.earlyTermination = static_cast<float>(s.earlyTermination);
+  settings.threads = s.threads;
+  const swc::FrameResult r = swc::renderFrame(renderer, camera, settings, buffers);
+  setupMs += r.setupMs;
+  return {&buffers.screen, r.planMs, r.compositeMs, r.warpMs, r.stats.samples};
 }
 
 int run(const Settings& s) {
@@ -131,7 +93,7 @@ int run(const Settings& s) {
   double setupPerspectiveMs = 0.0, setupParallelMs = 0.0;
 
   FrameTimes perspective, parallel;
-  Buffers perspectiveBuffers, parallelBuffers;
+  swc::FrameBuffers perspectiveBuffers, parallelBuffers;
   std::vector<double> volpackMs, psnr, psnrMasked, referenceMs, volpackPsnr;
   std::unique_ptr<sw::bench::VolPackPeer> peer;
   double volpackSetupMs = 0.0;
@@ -171,11 +133,11 @@ int run(const Settings& s) {
       volpackMs.push_back(vp.renderMs);
     }
     if (s.referenceEvery > 0 && frame % s.referenceEvery == 0) {
-      const auto start = Clock::now();
+      const sw::Stopwatch clock;
       sw::reference::RayCastOptions options;
       const sw::Image reference =
           sw::reference::rayCast(volume, tf, camera, s.width, s.height, options);
-      referenceMs.push_back(millisecondsSince(start));
+      referenceMs.push_back(clock.elapsedMs());
       const auto c = sw::reference::compareImages(reference, *p.image);
       psnr.push_back(c.psnr);
       psnrMasked.push_back(c.psnrMasked);

@@ -6,7 +6,6 @@
 #include <volpack.h>
 
 #include <algorithm>
-#include <chrono>
 #include <climits>
 #include <cmath>
 #include <glm/ext/matrix_transform.hpp>
@@ -14,19 +13,14 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace sw::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Field values 0..255: the uint8 sample, stored in a 16-bit field (see the header).
 constexpr int kFieldMax = 255;
 constexpr int kTableEntries = kFieldMax + 1;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 bool isGrey(const volume::TransferFunction& tf) {
   for (const volume::TfPoint& p : tf.points()) {
@@ -48,7 +42,7 @@ void toVolPack(const glm::dmat4& m, vpMatrix4 out) {
 VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFunction& tf,
                          const VolPackOptions& options)
     : mOptions(options) {
-  const auto setupStart = Clock::now();
+  const sw::Stopwatch setupClock;
   if (volume.type() != volume::SampleType::kUint8) {
     fail("VolPackPeer",
          std::string("VolPack's lookup tables are indexed by 8-bit samples; got a ") +
@@ -135,16 +129,16 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
   check(vpCurrentMatrix(mContext, VP_MODEL), "vpCurrentMatrix(VP_MODEL)");
   check(vpSetMatrix(mContext, model), "vpSetMatrix(VP_MODEL)");
 
-  const auto classifyStart = Clock::now();
+  const sw::Stopwatch classifyClock;
   check(vpClassifyVolume(mContext), "vpClassifyVolume");
-  mClassifyMs = millisecondsSince(classifyStart);
+  mClassifyMs = classifyClock.elapsedMs();
 
   int sizeX = 0, sizeY = 0, sizeZ = 0;
   check(vpGeti(mContext, VP_VIEW_X_SIZE, &sizeX), "vpGeti(VP_VIEW_X_SIZE)");
   check(vpGeti(mContext, VP_VIEW_Y_SIZE, &sizeY), "vpGeti(VP_VIEW_Y_SIZE)");
   check(vpGeti(mContext, VP_VIEW_Z_SIZE, &sizeZ), "vpGeti(VP_VIEW_Z_SIZE)");
   mClassifiedBytes = static_cast<int64_t>(sizeX) + sizeY + sizeZ;
-  mSetupMs = millisecondsSince(setupStart);
+  mSetupMs = setupClock.elapsedMs();
 }
 
 VolPackPeer::~VolPackPeer() {
@@ -222,9 +216,9 @@ VolPackFrame VolPackPeer::render(const glm::dmat4& eyeFromWorld, int width, int 
   check(vpCurrentMatrix(mContext, VP_MODEL), "vpCurrentMatrix(VP_MODEL)");
 
   VolPackFrame frame;
-  const auto renderStart = Clock::now();
+  const sw::Stopwatch renderClock;
   const unsigned result = vpRenderClassifiedVolume(mContext);
-  frame.renderMs = millisecondsSince(renderStart);
+  frame.renderMs = renderClock.elapsedMs();
   check(result, "vpRenderClassifiedVolume");
 
   check(vpGeti(mContext, VP_VIEW_AXIS, &frame.principalAxis), "vpGeti(VP_VIEW_AXIS)");

@@ -8,7 +8,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -20,17 +19,12 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/parse.h"
+#include "core/stopwatch.h"
 #include "sw-bench/volpack_peer.h"
 #include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
@@ -60,14 +54,14 @@ int run(const BenchSettings& settings) {
                                   " frames (use --frames 46 or more)");
   }
 
-  const auto loadStart = Clock::now();
+  const sw::Stopwatch loadClock;
   const sw::volume::TransferFunction tf =
       settings.tfFile.empty() ? sw::volume::TransferFunction::parse(settings.tfSpec)
                               : sw::volume::TransferFunction::fromFile(settings.tfFile);
   sw::volume::LoadOptions loadOptions;
   loadOptions.progress = false;
   const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume, loadOptions);
-  const double loadMs = millisecondsSince(loadStart);
+  const double loadMs = loadClock.elapsedMs();
 
   sw::bench::VolPackPeer peer(volume, tf, settings.peer);
 

@@ -2,33 +2,24 @@
 // every check and comparison calls. Stages are timed separately so that setup (loading,
 // classification) never hides inside per-frame numbers.
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
-#include <thread>
-#include <vector>
+#include <string>
+#include <utility>
 
-#include "compositor/camera_matrices.h"
+#include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
-#include "compositor/view_factorization.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/stopwatch.h"
 #include "reference/ray_caster.h"
 #include "sw-render/render_options.h"
 #include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 nlohmann::json volumeJson(const sw::volume::Volume& volume) {
   const auto& d = volume.dims();
@@ -58,11 +49,11 @@ struct Rendered {
 Rendered renderRaycast(const sw::tools::RenderSettings& settings, const sw::volume::Volume& volume,
                        const sw::volume::TransferFunction& tf) {
   Rendered result;
-  const auto start = Clock::now();
+  const sw::Stopwatch clock;
   sw::reference::RayCastStats rayStats;
   result.image = sw::reference::rayCast(volume, tf, settings.camera, settings.width,
                                         settings.height, settings.rayCast, &rayStats);
-  result.renderMs = millisecondsSince(start);
+  result.renderMs = clock.elapsedMs();
   result.stats = {{"renderer", "raycast"},
                   {"principal_axis", nullptr},
                   {"intermediate_image", nullptr},
@@ -81,70 +72,33 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                          const sw::volume::Volume& volume, const sw::volume::TransferFunction& tf) {
   namespace swc = sw::compositor;
   Rendered result;
-  const auto setupStart = Clock::now();
-  const swc::CameraMatrices matrices =
-      swc::cameraMatrices(settings.camera, settings.width, settings.height);
-  const glm::dmat4 relativeFromIndex =
-      swc::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), matrices.eyeWorld);
-  const swc::ViewInput view{matrices.clipFromRelative * relativeFromIndex, settings.width,
-                            settings.height, settings.quality};
-  const swc::ViewPlan plan = swc::planView(view, volume.dims(), volume.spacing());
+  const sw::Stopwatch setupClock;
   swc::ShearWarpRenderer renderer(volume, tf);
-  for (const swc::Factorization& f : plan.parts) renderer.prepare(f);
-  result.setupMs = millisecondsSince(setupStart);
+  result.setupMs = setupClock.elapsedMs();  // the table; classification is timed per axis below
 
-  swc::CompositeOptions options;
-  options.interpolation =
+  swc::FrameSettings frame;
+  frame.width = settings.width;
+  frame.height = settings.height;
+  frame.quality = settings.quality;
+  frame.options.interpolation =
       settings.interp == "nearest" ? swc::Interpolation::kNearest : swc::Interpolation::kBilinear;
-  options.earlyTermination = static_cast<float>(settings.earlyTermination);
-  options.opacityCorrection = settings.opacityCorrection;
-  options.halfSpace = swc::compositeHalfSpace(settings.camera, relativeFromIndex);
+  frame.options.earlyTermination = static_cast<float>(settings.earlyTermination);
+  frame.options.opacityCorrection = settings.opacityCorrection;
+  frame.background = settings.rayCast.background;
+  frame.threads = settings.threads;
+  swc::FrameBuffers buffers;
+  const swc::FrameResult r = swc::renderFrame(renderer, settings.camera, frame, buffers);
+  result.image = std::move(buffers.screen);
+  result.setupMs += r.setupMs;
+  result.renderMs = r.planMs + r.compositeMs + r.warpMs;
 
-  const auto compositeStart = Clock::now();
-  std::vector<swc::IntermediateImage> images;
-  for (const swc::Factorization& f : plan.parts) images.emplace_back(f.imageWidth, f.imageHeight);
-  // Tasks are blocks of rows of any part, about four per thread and part so the slices
-  // stream through memory once per block; each worker keeps its own statistics.
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, settings.threads > 0 ? settings.threads : hardware);
-  struct Task {
-    size_t part;
-    int first, last;
-  };
-  std::vector<Task> tasks;
-  for (size_t p = 0; p < plan.parts.size(); ++p) {
-    const int height = plan.parts[p].imageHeight;
-    const int rowsPerTask = std::max(8, height / (4 * threads));
-    for (int first = 0; first < height; first += rowsPerTask)
-      tasks.push_back({p, first, std::min(first + rowsPerTask, height)});
-  }
-  std::atomic<size_t> nextTask{0};
-  std::vector<swc::CompositeStats> perThread(static_cast<size_t>(threads));
-  const auto worker = [&](size_t id) {
-    for (size_t t = nextTask++; t < tasks.size(); t = nextTask++)
-      renderer.compositeRows(plan.parts[tasks[t].part], options, images[tasks[t].part],
-                             tasks[t].first, tasks[t].last, &perThread[id]);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, static_cast<size_t>(t));
-  worker(0);
-  for (std::thread& t : pool) t.join();
-  const double compositeMs = millisecondsSince(compositeStart);
-  swc::CompositeStats total;
-  for (const auto& s : perThread) total.add(s);
-
-  const auto warpStart = Clock::now();
-  result.image = swc::warpPlanToScreen(plan, images, settings.width, settings.height,
-                                       settings.rayCast.background);
-  const double warpMs = millisecondsSince(warpStart);
-  result.renderMs = compositeMs + warpMs;
-
+  const swc::ViewPlan& plan = r.plan;
   const char* axisNames[] = {"x", "y", "z"};
   nlohmann::json parts = nlohmann::json::array();
   nlohmann::json axes = nlohmann::json::array();
   for (size_t p = 0; p < plan.parts.size(); ++p) {
     const swc::Factorization& f = plan.parts[p];
-    const swc::PixelWindow window = images[p].touchedWindow();
+    const swc::PixelWindow window = buffers.intermediate[p].touchedWindow();
     axes.push_back(std::string(f.reversed ? "-" : "+") + axisNames[f.principalAxis]);
     parts.push_back({{"principal_axis", axisNames[f.principalAxis]},
                      {"slice_order", f.reversed ? "descending" : "ascending"},
@@ -157,42 +111,44 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                      {"window", {window.x0, window.y0, window.x1, window.y1}},
                      {"front_pixels_per_voxel", f.frontMagnification}});
   }
-  result.stats = {
-      {"renderer", "shearwarp"},
-      {"principal_axis",
-       plan.single ? nlohmann::json(axisNames[plan.parts[0].principalAxis]) : nlohmann::json(axes)},
-      {"pyramid_split", !plan.single && plan.parts.size() > 0 && plan.parts[0].pyramid},
-      {"intermediate_image", plan.parts.size() == 1 ? parts[0] : parts},
-      {"quality", settings.quality},
-      {"interpolation", settings.interp},
-      {"early_termination", settings.earlyTermination},
-      {"opacity_correction", settings.opacityCorrection},
-      {"samples_composited", total.samples},
-      {"samples_skipped_rle", total.skippedByRle},
-      {"samples_skipped_opaque", total.skippedOpaque},
-      {"classified_axes", renderer.builtAxes()},
-      {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
-      {"composite_ms", compositeMs},
-      {"warp_ms", warpMs}};
+  result.stats = {{"renderer", "shearwarp"},
+                  {"principal_axis", plan.single || plan.parts.size() == 1
+                                         ? nlohmann::json(axisNames[plan.parts[0].principalAxis])
+                                         : nlohmann::json(axes)},
+                  {"pyramid_split", !plan.parts.empty() && plan.parts[0].pyramid},
+                  {"intermediate_image", plan.parts.size() == 1 ? parts[0] : parts},
+                  {"quality", settings.quality},
+                  {"interpolation", settings.interp},
+                  {"early_termination", settings.earlyTermination},
+                  {"opacity_correction", settings.opacityCorrection},
+                  {"samples_composited", r.stats.samples},
+                  {"samples_skipped_rle", r.stats.skippedByRle},
+                  {"samples_skipped_opaque", r.stats.skippedOpaque},
+                  {"classified_axes", renderer.builtAxes()},
+                  {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
+                  {"plan_ms", r.planMs},
+                  {"classify_ms", r.setupMs},
+                  {"composite_ms", r.compositeMs},
+                  {"warp_ms", r.warpMs}};
   return result;
 }
 
 int run(const sw::tools::RenderSettings& settings) {
-  const auto loadStart = Clock::now();
+  const sw::Stopwatch loadClock;
   const sw::volume::TransferFunction tf =
       settings.tfFile.empty() ? sw::volume::TransferFunction::parse(settings.tfSpec)
                               : sw::volume::TransferFunction::fromFile(settings.tfFile);
   const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume, settings.load);
-  const double loadMs = millisecondsSince(loadStart);
+  const double loadMs = loadClock.elapsedMs();
 
   const Rendered rendered = settings.renderer == sw::tools::Renderer::kShearWarp
                                 ? renderShearWarp(settings, volume, tf)
                                 : renderRaycast(settings, volume, tf);
 
-  const auto writeStart = Clock::now();
+  const sw::Stopwatch writeClock;
   sw::writePng(rendered.image, settings.out);
   if (!settings.outFloat.empty()) sw::writePfm(rendered.image, settings.outFloat);
-  const double writeMs = millisecondsSince(writeStart);
+  const double writeMs = writeClock.elapsedMs();
 
   if (!settings.stats.empty()) {
     const auto& camera = settings.camera;

@@ -1,0 +1,41 @@
+#pragma once
+// One shear-warp frame from a camera, the way every program drives the renderer: camera
+// matrices, the view plan (one factorization or the pyramids), classification of any new
+// axis (timed as setup, apart from the frame), compositing of every part's rows on a pool of
+// threads, and the CPU warp. Buffers persist across frames so a frame loop allocates nothing.
+
+#include <vector>
+
+#include "compositor/intermediate_image.h"
+#include "compositor/shear_warp_renderer.h"
+#include "compositor/view_factorization.h"
+#include "core/camera_spec.h"
+#include "core/image.h"
+
+namespace sw::compositor {
+
+struct FrameSettings {
+  int width = 512, height = 512;
+  double quality = 1.0;
+  CompositeOptions options;  // halfSpace is filled from the camera
+  glm::dvec3 background{0.0};
+  int threads = 1;  // 0: all cores
+};
+
+struct FrameBuffers {
+  std::vector<IntermediateImage> intermediate;  // one per plan part
+  Image screen;
+};
+
+struct FrameResult {
+  ViewPlan plan;
+  CompositeStats stats;
+  double planMs = 0.0, setupMs = 0.0, compositeMs = 0.0, warpMs = 0.0;
+};
+
+// Renders into buffers.screen (resized to width x height). Throws sw::Error for a bad camera
+// or view (as cameraMatrices and planView do).
+FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
+                        const FrameSettings& settings, FrameBuffers& buffers);
+
+}  // namespace sw::compositor
