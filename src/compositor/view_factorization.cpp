@@ -179,11 +179,10 @@ Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::
     const double front = -e.z;
     const double far = front + static_cast<double>(range.count - 1);
     // q pixels per voxel on the front slice; for an eye close to that slice (inside or at
-    // a face) the front slice would be magnified without bound and every other slice
-    // starved, so the reference distance is capped at half the range's depth.
+    // a face) that would starve every farther slice, so q holds instead at a reference
+    // distance of at least half the range's depth, which caps the front's magnification.
     const double reference = std::max(front, 0.5 * far);
     f.quality = view.quality * reference / front;
-    f.frontMagnification = view.quality * reference / front;
     const bool startsAtDomainFace = range.reversed ? range.base == dims[c] - 1 : range.base == 0;
     f.leadIn = startsAtDomainFace ? 0.0 : std::min(front, 1.0);
   }

@@ -54,8 +54,10 @@ struct Factorization {
   // Slice units of domain in front of slice 0 that slice 0 stands for: 0 when the domain
   // starts at slice 0, the eye's distance (at most 1) when the eye is inside the domain.
   double leadIn = 0.0;
-  double frontMagnification = 1.0;                  // pixels per voxel on slice 0 (q unless capped)
   double shearI = 0.0, shearJ = 0.0, shearW = 0.0;  // sI, sJ, sW
+  // Pixels per voxel on slice 0: the view's q, raised for a pyramid whose front slice is
+  // close to the eye (the magnification cap, see planView), so that far slices keep
+  // resolution. Reported as front_pixels_per_voxel.
   double quality = 1.0;
   double offsetU = 0.0, offsetV = 0.0;  // tU, tV
   int imageWidth = 0, imageHeight = 0;  // intermediate image, in pixels

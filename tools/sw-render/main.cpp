@@ -109,7 +109,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                       {swc::IntermediateImage::textureSize(f.imageWidth),
                        swc::IntermediateImage::textureSize(f.imageHeight)}},
                      {"window", {window.x0, window.y0, window.x1, window.y1}},
-                     {"front_pixels_per_voxel", f.frontMagnification}});
+                     {"front_pixels_per_voxel", f.sliceScale(0.0)}});
   }
   result.stats = {{"renderer", "shearwarp"},
                   {"principal_axis", plan.single || plan.parts.size() == 1

@@ -30,7 +30,7 @@ TEST(ShearWarpExtremes, EyeApproachingAFaceStaysFiniteAndAccurate) {
     camera.fovyDeg = 100.0;
     const auto result = test::renderShearWarp(volume, tf, camera, 96, 96);
     for (const compositor::Factorization& f : result.plan.parts) {
-      EXPECT_TRUE(std::isfinite(f.frontMagnification)) << distance;
+      EXPECT_TRUE(std::isfinite(f.sliceScale(0.0))) << distance;
       // The pyramid's rays form a square of side 2 q D_ref around the eye's projection, so
       // the image stays bounded however close the eye comes (D_ref <= the volume's depth).
       EXPECT_LE(f.imageWidth, 4 * 41 + 8) << distance;

@@ -259,7 +259,7 @@ TEST(ShearWarpAccuracy, SingleAxisFactorizationAndThePyramidSplit) {
   Factorization f;
   ASSERT_NO_THROW(f = test::factorizeView(v, atFace, kSize, kSize));
   EXPECT_EQ(f.principalAxis, 2);
-  EXPECT_TRUE(std::isfinite(f.frontMagnification));
+  EXPECT_TRUE(std::isfinite(f.sliceScale(0.0)));
   EXPECT_GT(test::planFor(v, atFace, kSize, kSize).parts.size(), 1u);
   const CameraSpec inside = standardViews(v)[3].camera;
   try {
