@@ -27,6 +27,12 @@ std::vector<std::string_view> split(std::string_view text, char separator) {
   return parts;
 }
 
+std::string shortestText(double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
 double parseDouble(std::string_view text, const std::string& where) {
   const std::string_view t = trim(text);
   double value = 0.0;

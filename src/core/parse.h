@@ -23,6 +23,9 @@ void parseSize3(std::string_view text, const std::string& where, int64_t maxEach
                 int64_t& ny, int64_t& nz);
 
 std::vector<std::string_view> split(std::string_view text, char separator);
+
+// The shortest decimal text that parses back to exactly `value` (for headers and logs).
+std::string shortestText(double value);
 std::string_view trim(std::string_view text);
 
 }  // namespace sw

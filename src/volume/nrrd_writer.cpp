@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <climits>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +16,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/parse.h"
 #include "volume/byte_order.h"
 #include "volume/formats.h"
 
@@ -40,12 +40,6 @@ const char* nrrdTypeName(SampleType type) {
       return "float";
   }
   return "uint8";
-}
-
-std::string shortestText(double value) {
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, result.ptr);
 }
 
 void writeAll(std::FILE* file, const void* data, size_t size, const std::string& path) {

@@ -1,7 +1,6 @@
 #include "volume/transfer_function.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 
@@ -113,15 +112,10 @@ bool TransferFunction::fullyTransparent() const {
 std::string TransferFunction::text() const {
   // Shortest round-trip form of each number, so the text parses back to the same function.
   std::string out;
-  char buffer[32];
   for (size_t i = 0; i < mPoints.size(); ++i) {
     const TfPoint& p = mPoints[i];
     const double values[5] = {p.v, p.r, p.g, p.b, p.a};
-    for (int c = 0; c < 5; ++c) {
-      const auto result = std::to_chars(buffer, buffer + sizeof buffer, values[c]);
-      out += c == 0 ? (i ? "," : "") : ":";
-      out.append(buffer, result.ptr);
-    }
+    for (int c = 0; c < 5; ++c) out += (c == 0 ? (i ? "," : "") : ":") + shortestText(values[c]);
   }
   return out;
 }
