@@ -9,6 +9,7 @@
 #include "volume/byte_order.h"
 #include "volume/formats.h"
 #include "volume/sample_reader.h"
+#include "volume/volume_loader.h"
 
 namespace sw::volume {
 
@@ -25,7 +26,7 @@ constexpr size_t kMapLength = 2 + 28 * 2;
 
 }  // namespace
 
-Volume readDen(const std::string& path, const LoadOptions& options) {
+VolumeDescription describeDen(const std::string& path, const LoadOptions& options) {
   const std::vector<unsigned char> header = readPrefix(path, false, kHeaderBytes);
   if (header.size() < kHeaderBytes)
     fail(path, "truncated header: expected " + std::to_string(kHeaderBytes) +
@@ -55,13 +56,14 @@ Volume readDen(const std::string& path, const LoadOptions& options) {
   source.path = path;
   source.offset = kHeaderBytes;
   source.exactSize = true;
-  Volume volume = readSamples(source, layout, options, path);
   const Dims original{i16(kOrigLen), i16(kOrigLen + 2), i16(kOrigLen + 4)};
-  appendClause(volume.info.note, std::string(byteOrderName(order)) + "-endian header; original " +
-                                     dimsText(original) + ", map_warps " +
-                                     std::to_string(i16(kMapWarps)));
-  finishVolume(volume, path, "den");
-  return volume;
+  return describeSamples(path, "den", source, layout, options, "",
+                         std::string(byteOrderName(order)) + "-endian header; original " +
+                             dimsText(original) + ", map_warps " + std::to_string(i16(kMapWarps)));
+}
+
+Volume readDen(const std::string& path, const LoadOptions& options) {
+  return readVolume(describeDen(path, options), options);
 }
 
 }  // namespace sw::volume

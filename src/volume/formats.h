@@ -1,7 +1,8 @@
 #pragma once
-// Volume file readers and the NRRD writer. Each reader checks the header against the file
-// size and the memory budget before allocating, reads the samples (raw or gzip, either byte
-// order) into a finalized Volume, and throws sw::Error "PATH: problem" for bad input:
+// Volume file readers and the NRRD writer. Each reader is describeX, which reads only the
+// header and checks it against the file size and the memory budget, then readVolume
+// (volume_loader.h), which reads the samples (raw or gzip, either byte order) into a
+// finalized Volume. Both throw sw::Error "PATH: problem" for bad input:
 // truncated data, header/size mismatch, unsupported encoding or type, over-budget sizes.
 // Orientation (NIfTI qform/sform, NRRD space directions) is reported in Volume::info, never
 // applied (CONTRACT.md). Signed and wider integer and float64 samples convert to float32,
@@ -11,6 +12,7 @@
 
 #include "volume/load_options.h"
 #include "volume/volume.h"
+#include "volume/volume_description.h"
 
 namespace sw::volume {
 
@@ -24,6 +26,12 @@ Volume readNifti(const std::string& path, const LoadOptions& options);
 Volume readDen(const std::string& path, const LoadOptions& options);
 // Headerless samples described by options.raw (dims and type required).
 Volume readRaw(const std::string& path, const LoadOptions& options);
+
+// The headers alone: readX(path, options) is readVolume(describeX(path, options), options).
+VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options);
+VolumeDescription describeNifti(const std::string& path, const LoadOptions& options);
+VolumeDescription describeDen(const std::string& path, const LoadOptions& options);
+VolumeDescription describeRaw(const std::string& path, const LoadOptions& options);
 
 enum class NrrdEncoding { kRaw, kGzip };
 

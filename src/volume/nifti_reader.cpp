@@ -14,6 +14,7 @@
 #include "volume/byte_order.h"
 #include "volume/formats.h"
 #include "volume/sample_reader.h"
+#include "volume/volume_loader.h"
 
 namespace sw::volume {
 
@@ -139,7 +140,7 @@ std::string orientationText(const HeaderView& h) {
 
 }  // namespace
 
-Volume readNifti(const std::string& path, const LoadOptions& options) {
+VolumeDescription describeNifti(const std::string& path, const LoadOptions& options) {
   const bool gzip = hasGzipMagic(path);
   const std::vector<unsigned char> bytes = readPrefix(path, gzip, kHeaderBytes);
   if (bytes.size() < kHeaderBytes)
@@ -238,11 +239,11 @@ Volume readNifti(const std::string& path, const LoadOptions& options) {
     source.offset = static_cast<uint64_t>(voxOffset);
     source.exactSize = true;
   }
-  Volume volume = readSamples(source, layout, options, path);
-  volume.info.orientation = orientationText(h);
-  if (!note.empty()) appendClause(volume.info.note, note);
-  finishVolume(volume, path, "nifti");
-  return volume;
+  return describeSamples(path, "nifti", source, layout, options, orientationText(h), note);
+}
+
+Volume readNifti(const std::string& path, const LoadOptions& options) {
+  return readVolume(describeNifti(path, options), options);
 }
 
 }  // namespace sw::volume

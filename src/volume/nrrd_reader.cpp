@@ -20,6 +20,7 @@
 #include "volume/byte_order.h"
 #include "volume/formats.h"
 #include "volume/sample_reader.h"
+#include "volume/volume_loader.h"
 
 namespace sw::volume {
 
@@ -288,7 +289,7 @@ std::string at(const std::string& path, const Field& field, const char* name) {
 
 }  // namespace
 
-Volume readNrrd(const std::string& path, const LoadOptions& options) {
+VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options) {
   const RawHeader header = scanHeader(path);
 
   const Field& typeField = required(header, "type", path);
@@ -435,11 +436,11 @@ Volume readNrrd(const std::string& path, const LoadOptions& options) {
     source.exactSize = true;
   }
 
-  Volume volume = readSamples(source, layout, options, path);
-  volume.info.orientation = orientation;
-  if (!note.empty()) appendClause(volume.info.note, note);
-  finishVolume(volume, path, "nrrd");
-  return volume;
+  return describeSamples(path, "nrrd", source, layout, options, orientation, note);
+}
+
+Volume readNrrd(const std::string& path, const LoadOptions& options) {
+  return readVolume(describeNrrd(path, options), options);
 }
 
 }  // namespace sw::volume

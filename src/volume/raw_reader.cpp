@@ -9,10 +9,11 @@
 #include "volume/byte_order.h"
 #include "volume/formats.h"
 #include "volume/sample_reader.h"
+#include "volume/volume_loader.h"
 
 namespace sw::volume {
 
-Volume readRaw(const std::string& path, const LoadOptions& options) {
+VolumeDescription describeRaw(const std::string& path, const LoadOptions& options) {
   const RawOptions& raw = options.raw;
   if (!raw.dims || !raw.type)
     fail(path,
@@ -44,11 +45,13 @@ Volume readRaw(const std::string& path, const LoadOptions& options) {
   source.path = path;
   source.offset = raw.headerBytes;
   source.exactSize = true;
-  Volume volume = readSamples(source, layout, options, path);
-  if (bytesPerSample(type) > 1)
-    appendClause(volume.info.note, std::string(byteOrderName(raw.byteOrder)) + "-endian samples");
-  finishVolume(volume, path, "raw");
-  return volume;
+  const std::string note =
+      bytesPerSample(type) > 1 ? std::string(byteOrderName(raw.byteOrder)) + "-endian samples" : "";
+  return describeSamples(path, "raw", source, layout, options, "", note);
+}
+
+Volume readRaw(const std::string& path, const LoadOptions& options) {
+  return readVolume(describeRaw(path, options), options);
 }
 
 }  // namespace sw::volume

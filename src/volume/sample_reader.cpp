@@ -1,20 +1,17 @@
 #include "volume/sample_reader.h"
 
 #include <sys/stat.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <optional>
 
 #include "core/error.h"
-#include "core/progress.h"
 #include "volume/byte_order.h"
+#include "volume/byte_stream.h"
 #include "volume/memory_budget.h"
 
 namespace sw::volume {
@@ -24,123 +21,10 @@ namespace {
 // Samples move in chunks this large: big enough that per-call costs vanish, small enough
 // that converting types needs only this much extra memory. A multiple of every sample width.
 constexpr size_t kChunkBytes = size_t{4} << 20;
-constexpr size_t kInputBytes = size_t{256} << 10;
-// inflate's windowBits: 15 (the largest window) + 32 (detect a gzip or zlib header).
-constexpr int kInflateWindowBits = 15 + 32;
 constexpr unsigned char kGzipMagic0 = 0x1f;
 constexpr unsigned char kGzipMagic1 = 0x8b;
 
 std::string systemError() { return std::strerror(errno); }
-
-// A byte stream that is either a file from an offset on, or the decoded gzip/zlib data
-// starting there. Reads return fewer bytes than asked only at the end of the stream.
-class ByteStream {
- public:
-  ByteStream(const std::string& path, uint64_t offset, bool gzip) : mPath(path), mGzip(gzip) {
-    mFile = std::fopen(path.c_str(), "rb");
-    if (!mFile) fail(path, "cannot open: " + systemError());
-    struct stat info {};
-    if (::fstat(::fileno(mFile), &info) != 0 || !S_ISREG(info.st_mode)) {
-      std::fclose(mFile);
-      fail(path, "not a regular file");
-    }
-    mFileSize = static_cast<uint64_t>(info.st_size);
-    if (offset > static_cast<uint64_t>(std::numeric_limits<off_t>::max()) ||
-        ::fseeko(mFile, static_cast<off_t>(offset), SEEK_SET) != 0) {
-      std::fclose(mFile);
-      fail(path, "cannot seek to byte " + std::to_string(offset));
-    }
-    if (mGzip) {
-      mInput.resize(kInputBytes);
-      if (inflateInit2(&mZip, kInflateWindowBits) != Z_OK) {
-        std::fclose(mFile);
-        fail(path, "cannot start gzip decompression (out of memory?)");
-      }
-    }
-  }
-  ~ByteStream() {
-    if (mGzip) inflateEnd(&mZip);
-    std::fclose(mFile);
-  }
-  ByteStream(const ByteStream&) = delete;
-  ByteStream& operator=(const ByteStream&) = delete;
-
-  uint64_t fileSize() const { return mFileSize; }
-  // True when the file ended inside a gzip member (as opposed to after a complete one).
-  bool cutShort() const { return mCutShort; }
-
-  size_t read(unsigned char* out, size_t size) {
-    if (!mGzip) return readFile(out, size);
-    size_t produced = 0;
-    while (produced < size && !mEnd) {
-      if (mZip.avail_in == 0 && !fillInput()) {
-        mEnd = mCutShort = true;
-        break;
-      }
-      const size_t want = std::min<size_t>(size - produced, UINT_MAX);
-      mZip.next_out = out + produced;
-      mZip.avail_out = static_cast<uInt>(want);
-      const int status = inflate(&mZip, Z_NO_FLUSH);
-      produced += want - mZip.avail_out;
-      if (status == Z_STREAM_END) {
-        // gzip allows several members in one file (cat a.gz b.gz); their data is one stream.
-        // Anything else after a complete member is ignored, as gzip -d does.
-        if (mZip.avail_in == 0 && !fillInput()) {
-          mEnd = true;
-        } else if (mZip.next_in[0] != kGzipMagic0) {
-          mEnd = true;
-        } else if (inflateReset(&mZip) != Z_OK) {
-          fail(mPath, "corrupt gzip data: cannot start the next gzip member");
-        }
-      } else if (status != Z_OK && status != Z_BUF_ERROR) {
-        failCorrupt(status);
-      }
-    }
-    return produced;
-  }
-
-  // Decodes to the end of the current gzip member so that its CRC is checked. Extra
-  // decoded data after the samples is not an error here (and stops the check).
-  void checkTrailer() {
-    if (!mGzip || mEnd) return;
-    unsigned char scratch[64];
-    while (true) {
-      if (mZip.avail_in == 0 && !fillInput()) return;  // missing trailer: samples are complete
-      mZip.next_out = scratch;
-      mZip.avail_out = sizeof scratch;
-      const int status = inflate(&mZip, Z_NO_FLUSH);
-      if (status == Z_STREAM_END || mZip.avail_out != sizeof scratch) return;
-      if (status != Z_OK && status != Z_BUF_ERROR) failCorrupt(status);
-    }
-  }
-
- private:
-  size_t readFile(unsigned char* out, size_t size) {
-    const size_t got = std::fread(out, 1, size, mFile);
-    if (got < size && std::ferror(mFile)) fail(mPath, "read error: " + systemError());
-    return got;
-  }
-
-  bool fillInput() {
-    const size_t got = readFile(mInput.data(), mInput.size());
-    mZip.next_in = mInput.data();
-    mZip.avail_in = static_cast<uInt>(got);
-    return got > 0;
-  }
-
-  [[noreturn]] void failCorrupt(int status) {
-    fail(mPath, std::string("corrupt gzip data: ") + (mZip.msg ? mZip.msg : zError(status)));
-  }
-
-  std::string mPath;
-  bool mGzip;
-  std::FILE* mFile = nullptr;
-  uint64_t mFileSize = 0;
-  z_stream mZip{};
-  std::vector<unsigned char> mInput;
-  bool mEnd = false;
-  bool mCutShort = false;
-};
 
 [[noreturn]] void failTruncated(const std::string& path, uint64_t expected, uint64_t found,
                                 bool cutShort) {
@@ -148,43 +32,36 @@ class ByteStream {
                  std::to_string(found) + (cutShort ? " (the gzip data ends early)" : ""));
 }
 
-// Skips `count` decoded bytes; false when the stream ends first.
-bool skipBytes(ByteStream& stream, uint64_t count) {
-  std::vector<unsigned char> scratch(static_cast<size_t>(std::min<uint64_t>(count, kChunkBytes)));
-  while (count > 0) {
-    const size_t want = static_cast<size_t>(std::min<uint64_t>(count, scratch.size()));
-    if (stream.read(scratch.data(), want) < want) return false;
-    count -= want;
-  }
-  return true;
-}
+// Converted samples are stored through memcpy: a streamed chunk may start at any byte.
+void storeFloat(float value, unsigned char* out) { std::memcpy(out, &value, sizeof value); }
 
 template <class T>
-void convertValues(const unsigned char* in, size_t count, ByteOrder order, float* out) {
+void convertValues(const unsigned char* in, size_t count, ByteOrder order, unsigned char* out) {
   for (size_t i = 0; i < count; ++i)
-    out[i] = static_cast<float>(loadValue<T>(in + i * sizeof(T), order));
+    storeFloat(static_cast<float>(loadValue<T>(in + i * sizeof(T), order)),
+               out + i * sizeof(float));
 }
 
 // float64 to float32 with values beyond the float range going to +-Inf explicitly (a plain
 // cast of such a value is undefined behaviour). Returns how many did.
-size_t convertDoubles(const unsigned char* in, size_t count, ByteOrder order, float* out) {
+size_t convertDoubles(const unsigned char* in, size_t count, ByteOrder order, unsigned char* out) {
   constexpr double kMax = std::numeric_limits<float>::max();
   constexpr float kInf = std::numeric_limits<float>::infinity();
   size_t overflowed = 0;
   for (size_t i = 0; i < count; ++i) {
     const double x = loadValue<double>(in + i * sizeof(double), order);
     if (std::isfinite(x) && std::fabs(x) > kMax) {
-      out[i] = x > 0.0 ? kInf : -kInf;
+      storeFloat(x > 0.0 ? kInf : -kInf, out + i * sizeof(float));
       ++overflowed;
     } else {
-      out[i] = static_cast<float>(x);
+      storeFloat(static_cast<float>(x), out + i * sizeof(float));
     }
   }
   return overflowed;
 }
 
 size_t convertChunk(StoredType type, const unsigned char* in, size_t count, ByteOrder order,
-                    float* out) {
+                    unsigned char* out) {
   SW_CHECK(convertsToFloat(type));
   switch (type) {
     case StoredType::kInt8:
@@ -207,6 +84,50 @@ size_t convertChunk(StoredType type, const unsigned char* in, size_t count, Byte
       break;
   }
   return 0;
+}
+
+std::string overflowClause(uint64_t count) {
+  return std::to_string(count) + " float64 samples beyond the float32 range became +-Inf";
+}
+
+// The samples' file, open at the start of the stored stream, and their size.
+struct OpenedSamples {
+  std::unique_ptr<ByteStream> stream;
+  uint64_t loadedBytes = 0;
+  uint64_t storedBytes = 0;
+};
+
+// Every check that comes before reading a sample, in the order loading has always made
+// them, so that the first problem found is the one reported.
+OpenedSamples openSamples(const SampleSource& source, const SampleLayout& layout,
+                          const LoadOptions& options, const std::string& where) {
+  OpenedSamples opened;
+  const SampleType type = loadedType(layout.type);
+  opened.loadedBytes = checkVolumeBudget(layout.dims, type, options.memoryBudgetBytes, where);
+  const size_t width = storedBytes(layout.type);
+  const uint64_t count = opened.loadedBytes / bytesPerSample(type);
+  uint64_t total = 0;
+  if (__builtin_mul_overflow(count, static_cast<uint64_t>(width), &total))
+    fail(where, "the samples of a " + dimsText(layout.dims) + " volume need more than 16 EiB");
+  opened.storedBytes = total;
+
+  uint64_t offset = source.offset;
+  if (!source.gzip && __builtin_add_overflow(offset, source.skip, &offset))
+    fail(source.path, "byte offset of the samples is beyond any file size");
+  opened.stream = std::make_unique<ByteStream>(source.path, offset, source.gzip);
+  if (!source.gzip) {
+    // Size problems of a plain file are known before allocating anything.
+    const uint64_t fileSize = opened.stream->fileSize();
+    const uint64_t available = fileSize > offset ? fileSize - offset : 0;
+    if (available < total) failTruncated(source.path, total, available, false);
+    if (source.exactSize && available > total)
+      fail(source.path,
+           "header/size mismatch: the file is " + std::to_string(fileSize) + " bytes, but " +
+               std::to_string(offset) + " bytes before the samples and " + std::to_string(total) +
+               " bytes of " + dimsText(layout.dims) + " " + storedTypeName(layout.type) +
+               " samples add up to " + std::to_string(offset + total) + " bytes");
+  }
+  return opened;
 }
 
 }  // namespace
@@ -289,78 +210,73 @@ uint64_t checkVolumeBudget(const Dims& dims, SampleType type, uint64_t budgetByt
   return checkMemoryBudget(dims, type, budgetBytes, where);
 }
 
-Volume readSamples(const SampleSource& source, const SampleLayout& layout,
-                   const LoadOptions& options, const std::string& where) {
-  const SampleType type = loadedType(layout.type);
-  const uint64_t loadedBytes =
-      checkVolumeBudget(layout.dims, type, options.memoryBudgetBytes, where);
-  const size_t width = storedBytes(layout.type);
-  const uint64_t count = loadedBytes / bytesPerSample(type);
-  uint64_t total = 0;
-  if (__builtin_mul_overflow(count, static_cast<uint64_t>(width), &total))
-    fail(where, "the samples of a " + dimsText(layout.dims) + " volume need more than 16 EiB");
-
-  uint64_t offset = source.offset;
-  if (!source.gzip && __builtin_add_overflow(offset, source.skip, &offset))
-    fail(source.path, "byte offset of the samples is beyond any file size");
-  ByteStream stream(source.path, offset, source.gzip);
-  if (!source.gzip) {
-    // Size problems of a plain file are known before allocating anything.
-    const uint64_t available = stream.fileSize() > offset ? stream.fileSize() - offset : 0;
-    if (available < total) failTruncated(source.path, total, available, false);
-    if (source.exactSize && available > total)
-      fail(source.path, "header/size mismatch: the file is " + std::to_string(stream.fileSize()) +
-                            " bytes, but " + std::to_string(offset) +
-                            " bytes before the samples and " + std::to_string(total) +
-                            " bytes of " + dimsText(layout.dims) + " " +
-                            storedTypeName(layout.type) + " samples add up to " +
-                            std::to_string(offset + total) + " bytes");
-  } else if (!skipBytes(stream, source.skip)) {
-    failTruncated(source.path, total, 0, stream.cutShort());
-  }
-
-  Volume volume(type, layout.dims, layout.spacing);
-  std::optional<Progress> progress;
-  if (options.progress) progress.emplace("loading " + baseName(where), total);
-
-  uint64_t done = 0;
-  if (!convertsToFloat(layout.type)) {
-    auto* out = static_cast<unsigned char*>(volume.data());
-    while (done < total) {
-      const size_t want = static_cast<size_t>(std::min<uint64_t>(total - done, kChunkBytes));
-      const size_t got = stream.read(out + done, want);
-      if (got < want) failTruncated(source.path, total, done + got, stream.cutShort());
-      toHostOrder(out + done, got / width, width, layout.order);
-      done += got;
-      if (progress) progress->update(done);
-    }
-  } else {
-    std::vector<unsigned char> chunk(static_cast<size_t>(std::min<uint64_t>(total, kChunkBytes)));
-    float* out = volume.samples<float>();
-    uint64_t overflowed = 0;
-    while (done < total) {
-      const size_t want = static_cast<size_t>(std::min<uint64_t>(total - done, chunk.size()));
-      const size_t got = stream.read(chunk.data(), want);
-      if (got < want) failTruncated(source.path, total, done + got, stream.cutShort());
-      overflowed +=
-          convertChunk(layout.type, chunk.data(), got / width, layout.order, out + done / width);
-      done += got;
-      if (progress) progress->update(done);
-    }
-    appendClause(volume.info.note,
-                 std::string(storedTypeName(layout.type)) + " samples converted to float32");
-    if (overflowed > 0)
-      appendClause(volume.info.note, std::to_string(overflowed) +
-                                         " float64 samples beyond the float32 range became +-Inf");
-  }
-  stream.checkTrailer();
-  if (progress) progress->finish();
-  return volume;
+uint64_t checkSamples(const SampleSource& source, const SampleLayout& layout,
+                      const LoadOptions& options, const std::string& where) {
+  return openSamples(source, layout, options, where).loadedBytes;
 }
 
-void finishVolume(Volume& volume, const std::string& source, const std::string& format) {
-  volume.info.source = source;
-  volume.info.format = format;
+SampleReader::SampleReader(const SampleSource& source, const SampleLayout& layout,
+                           const LoadOptions& options, const std::string& where,
+                           const std::string& progressLabel)
+    : mSource(source), mLayout(layout) {
+  OpenedSamples opened = openSamples(source, layout, options, where);
+  mStream = std::move(opened.stream);
+  mLoadedBytes = opened.loadedBytes;
+  mStoredBytes = opened.storedBytes;
+  if (source.gzip && !mStream->skip(source.skip))
+    failTruncated(source.path, mStoredBytes, 0, mStream->cutShort());
+  if (options.progress) mProgress.emplace(progressLabel, mStoredBytes);
+}
+
+SampleReader::~SampleReader() = default;
+
+void SampleReader::read(void* out, size_t bytes) {
+  const size_t width = storedBytes(mLayout.type);
+  SW_CHECK_EQ(bytes % sampleBytes(), size_t{0});
+  uint64_t samples = bytes / sampleBytes();
+  SW_CHECK_LE(samples, (mStoredBytes - mDone) / width);
+  const bool convert = convertsToFloat(mLayout.type);
+  if (convert && mScratch.empty())
+    mScratch.resize(static_cast<size_t>(std::min<uint64_t>(mStoredBytes, kChunkBytes)));
+  auto* next = static_cast<unsigned char*>(out);
+  while (samples > 0) {
+    // Whole samples, at most kChunkBytes of them stored: the pieces loading has always read.
+    const size_t piece = static_cast<size_t>(std::min<uint64_t>(samples, kChunkBytes / width));
+    const size_t want = piece * width;
+    unsigned char* in = convert ? mScratch.data() : next;
+    const size_t got = mStream->read(in, want);
+    if (got < want) failTruncated(mSource.path, mStoredBytes, mDone + got, mStream->cutShort());
+    if (convert) {
+      mReport.overflowed += convertChunk(mLayout.type, in, piece, mLayout.order, next);
+    } else {
+      toHostOrder(next, piece, width, mLayout.order);
+    }
+    next += piece * sampleBytes();
+    samples -= piece;
+    mDone += want;
+    if (mProgress) mProgress->update(mDone);
+  }
+}
+
+SampleReport SampleReader::finish() {
+  SW_CHECK_EQ(mDone, mStoredBytes);
+  mStream->checkTrailer();
+  if (mProgress) mProgress->finish();
+  return mReport;
+}
+
+std::string conversionClause(StoredType type) {
+  if (!convertsToFloat(type)) return "";
+  return std::string(storedTypeName(type)) + " samples converted to float32";
+}
+
+void finishVolume(Volume& volume, const SampleReport& report) {
+  if (report.overflowed > 0) {
+    // Only float64 overflows, and a float64 volume's note starts with its conversion clause.
+    const std::string converted = conversionClause(StoredType::kFloat64);
+    SW_CHECK(volume.info.note.rfind(converted, 0) == 0);
+    volume.info.note.insert(converted.size(), "; " + overflowClause(report.overflowed));
+  }
   volume.finalize();
   if (volume.nanCount() > 0 || volume.infCount() > 0)
     appendClause(volume.info.note, std::to_string(volume.nanCount()) + " NaN and " +
@@ -372,7 +288,10 @@ std::vector<unsigned char> readPrefix(const std::string& path, bool gzip, size_t
   ByteStream stream(path, 0, gzip);
   std::vector<unsigned char> bytes(
       gzip ? maxBytes : static_cast<size_t>(std::min<uint64_t>(maxBytes, stream.fileSize())));
-  bytes.resize(stream.read(bytes.data(), bytes.size()));
+  // erase, not resize: the read never returns more than asked, and resize's growing path
+  // draws a false -Wstringop-overflow from GCC 12 once read() is out of line.
+  const size_t got = stream.read(bytes.data(), bytes.size());
+  bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(got), bytes.end());
   return bytes;
 }
 

@@ -1,11 +1,10 @@
 #pragma once
 // The part every volume reader shares: reading the block of samples that follows a header.
 // The samples are a plain byte range of a file, or part of the decoded stream of a gzip or
-// zlib file (inflate detects the wrapper itself; concatenated gzip members are one stream).
-// They are read in chunks of a few MiB, converted to host byte order (and, for types the
-// Volume does not store, to float32), with progress on a terminal. The memory budget is
-// checked before anything is allocated, and a file with fewer bytes than the header
-// promises is an error, never a volume with a zero-filled tail.
+// zlib file (byte_stream.h). They are read in chunks of at most 4 MiB, converted to host
+// byte order (and, for types the Volume does not store, to float32), with progress on a
+// terminal. The memory budget is checked before anything is allocated, and a file with
+// fewer bytes than the header promises is an error, never a volume with a zero-filled tail.
 //
 // Every length taken from a file is bounded by the caller before it reaches these
 // functions, or by checkVolumeBudget() here.
@@ -13,13 +12,18 @@
 #include <cstddef>
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/progress.h"
 #include "volume/load_options.h"
 #include "volume/volume.h"
 
 namespace sw::volume {
+
+class ByteStream;
 
 // Sample types as files store them. The first three load as they are; the others convert
 // to float32, which CONTRACT.md then normalises by min/max (readers say so in info.note).
@@ -59,15 +63,69 @@ struct SampleLayout {
 uint64_t checkVolumeBudget(const Dims& dims, SampleType type, uint64_t budgetBytes,
                            const std::string& where);
 
-// Checks the budget (errors name `where`, the header the dims came from), allocates the
-// Volume and fills it from `source`. Progress is labelled "loading <file name of where>".
-// A conversion to float32 is recorded in info.note. The volume is not finalized: the
-// reader sets info and calls finishVolume().
-Volume readSamples(const SampleSource& source, const SampleLayout& layout,
-                   const LoadOptions& options, const std::string& where);
+// Everything about the samples that is known before reading them, checked as reading them
+// would check it: the memory budget for the loaded volume (errors name `where`, the header
+// the dims came from), the file (it opens, is a regular file, the offset can be reached)
+// and, for a plain file, its size (truncated data; with exactSize, a header/size mismatch).
+// What only decoding can tell (a short gzip stream, a corrupt one) is left to SampleReader.
+// Returns the byte count of the loaded samples.
+uint64_t checkSamples(const SampleSource& source, const SampleLayout& layout,
+                      const LoadOptions& options, const std::string& where);
 
-// Sets info.source and info.format, finalizes the volume and notes non-finite samples.
-void finishVolume(Volume& volume, const std::string& source, const std::string& format);
+// What only reading the samples reveals (the header cannot say).
+struct SampleReport {
+  uint64_t overflowed = 0;  // float64 samples beyond the float32 range, stored as +-Inf
+};
+
+// Reads the samples of `source` in order, in the loaded type and host byte order, into
+// memory the caller owns: a whole Volume (loadVolume) or one chunk at a time (streaming).
+// Memory of its own, whatever the volume's size: at most 4 MiB of stored samples (for type
+// conversion, or while stepping over gzip skip bytes) plus the ByteStream's.
+// The constructor runs checkSamples() and, for gzip, steps over the decoded skip bytes.
+// A file shorter than the header promises is the sw::Error "PATH: truncated data: expected
+// N bytes of samples, found M" (N, M in stored bytes), whatever pieces the caller asks for.
+// progressLabel names the progress line ("loading brain.nii.gz"), shown only when
+// options.progress is set.
+class SampleReader {
+ public:
+  SampleReader(const SampleSource& source, const SampleLayout& layout, const LoadOptions& options,
+               const std::string& where, const std::string& progressLabel);
+  ~SampleReader();
+  SampleReader(const SampleReader&) = delete;
+  SampleReader& operator=(const SampleReader&) = delete;
+
+  SampleType type() const { return loadedType(mLayout.type); }
+  size_t sampleBytes() const { return bytesPerSample(type()); }  // of one loaded sample
+  uint64_t loadedBytes() const { return mLoadedBytes; }          // of all loaded samples
+
+  // Writes the next `bytes` bytes of loaded samples to `out` (any alignment). `bytes` must be
+  // a whole number of samples and at most what is left (a programming error otherwise).
+  void read(void* out, size_t bytes);
+  // After the last read (all samples read): checks the gzip trailer and ends the progress.
+  SampleReport finish();
+
+ private:
+  SampleSource mSource;
+  SampleLayout mLayout;
+  uint64_t mLoadedBytes = 0;
+  uint64_t mStoredBytes = 0;  // what the header promises: samples times stored width
+  uint64_t mDone = 0;         // stored bytes read so far
+  std::unique_ptr<ByteStream> mStream;
+  std::vector<unsigned char> mScratch;  // stored samples awaiting conversion
+  std::optional<Progress> mProgress;
+  SampleReport mReport;
+};
+
+// The clause a reader adds to info.note for samples converted to float32 ("int16 samples
+// converted to float32"): known from the header, so a VolumeDescription's note has it,
+// first. Empty for types loaded as stored.
+std::string conversionClause(StoredType type);
+
+// Finishes a volume whose info is its description's and whose samples are filled (by
+// loadVolume, or by whoever received streamed samples): adds the report's overflow clause
+// right after the conversion clause, where loadVolume has always put it, finalizes, and
+// appends the NaN and infinite sample counts. The volume is then what loadVolume returns.
+void finishVolume(Volume& volume, const SampleReport& report);
 
 // Up to maxBytes from the start of the file, or of its decoded gzip stream; fewer when the
 // file (stream) is shorter. Headers are read this way, so their length is always bounded.

@@ -113,6 +113,16 @@ std::string knownNames() {
   return text;
 }
 
+const Generator& generatorOf(std::string_view spec) {
+  const std::string where = std::string(kSyntheticPrefix) + std::string(spec);
+  const std::string name(spec.substr(0, spec.find(':')));
+  const auto found = std::find_if(std::begin(kGenerators), std::end(kGenerators),
+                                  [&](const Generator& g) { return name == g.name; });
+  if (found == std::end(kGenerators))
+    fail(where, "unknown synthetic volume '" + name + "' (known: " + knownNames() + ")");
+  return *found;
+}
+
 }  // namespace
 
 std::vector<std::string> syntheticNames() {
@@ -127,25 +137,34 @@ SphereGeometry sphereGeometry(const Dims& dims) {
           0.4 * static_cast<double>(std::min({dims.x, dims.y, dims.z}))};
 }
 
-Volume makeSynthetic(std::string_view spec, const LoadOptions& options) {
-  const std::string where = "synthetic:" + std::string(spec);
+VolumeDescription describeSynthetic(std::string_view spec, const LoadOptions& options) {
+  const std::string where = std::string(kSyntheticPrefix) + std::string(spec);
   const size_t colon = spec.find(':');
-  const std::string name(spec.substr(0, colon));
-  const auto found = std::find_if(std::begin(kGenerators), std::end(kGenerators),
-                                  [&](const Generator& g) { return name == g.name; });
-  if (found == std::end(kGenerators))
-    fail(where, "unknown synthetic volume '" + name + "' (known: " + knownNames() + ")");
+  const Generator& generator = generatorOf(spec);
+  const std::string qualified = std::string(kSyntheticPrefix) + generator.name;
 
-  Dims dims = found->defaultDims;
+  Dims dims = generator.defaultDims;
   if (colon != std::string_view::npos)
     parseSize3(spec.substr(colon + 1), where, kMaxSize, dims.x, dims.y, dims.z);
-  checkMemoryBudget(dims, found->type, options.memoryBudgetBytes, "synthetic:" + name);
+  checkMemoryBudget(dims, generator.type, options.memoryBudgetBytes, qualified);
 
-  Volume volume(found->type, dims, glm::dvec3(1.0, 1.0, 1.0));
-  found->fill(volume);
-  volume.info.source = "synthetic:" + name + ":" + dimsText(dims);
-  volume.info.format = "synthetic";
-  volume.info.note = found->note;
+  VolumeDescription description;
+  description.spec = where;
+  description.synthetic = true;
+  description.type = generator.type;
+  description.dims = dims;
+  description.spacing = glm::dvec3(1.0, 1.0, 1.0);
+  description.info.source = qualified + ":" + dimsText(dims);
+  description.info.format = "synthetic";
+  description.info.note = generator.note;
+  return description;
+}
+
+Volume makeSynthetic(std::string_view spec, const LoadOptions& options) {
+  const VolumeDescription description = describeSynthetic(spec, options);
+  Volume volume(description.type, description.dims, description.spacing);
+  generatorOf(spec).fill(volume);
+  volume.info = description.info;
   volume.finalize();
   return volume;
 }

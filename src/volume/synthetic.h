@@ -24,12 +24,21 @@
 
 #include "volume/load_options.h"
 #include "volume/volume.h"
+#include "volume/volume_description.h"
 
 namespace sw::volume {
+
+// What makes a volume spec synthetic: "synthetic:NAME[:NXxNYxNZ]".
+inline constexpr std::string_view kSyntheticPrefix = "synthetic:";
 
 // spec is "NAME" or "NAME:NXxNYxNZ" (without the "synthetic:" prefix). Throws sw::Error for
 // an unknown name (listing the known ones), a malformed size, or one over the memory budget.
 Volume makeSynthetic(std::string_view spec, const LoadOptions& options);
+
+// What makeSynthetic(spec, options) would generate (type, dims, spacing, info), with the
+// same checks and errors, without generating it. The description's spec is
+// "synthetic:" + spec, and synthetic is set.
+VolumeDescription describeSynthetic(std::string_view spec, const LoadOptions& options);
 
 std::vector<std::string> syntheticNames();
 

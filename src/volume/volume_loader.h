@@ -7,9 +7,15 @@
 
 #include "volume/load_options.h"
 #include "volume/volume.h"
+#include "volume/volume_description.h"
 
 namespace sw::volume {
 
+// readVolume(describeVolume(spec, options), options).
 Volume loadVolume(const std::string& spec, const LoadOptions& options);
+
+// The finished volume a description describes: its file's samples read in one pass (with
+// progress "loading <file>"), or the synthetic volume generated.
+Volume readVolume(const VolumeDescription& description, const LoadOptions& options);
 
 }  // namespace sw::volume

@@ -1,0 +1,64 @@
+#include "volume/volume_description.h"
+
+#include <cctype>
+#include <filesystem>
+#include <string_view>
+
+#include "core/error.h"
+#include "volume/formats.h"
+#include "volume/synthetic.h"
+
+namespace sw::volume {
+
+namespace {
+
+bool endsWith(const std::string& text, const std::string& suffix) {
+  if (text.size() < suffix.size()) return false;
+  std::string tail = text.substr(text.size() - suffix.size());
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return tail == suffix;
+}
+
+}  // namespace
+
+VolumeDescription describeVolume(const std::string& spec, const LoadOptions& options) {
+  if (spec.rfind(kSyntheticPrefix, 0) == 0)
+    return describeSynthetic(std::string_view(spec).substr(kSyntheticPrefix.size()), options);
+  if (spec.empty()) fail("--volume", "no volume given");
+  std::error_code error;
+  if (!std::filesystem::exists(spec, error))
+    fail(spec,
+         "no such file (or give synthetic:NAME, NAME one of engine, marschner-lobb, "
+         "sphere, fog, shepp-logan)");
+  if (std::filesystem::is_directory(spec, error)) fail(spec, "is a folder, not a volume file");
+  if (options.raw.dims || options.raw.type || endsWith(spec, ".raw"))
+    return describeRaw(spec, options);
+  if (endsWith(spec, ".nrrd") || endsWith(spec, ".nhdr")) return describeNrrd(spec, options);
+  if (endsWith(spec, ".nii") || endsWith(spec, ".nii.gz")) return describeNifti(spec, options);
+  if (endsWith(spec, ".den")) return describeDen(spec, options);
+  fail(spec,
+       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .den, or .raw with "
+       "--raw-dims and --raw-type)");
+}
+
+VolumeDescription describeSamples(const std::string& path, const std::string& format,
+                                  const SampleSource& source, const SampleLayout& layout,
+                                  const LoadOptions& options, const std::string& orientation,
+                                  const std::string& note) {
+  checkSamples(source, layout, options, path);
+  VolumeDescription description;
+  description.spec = path;
+  description.type = loadedType(layout.type);
+  description.dims = layout.dims;
+  description.spacing = layout.spacing;
+  description.info.source = path;
+  description.info.format = format;
+  description.info.orientation = orientation;
+  description.info.note = conversionClause(layout.type);
+  if (!note.empty()) appendClause(description.info.note, note);
+  description.source = source;
+  description.layout = layout;
+  return description;
+}
+
+}  // namespace sw::volume
