@@ -20,11 +20,18 @@ find_package(PNG REQUIRED)
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# The C API, called from C++ (the MPI C++ bindings are deprecated).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 add_subdirectory(src/core)
 add_subdirectory(src/volume)
 add_subdirectory(src/reference)
 add_subdirectory(src/compositor)
+add_subdirectory(src/net)
 add_subdirectory(tools)
 
 option(SW_BUILD_TESTS "Build the test suite" ON)

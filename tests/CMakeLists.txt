@@ -1,4 +1,8 @@
+# Real data from Debian packages (tools/install-deps.sh), shared by every test folder.
+set(SW_BRAINSMALL_DEN /usr/share/doc/libvolpack1-dev/examples/brainsmall.den)
+set(SW_CH2_NII /usr/share/mricron/templates/ch2.nii.gz)
 add_subdirectory(unit)
+add_subdirectory(mpi)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden/CMakeLists.txt)
   add_subdirectory(golden)
 endif()

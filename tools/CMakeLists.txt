@@ -1,3 +1,6 @@
 add_subdirectory(sw-render)
 add_subdirectory(sw-compare)
 add_subdirectory(sw-bench)
+add_subdirectory(sw-compositor)
+add_subdirectory(sw-compositor-bench)
+add_subdirectory(sw-codec-bench)

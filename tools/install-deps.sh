@@ -8,6 +8,9 @@ packages=(
   libglm-dev libcli11-dev nlohmann-json3-dev # header-only libraries
   libpng-dev zlib1g-dev                      # image and gzip I/O
   libgtest-dev libgmock-dev                  # GoogleTest
+  libopenmpi-dev openmpi-bin                 # the parallel compositor
+  liblz4-dev libzstd-dev                     # intermediate-image codecs
+  libtomlplusplus-dev                        # display configurations (config/)
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz

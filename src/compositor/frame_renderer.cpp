@@ -3,30 +3,32 @@
 #include <algorithm>
 #include <atomic>
 #include <thread>
+#include <utility>
 
-#include "compositor/camera_matrices.h"
 #include "core/stopwatch.h"
 
 namespace sw::compositor {
 
 FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
                         const FrameSettings& settings, FrameBuffers& buffers) {
+  return renderFrame(renderer, viewSpecOf(camera, settings.width, settings.height), settings,
+                     buffers);
+}
+
+FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
+                        const FrameSettings& settings, FrameBuffers& buffers) {
   FrameResult result;
   const volume::Volume& volume = renderer.volume();
   Stopwatch clock;
-  const CameraMatrices m = cameraMatrices(camera, settings.width, settings.height);
-  const glm::dmat4 relative =
-      relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), m.eyeWorld);
-  result.plan =
-      planView({m.clipFromRelative * relative, settings.width, settings.height, settings.quality},
-               volume.dims(), volume.spacing());
+  FramePlan framePlan = planFrame(view, volume.dims(), volume.spacing(), settings.quality);
+  result.plan = std::move(framePlan.plan);
   result.planMs = clock.elapsedMs();
   clock.restart();
   for (const Factorization& f : result.plan.parts) renderer.prepare(f);
   result.setupMs = clock.elapsedMs();
 
   CompositeOptions options = settings.options;
-  options.halfSpace = compositeHalfSpace(camera, relative);
+  options.halfSpace = framePlan.halfSpaceIndex;
   const std::vector<Factorization>& parts = result.plan.parts;
   buffers.intermediate.resize(parts.size());
   clock.restart();
@@ -61,8 +63,8 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
   for (const CompositeStats& s : perThread) result.stats.add(s);
   result.compositeMs = clock.elapsedMs();
 
-  if (buffers.screen.width() != settings.width || buffers.screen.height() != settings.height)
-    buffers.screen = Image(settings.width, settings.height);
+  if (buffers.screen.width() != view.width || buffers.screen.height() != view.height)
+    buffers.screen = Image(view.width, view.height);
   clock.restart();
   warpPlanToScreen(result.plan, buffers.intermediate, settings.background, buffers.screen);
   result.warpMs = clock.elapsedMs();

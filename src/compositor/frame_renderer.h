@@ -9,6 +9,7 @@
 #include "compositor/intermediate_image.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_factorization.h"
+#include "compositor/view_spec.h"
 #include "core/camera_spec.h"
 #include "core/image.h"
 
@@ -36,6 +37,10 @@ struct FrameResult {
 // Renders into buffers.screen (resized to width x height). Throws sw::Error for a bad camera
 // or view (as cameraMatrices and planView do).
 FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
+                        const FrameSettings& settings, FrameBuffers& buffers);
+// The same from a view as a frame request carries it (settings.width and height are ignored:
+// the view has its own viewport).
+FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
                         const FrameSettings& settings, FrameBuffers& buffers);
 
 }  // namespace sw::compositor

@@ -3,8 +3,6 @@
 # reference is being changed; reference/ and tools/ link everything below them.
 include(GoogleTest)
 
-set(SW_BRAINSMALL_DEN /usr/share/doc/libvolpack1-dev/examples/brainsmall.den)
-set(SW_CH2_NII /usr/share/mricron/templates/ch2.nii.gz)
 
 add_library(sw_test_support STATIC test_support.cpp)
 target_include_directories(sw_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -34,4 +32,5 @@ endfunction()
 sw_add_unit_tests(volume sw_volume sw_core ZLIB::ZLIB)
 sw_add_unit_tests(reference sw_reference sw_volume sw_core)
 sw_add_unit_tests(compositor sw_compositor sw_reference sw_volume sw_core)
+sw_add_unit_tests(net sw_net sw_compositor sw_volume sw_core)
 sw_add_unit_tests(tools sw_reference sw_volume sw_core)

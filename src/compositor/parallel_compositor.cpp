@@ -1,0 +1,199 @@
+#include "compositor/parallel_compositor.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+#include "core/check.h"
+#include "core/stopwatch.h"
+
+namespace sw::compositor {
+
+namespace {
+
+std::vector<uint8_t> bytesOf(const Partition& partition) {
+  std::vector<uint8_t> bytes(partition.size() * sizeof(int64_t));
+  std::memcpy(bytes.data(), partition.data(), bytes.size());
+  return bytes;
+}
+
+Partition partitionOf(const std::vector<uint8_t>& bytes, int ranks) {
+  SW_CHECK_EQ(bytes.size(), (static_cast<size_t>(ranks) + 1) * sizeof(int64_t));
+  Partition partition(static_cast<size_t>(ranks) + 1);
+  std::memcpy(partition.data(), bytes.data(), bytes.size());
+  return partition;
+}
+
+// A rank's report followed by the cost of each of its rows.
+std::vector<uint8_t> reportBytes(const RankReport& report, const std::vector<double>& costs) {
+  std::vector<uint8_t> bytes(sizeof report + costs.size() * sizeof(double));
+  std::memcpy(bytes.data(), &report, sizeof report);
+  if (!costs.empty()) std::memcpy(bytes.data() + sizeof report, costs.data(), costs.size() * sizeof(double));
+  return bytes;
+}
+
+}  // namespace
+
+double ParallelFrame::imbalance() const {
+  if (reports.empty()) return 1.0;
+  double slowest = 0.0, sum = 0.0;
+  for (const RankReport& r : reports) {
+    slowest = std::max(slowest, r.compositeMs);
+    sum += r.compositeMs;
+  }
+  const double mean = sum / static_cast<double>(reports.size());
+  return mean > 0.0 ? slowest / mean : 1.0;
+}
+
+ParallelCompositor::ParallelCompositor(GroupCommunicator& communicator,
+                                       ShearWarpRenderer& renderer)
+    : mCommunicator(communicator), mRenderer(renderer) {}
+
+const ParallelFrame& ParallelCompositor::compositeFrame(
+    const ViewSpec& view, const std::optional<PixelWindow>& screenWindow,
+    const ParallelSettings& settings, const SectionEncoder* encoder) {
+  const int rank = mCommunicator.rank(), ranks = mCommunicator.size();
+  const volume::Volume& volume = mRenderer.volume();
+  ParallelFrame& frame = mFrame;
+  // Everything but the encoded buffers starts afresh; those keep their capacity.
+  std::vector<EncodedRun> buffers = std::move(frame.encoded);
+  frame = ParallelFrame{};
+  frame.encoded = std::move(buffers);
+  const auto nextRun = [&frame](const RowRun& run, const PixelWindow& window) -> EncodedRun& {
+    if (frame.encodedRuns == frame.encoded.size()) frame.encoded.emplace_back();
+    EncodedRun& slot = frame.encoded[frame.encodedRuns++];
+    slot.run = run;
+    slot.window = window;
+    return slot;
+  };
+  RankReport report;
+  report.rank = rank;
+
+  Stopwatch clock;
+  frame.plan = planFrame(view, volume.dims(), volume.spacing(), settings.quality);
+  frame.planMs = clock.elapsedMs();
+  const std::vector<Factorization>& parts = frame.plan.plan.parts;
+  clock.restart();
+  for (const Factorization& f : parts) mRenderer.prepare(f);
+  report.setupMs = clock.elapsedMs();
+  for (const Factorization& f : parts)
+    frame.regions.push_back(screenWindow ? intermediateRegionFor(f, *screenWindow)
+                                         : PixelWindow{0, 0, f.imageWidth, f.imageHeight});
+  const FrameRows rows(frame.regions);
+
+  // The root decides the partition (only it has the cost profile) and every rank uses it.
+  std::vector<uint8_t> partitionBytes;
+  if (rank == 0) {
+    const bool cost = settings.partition == PartitionMode::kCost && !mPreviousCost.empty();
+    partitionBytes = bytesOf(cost ? costPartition(resampleCosts(mPreviousCost, rows.count()), ranks)
+                                  : equalPartition(rows.count(), ranks));
+  }
+  mCommunicator.broadcast(partitionBytes);
+  frame.partition = partitionOf(partitionBytes, ranks);
+  SW_CHECK_EQ(frame.partition.back(), rows.count());
+
+  mImages.resize(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (mImages[p].width() != parts[p].imageWidth || mImages[p].height() != parts[p].imageHeight)
+      mImages[p].resize(parts[p].imageWidth, parts[p].imageHeight);
+  }
+  CompositeOptions options = settings.options;
+  options.halfSpace = frame.plan.halfSpaceIndex;
+  const int64_t begin = frame.partition[static_cast<size_t>(rank)];
+  const int64_t end = frame.partition[static_cast<size_t>(rank) + 1];
+  const std::vector<RowRun> mine = rows.runs(begin, end);
+  report.rows = end - begin;
+
+  std::vector<double> myCosts;
+  myCosts.reserve(static_cast<size_t>(report.rows));
+  CompositeStats stats;
+  const int blockRows = std::max(1, settings.blockRows);
+  clock.restart();
+  for (const RowRun& run : mine) {
+    IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
+    std::fill(image.row(run.first), image.row(run.first) + static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width()), glm::vec4(0.0f));
+    for (int first = run.first; first < run.last; first += blockRows) {
+      const int last = std::min(run.last, first + blockRows);
+      const Stopwatch block;
+      mRenderer.compositeRows(parts[static_cast<size_t>(run.part)], options, image, first, last,
+                              &stats);
+      const double perRow = block.elapsedMs() / (last - first);
+      myCosts.insert(myCosts.end(), static_cast<size_t>(last - first), perRow);
+    }
+  }
+  report.compositeMs = clock.elapsedMs();
+  report.samples = stats.samples;
+  report.skippedByRle = stats.skippedByRle;
+  report.skippedOpaque = stats.skippedOpaque;
+
+  if (encoder) {
+    clock.restart();
+    for (const RowRun& run : mine) {
+      const PixelWindow& region = frame.regions[static_cast<size_t>(run.part)];
+      const PixelWindow window{region.x0, run.first, region.x1, run.last};
+      EncodedRun& slot = nextRun(run, window);
+      (*encoder)(mImages[static_cast<size_t>(run.part)], run.part, window, slot.bytes);
+    }
+    report.encodeMs = clock.elapsedMs();
+  }
+
+  if (rank != 0) {
+    clock.restart();
+    for (size_t i = 0; i < mine.size(); ++i) {
+      const RowRun& run = mine[i];
+      if (encoder) {
+        mCommunicator.sendBlob(0, kTagSectionBlob, frame.encoded[i].bytes);
+      } else {
+        const IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
+        mCommunicator.send(0, kTagSectionRows, image.row(run.first),
+                           static_cast<size_t>(run.last - run.first) *
+                               static_cast<size_t>(image.width()) * sizeof(glm::vec4));
+      }
+    }
+    report.waitMs = clock.elapsedMs();
+    mCommunicator.sendBlob(0, kTagRankReport, reportBytes(report, myCosts));
+    frame.reports = {report};
+    return frame;
+  }
+
+  // Root: its own section first, then every other rank's, in frame-row order.
+  clock.restart();
+  std::vector<double> costs = std::move(myCosts);
+  costs.resize(static_cast<size_t>(rows.count()), 0.0);
+  std::vector<RankReport> reports(static_cast<size_t>(ranks));
+  for (int r = 1; r < ranks; ++r) {
+    const int64_t rBegin = frame.partition[static_cast<size_t>(r)];
+    const int64_t rEnd = frame.partition[static_cast<size_t>(r) + 1];
+    for (const RowRun& run : rows.runs(rBegin, rEnd)) {
+      IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
+      const size_t pixels =
+          static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width());
+      if (encoder) {
+        const PixelWindow& region = frame.regions[static_cast<size_t>(run.part)];
+        // An encoding never exceeds raw float pixels plus a small header.
+        EncodedRun& slot = nextRun(run, {region.x0, run.first, region.x1, run.last});
+        mCommunicator.receiveBlob(r, kTagSectionBlob, pixels * sizeof(glm::vec4) + 4096,
+                                  slot.bytes);
+      } else {
+        mCommunicator.receive(r, kTagSectionRows, image.row(run.first),
+                              pixels * sizeof(glm::vec4));
+      }
+    }
+    mCommunicator.receiveBlob(
+        r, kTagRankReport, sizeof(RankReport) + static_cast<size_t>(rEnd - rBegin) * sizeof(double),
+        mReportBytes);
+    const std::vector<uint8_t>& bytes = mReportBytes;
+    SW_CHECK_EQ(bytes.size(), sizeof(RankReport) + static_cast<size_t>(rEnd - rBegin) * sizeof(double));
+    std::memcpy(&reports[static_cast<size_t>(r)], bytes.data(), sizeof(RankReport));
+    if (rEnd > rBegin)
+      std::memcpy(costs.data() + rBegin, bytes.data() + sizeof(RankReport),
+                  static_cast<size_t>(rEnd - rBegin) * sizeof(double));
+  }
+  report.gatherMs = clock.elapsedMs();
+  reports[0] = report;
+  frame.reports = std::move(reports);
+  mPreviousCost = std::move(costs);
+  return frame;
+}
+
+}  // namespace sw::compositor

@@ -1,0 +1,227 @@
+#include "net/compositor_client.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/stopwatch.h"
+#include "net/framing.h"
+#include "net/handshake.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_description.h"
+#include "volume/volume_stream.h"
+
+namespace sw::net {
+
+namespace {
+
+std::string hostName() {
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  return name;
+}
+
+void zeroWindow(compositor::IntermediateImage& image, const compositor::PixelWindow& w) {
+  if (w.empty()) return;
+  for (int y = w.y0; y < w.y1; ++y) std::fill(image.row(y) + w.x0, image.row(y) + w.x1, glm::vec4(0.0f));
+}
+
+}  // namespace
+
+void decodeFrameImages(const FrameReply& reply, ReceivedFrame& frame, CodecScratch& scratch) {
+  const size_t parts = reply.parts.size();
+  frame.images.resize(parts);
+  frame.written.resize(parts);
+  frame.regions.clear();
+  for (size_t p = 0; p < parts; ++p) {
+    const EncodedPart& part = reply.parts[p];
+    compositor::IntermediateImage& image = frame.images[p];
+    // An image of the same size is reused: only what the last frame wrote is cleared, so a
+    // frame costs the touched window, not the whole intermediate image.
+    if (image.width() != part.width || image.height() != part.height) {
+      image.resize(part.width, part.height);
+    } else {
+      for (const compositor::PixelWindow& w : frame.written[p]) zeroWindow(image, w);
+    }
+    frame.written[p].clear();
+    for (const EncodedSegment& segment : part.segments) {
+      frame.written[p].push_back(segment.window);  // before decoding: a throw may leave part of it
+      decodeSegment(segment, reply.codec, reply.pixelFormat, image, scratch);
+    }
+    frame.regions.push_back(part.region);
+  }
+}
+
+CompositorConnection::CompositorConnection(TcpSocket socket, Hello group, ConnectionOptions options)
+    : mSocket(std::move(socket)), mGroup(std::move(group)), mOptions(options) {}
+
+CompositorConnection::~CompositorConnection() { close(); }
+
+CompositorConnection CompositorConnection::accept(TcpListener& listener, const SessionToken& token,
+                                                  const ConnectionOptions& options) {
+  const Stopwatch clock;
+  for (;;) {
+    const int left = options.handshakeTimeoutMs - static_cast<int>(clock.elapsedMs());
+    if (left <= 0)
+      fail("listen " + listener.address() + ":" + std::to_string(listener.port()),
+           "no compositor group connected within " + std::to_string(options.handshakeTimeoutMs) +
+               " ms (is `mpirun ... sw-compositor --connect` running with this run's token?)");
+    std::optional<TcpSocket> socket = listener.accept(left);
+    if (!socket) continue;
+    try {
+      Hello hello = welcome(*socket, token, Role::kCompositor, Role::kDisplay, options.handshakeTimeoutMs);
+      return CompositorConnection(std::move(*socket), std::move(hello), options);
+    } catch (const Error& e) {
+      // A stray or wrong-token connection is refused and logged; keep waiting for ours.
+      std::fprintf(stderr, "shearwall: refused %s\n", e.what());
+    }
+  }
+}
+
+CompositorConnection CompositorConnection::connect(const Endpoint& endpoint, const SessionToken& token,
+                                                   const ConnectionOptions& options) {
+  TcpSocket socket = TcpSocket::connect(endpoint.host, endpoint.port, options.handshakeTimeoutMs);
+  Hello hello{token.text(), Role::kDisplay, 0, 1, 1, hostName()};
+  greet(socket, hello, options.handshakeTimeoutMs);
+  Hello group;
+  group.role = Role::kCompositor;
+  group.host = endpoint.host;
+  return CompositorConnection(std::move(socket), std::move(group), options);
+}
+
+VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
+                                               const volume::LoadOptions& options) {
+  const std::string where = "uploading " + spec;
+  if (!mSocket.valid()) fail(where, "not connected");
+  const volume::VolumeDescription d = volume::describeVolume(spec, options);
+  VolumeBegin begin{d.synthetic, d.spec, d.type, d.dims, d.spacing, d.info, d.byteSize()};
+  std::string error;
+  const auto send = [&](MessageType type, const std::vector<uint8_t>& payload) {
+    const IoStatus s = sendMessage(mSocket, type, payload, mOptions.sendTimeoutMs, &error);
+    if (s != IoStatus::kOk) fail(where, std::string(ioStatusName(s)) + " " + error);
+  };
+  send(MessageType::kVolumeBegin, encodeVolumeBegin(begin));
+  volume::SampleReport report;
+  if (!d.synthetic) {
+    uint64_t offset = 0;
+    std::vector<uint8_t> payload;
+    const size_t chunk = std::min<size_t>(mOptions.chunkBytes, kMaxChunkBytes);
+    report = volume::streamSamples(d, options, chunk, [&](const void* data, size_t bytes) {
+      payload = encodeVolumeChunkHeader(offset);
+      const auto* p = static_cast<const uint8_t*>(data);
+      payload.insert(payload.end(), p, p + bytes);
+      send(MessageType::kVolumeChunk, payload);
+      offset += bytes;
+    });
+  }
+  send(MessageType::kVolumeEnd, encodeVolumeEnd({begin.byteSize, report.overflowed}));
+  Message reply;
+  const ReceiveResult r = receiveMessage(mSocket, reply, mOptions.volumeReadyTimeoutMs, mOptions.sendTimeoutMs);
+  if (!r.ok()) fail(where, "no answer from the compositors: " + r.reason);
+  if (reply.type == MessageType::kError) fail(where, "compositors refused it: " + decodeError(reply.payload));
+  if (reply.type != MessageType::kVolumeReady)
+    fail(where, std::string("expected volume ready, got ") + messageTypeName(reply.type));
+  return decodeVolumeReady(reply.payload);
+}
+
+void CompositorConnection::setParameters(const RenderParameters& parameters) {
+  // Checked here, so a bad transfer function is the user's error on this side, named here.
+  volume::TransferFunction::parse(parameters.transferFunction, "transfer function");
+  if (!(parameters.quality > 0.0 && parameters.quality <= 16.0))
+    fail("parameters", "quality must be in (0, 16]");
+  if (!(parameters.earlyTermination > 0.0 && parameters.earlyTermination <= 1.0))
+    fail("parameters", "early termination must be in (0, 1]");
+  if (parameters.pipelineDepth < 1 || parameters.pipelineDepth > 8)
+    fail("parameters", "pipeline depth must be 1..8");
+  std::string error;
+  const IoStatus s = sendMessage(mSocket, MessageType::kParameters, encodeParameters(parameters),
+                                 mOptions.sendTimeoutMs, &error);
+  if (s != IoStatus::kOk) fail("parameters", std::string(ioStatusName(s)) + " " + error);
+  mParameters = parameters;
+}
+
+bool CompositorConnection::requestFrame(const FrameRequest& request) {
+  if (!mSocket.valid()) return false;
+  if (mOutstanding.size() >= static_cast<size_t>(mParameters.pipelineDepth)) {
+    mError = "frame " + std::to_string(request.frameId) + " requested with " +
+             std::to_string(mOutstanding.size()) + " outstanding (pipeline depth " +
+             std::to_string(mParameters.pipelineDepth) + ")";
+    return false;
+  }
+  std::string error;
+  const IoStatus s = sendMessage(mSocket, MessageType::kFrameRequest, encodeFrameRequest(request),
+                                 mOptions.sendTimeoutMs, &error);
+  if (s != IoStatus::kOk) {
+    lose(std::string("sending frame request: ") + ioStatusName(s) + " " + error);
+    return false;
+  }
+  mOutstanding.push_back({request.frameId, std::chrono::steady_clock::now()});
+  return true;
+}
+
+FrameStatus CompositorConnection::lose(const std::string& reason) {
+  mError = reason;
+  mSocket.close();
+  mOutstanding.clear();
+  return FrameStatus::kLost;
+}
+
+FrameStatus CompositorConnection::receiveFrame(ReceivedFrame& frame, int timeoutMs) {
+  if (!mSocket.valid()) return FrameStatus::kLost;
+  if (mOutstanding.empty()) {
+    mError = "no frame outstanding";
+    return FrameStatus::kLost;
+  }
+  Message& message = mMessage;
+  const ReceiveResult r = receiveMessage(mSocket, message, timeoutMs, mOptions.sendTimeoutMs);
+  if (r.status == ReceiveStatus::kIdle) return FrameStatus::kTimeout;
+  if (r.status == ReceiveStatus::kClosed) return lose("compositor group closed the connection (did a compositor die?)");
+  if (!r.ok()) return lose(r.reason);
+  if (message.type == MessageType::kError) {
+    std::string reason = "compositor group error";
+    try {
+      reason += ": " + decodeError(message.payload);
+    } catch (const Error&) {
+    }
+    return lose(reason);
+  }
+  if (message.type != MessageType::kFrameReply)
+    return lose(std::string("expected a frame reply, got ") + messageTypeName(message.type));
+  const Pending pending = mOutstanding.front();
+  frame.roundTripMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pending.sent).count();
+  try {
+    FrameReply& reply = mReply;
+    decodeFrameReply(message.payload, reply);
+    if (reply.frameId != pending.frameId)
+      return lose("frame reply " + std::to_string(reply.frameId) + " where frame " +
+                  std::to_string(pending.frameId) + " was due");
+    mOutstanding.pop_front();
+    frame.frameId = reply.frameId;
+    frame.error = reply.error;
+    frame.bytes = message.payload.size();
+    frame.reports = reply.reports;
+    frame.planMs = reply.planMs;
+    frame.rootEncodeMs = reply.rootEncodeMs;
+    frame.groupMs = reply.groupMs;
+    frame.codec = reply.codec;
+    frame.pixelFormat = reply.pixelFormat;
+    if (!reply.error.empty()) return FrameStatus::kOk;
+    const Stopwatch decodeClock;
+    decodeFrameImages(reply, frame, mScratch);
+    frame.decodeMs = decodeClock.elapsedMs();
+    frame.plan = reply.plan;
+  } catch (const Error& e) {
+    return lose(std::string("malformed frame reply: ") + e.what());
+  }
+  return FrameStatus::kOk;
+}
+
+void CompositorConnection::close() {
+  if (!mSocket.valid()) return;
+  sendMessage(mSocket, MessageType::kBye, {}, 1000);
+  mSocket.close();
+}
+
+}  // namespace sw::net

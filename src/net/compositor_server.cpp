@@ -1,0 +1,424 @@
+#include "net/compositor_server.h"
+
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <thread>
+
+#include "compositor/parallel_compositor.h"
+#include "compositor/shear_warp_renderer.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/stopwatch.h"
+#include "net/framing.h"
+#include "net/protocol.h"
+#include "volume/memory_budget.h"
+#include "volume/sample_reader.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_loader.h"
+
+namespace sw::net {
+
+namespace {
+
+namespace swc = sw::compositor;
+
+// What the root broadcasts to its group: one byte of command, then the message's payload.
+enum class Command : uint8_t { kQuit = 0, kVolumeBegin, kVolumeChunk, kVolumeEnd, kParameters, kFrame };
+
+// Replies leave the root from this thread when pipelining, so that the group composites the
+// next frame while the last one is on the wire. Replies keep their order (one FIFO queue).
+class ReplySender {
+ public:
+  ReplySender(TcpSocket& socket, int timeoutMs, size_t depth)
+      : mSocket(socket), mTimeoutMs(timeoutMs), mDepth(depth), mThread([this] { run(); }) {}
+  ~ReplySender() {
+    {
+      const std::lock_guard<std::mutex> lock(mMutex);
+      mStopping = true;
+    }
+    mChanged.notify_all();
+    mThread.join();
+  }
+  // Waits while `depth` replies are queued. False once a send has failed.
+  bool push(std::vector<uint8_t> payload) {
+    std::unique_lock<std::mutex> lock(mMutex);
+    mChanged.wait(lock, [&] { return mQueue.size() < mDepth || !mError.empty(); });
+    if (!mError.empty()) return false;
+    mQueue.push_back(std::move(payload));
+    mChanged.notify_all();
+    return true;
+  }
+  std::string error() {
+    const std::lock_guard<std::mutex> lock(mMutex);
+    return mError;
+  }
+  // A buffer of a reply already sent, for the next reply to write into (empty if none).
+  std::vector<uint8_t> spare() {
+    const std::lock_guard<std::mutex> lock(mMutex);
+    return std::move(mSpare);
+  }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mMutex);
+    for (;;) {
+      mChanged.wait(lock, [&] { return !mQueue.empty() || mStopping; });
+      if (mQueue.empty()) return;  // stopping, and everything queued has been sent
+      std::vector<uint8_t> payload = std::move(mQueue.front());
+      mQueue.pop_front();
+      lock.unlock();
+      std::string error;
+      const IoStatus s = sendMessage(mSocket, MessageType::kFrameReply, payload, mTimeoutMs, &error);
+      lock.lock();
+      if (s != IoStatus::kOk) {
+        mError = std::string("sending a frame reply: ") + ioStatusName(s) + " " + error;
+        mQueue.clear();
+        mChanged.notify_all();
+        return;
+      }
+      mSpare = std::move(payload);
+      mChanged.notify_all();
+    }
+  }
+
+  TcpSocket& mSocket;
+  int mTimeoutMs;
+  size_t mDepth;
+  std::mutex mMutex;
+  std::condition_variable mChanged;
+  std::deque<std::vector<uint8_t>> mQueue;
+  std::vector<uint8_t> mSpare;
+  std::string mError;
+  bool mStopping = false;
+  std::thread mThread;
+};
+
+class GroupSession {
+ public:
+  GroupSession(swc::GroupCommunicator& group, TcpSocket* socket, const ServerOptions& options)
+      : mGroup(group), mSocket(socket), mOptions(options),
+        mTf(volume::TransferFunction::ramp()) {}
+
+  int runRoot();
+  int runMember();
+
+ private:
+  void log(const std::string& line) const {
+    std::fprintf(mOptions.log, "%s: %s\n", mOptions.name.c_str(), line.c_str());
+  }
+  void broadcast(Command command, const std::vector<uint8_t>& payload) {
+    std::vector<uint8_t> bytes(payload.size() + 1);
+    bytes[0] = static_cast<uint8_t>(command);
+    if (!payload.empty()) std::memcpy(bytes.data() + 1, payload.data(), payload.size());
+    mGroup.broadcast(bytes);
+  }
+  // Root: tells the group to stop, with the status every rank returns.
+  int quit(int status) {
+    broadcast(Command::kQuit, {static_cast<uint8_t>(status)});
+    return status;
+  }
+  // Root: tells the pipe why, closes, and tells the group to stop.
+  int refuse(const std::string& reason) {
+    log("closing the connection: " + reason);
+    sendMessage(*mSocket, MessageType::kError, encodeError(reason), 1000);
+    mSocket->close();
+    return quit(1);
+  }
+  // State changes every rank applies identically. Throws sw::Error for a command that cannot
+  // be carried out.
+  void apply(Command command, const uint8_t* payload, size_t size);
+  void frame(const FrameRequest& request, const Stopwatch& arrived);
+  std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
+                                    const Stopwatch& arrived);
+
+  swc::GroupCommunicator& mGroup;
+  TcpSocket* mSocket;
+  ServerOptions mOptions;
+  volume::TransferFunction mTf;
+  RenderParameters mParameters;
+  std::optional<VolumeBegin> mUpload;
+  uint64_t mReceived = 0;
+  std::unique_ptr<volume::Volume> mVolume;
+  std::unique_ptr<swc::ShearWarpRenderer> mRenderer;
+  std::unique_ptr<swc::ParallelCompositor> mParallel;
+  std::unique_ptr<ReplySender> mSender;
+  std::unique_ptr<Progress> mProgress;
+  Stopwatch mLoadClock;
+  // Per-frame buffers kept across frames (each rank is one thread): see codec.h CodecScratch.
+  EncodedSegment mSegment;
+  CodecScratch mScratch;
+  std::vector<uint8_t> mReplyBuffer;
+};
+
+void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
+  const std::vector<uint8_t> bytes(payload, payload + size);
+  switch (command) {
+    case Command::kVolumeBegin: {
+      VolumeBegin begin = decodeVolumeBegin(bytes);
+      mRenderer.reset();
+      mParallel.reset();
+      mVolume.reset();
+      mLoadClock.restart();
+      volume::LoadOptions load;
+      load.progress = false;
+      if (mOptions.memoryBudgetBytes > 0) load.memoryBudgetBytes = mOptions.memoryBudgetBytes;
+      if (begin.synthetic) {
+        if (begin.spec.rfind("synthetic:", 0) != 0)
+          fail("volume begin", "'" + begin.spec + "' is not a synthetic:NAME volume");
+        mVolume = std::make_unique<volume::Volume>(volume::loadVolume(begin.spec, load));
+      } else {
+        volume::checkMemoryBudget(begin.dims, begin.type, load.memoryBudgetBytes,
+                                  "volume " + begin.spec);
+        mVolume = std::make_unique<volume::Volume>(begin.type, begin.dims, begin.spacing);
+        mVolume->info = begin.info;
+        if (mGroup.rank() == 0)
+          mProgress = std::make_unique<Progress>("receiving " + volume::baseName(begin.spec),
+                                                 begin.byteSize);
+      }
+      mReceived = 0;
+      mUpload = std::move(begin);
+      return;
+    }
+    case Command::kVolumeChunk: {
+      const uint64_t offset = decodeVolumeChunkOffset(bytes);
+      const size_t count = size - kChunkHeaderBytes;
+      if (!mUpload || mUpload->synthetic) fail("volume chunk", "no file volume upload in progress");
+      if (offset != mReceived)
+        fail("volume chunk", "offset " + std::to_string(offset) + ", expected " + std::to_string(mReceived));
+      if (count > mUpload->byteSize - mReceived)
+        fail("volume chunk", "samples beyond the volume's " + std::to_string(mUpload->byteSize) + " bytes");
+      std::memcpy(static_cast<uint8_t*>(mVolume->data()) + offset, payload + kChunkHeaderBytes, count);
+      mReceived += count;
+      if (mProgress) mProgress->update(mReceived);
+      return;
+    }
+    case Command::kVolumeEnd: {
+      const VolumeEnd end = decodeVolumeEnd(bytes);
+      if (!mUpload) fail("volume end", "no volume upload in progress");
+      if (!mUpload->synthetic && (end.byteSize != mUpload->byteSize || mReceived != mUpload->byteSize))
+        fail("volume end", "received " + std::to_string(mReceived) + " of " +
+                               std::to_string(mUpload->byteSize) + " bytes");
+      if (!mUpload->synthetic) volume::finishVolume(*mVolume, volume::SampleReport{end.overflowed});
+      mProgress.reset();
+      mUpload.reset();
+      mRenderer = std::make_unique<swc::ShearWarpRenderer>(*mVolume, mTf);
+      mParallel = std::make_unique<swc::ParallelCompositor>(mGroup, *mRenderer);
+      return;
+    }
+    case Command::kParameters: {
+      RenderParameters p = decodeParameters(bytes);
+      if (p.transferFunction != mParameters.transferFunction) {
+        mTf = volume::TransferFunction::parse(p.transferFunction, "parameters: transfer function");
+        if (mRenderer) mRenderer->setTransferFunction(mTf);
+        if (mParallel) mParallel->resetCosts();
+      }
+      mParameters = std::move(p);
+      return;
+    }
+    case Command::kQuit:
+    case Command::kFrame:
+      break;
+  }
+  SW_CHECK(false);
+}
+
+std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
+                                                const swc::ParallelFrame& frame,
+                                                const Stopwatch& arrived) {
+  FrameReply reply;
+  reply.frameId = request.frameId;
+  reply.plan = frame.plan.plan;
+  reply.codec = mParameters.codec;
+  reply.pixelFormat = mParameters.pixelFormat;
+  reply.reports = frame.reports;
+  reply.planMs = frame.planMs;
+  WireWriter w(mSender ? mSender->spare() : std::move(mReplyBuffer));
+  writeFrameReplyHead(w, reply);
+  const std::vector<swc::Factorization>& parts = frame.plan.plan.parts;
+  const Stopwatch encodeClock;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    EncodedPart part{parts[p].imageWidth, parts[p].imageHeight, frame.regions[p], {}};
+    if (mParameters.encodeOnRanks) {
+      // The ranks' blobs are segments in their wire form already: copied in as they are.
+      const auto runs = std::span(frame.encoded).first(frame.encodedRuns);
+      uint32_t count = 0;
+      for (const swc::EncodedRun& run : runs) count += run.run.part == static_cast<int>(p) ? 1 : 0;
+      writePartHead(w, part, count);
+      for (const swc::EncodedRun& run : runs)
+        if (run.run.part == static_cast<int>(p)) w.raw(run.bytes.data(), run.bytes.size());
+    } else {
+      writePartHead(w, part, 1);
+      encodeRegion(mParallel->images()[p], frame.regions[p], mParameters.codec,
+                   mParameters.pixelFormat, mSegment, mScratch);
+      writeSegment(w, mSegment);
+    }
+  }
+  reply.rootEncodeMs = mParameters.encodeOnRanks ? 0.0 : encodeClock.elapsedMs();
+  reply.groupMs = arrived.elapsedMs();
+  writeFrameReplyTail(w, reply);
+  if (w.data().size() > maxPayload(MessageType::kFrameReply)) {
+    FrameReply tooLarge;
+    tooLarge.frameId = request.frameId;
+    tooLarge.error = "frame reply of " + std::to_string(w.data().size()) +
+                     " bytes is over the protocol's limit; use a window codec or a lower quality";
+    return encodeFrameReply(tooLarge);
+  }
+  return w.take();
+}
+
+void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
+  swc::ParallelSettings settings;
+  settings.quality = mParameters.quality;
+  settings.options.interpolation = mParameters.interpolation;
+  settings.options.earlyTermination = static_cast<float>(mParameters.earlyTermination);
+  settings.options.opacityCorrection = mParameters.opacityCorrection;
+  settings.partition = mParameters.partition;
+  const Codec codec = mParameters.codec;
+  const PixelFormat format = mParameters.pixelFormat;
+  const swc::SectionEncoder encoder = [this, codec, format](const swc::IntermediateImage& image,
+                                                            int, const swc::PixelWindow& window,
+                                                            std::vector<uint8_t>& out) {
+    encodeRegion(image, window, codec, format, mSegment, mScratch);
+    WireWriter w(std::move(out));
+    writeSegment(w, mSegment);
+    out = w.take();
+  };
+  std::vector<uint8_t> payload;
+  try {
+    const swc::ParallelFrame& f = mParallel->compositeFrame(
+        request.view, request.screenWindow, settings,
+        mParameters.encodeOnRanks ? &encoder : nullptr);
+    if (mGroup.rank() != 0) return;
+    payload = replyPayload(request, f, arrived);
+  } catch (const Error& e) {
+    // planFrame is deterministic: every rank refuses the same view, so none is left waiting.
+    if (mGroup.rank() != 0) return;
+    FrameReply failed;
+    failed.frameId = request.frameId;
+    failed.error = e.what();
+    payload = encodeFrameReply(failed);
+  }
+  if (mSender) {
+    mSender->push(std::move(payload));
+  } else {
+    std::string error;
+    sendMessage(*mSocket, MessageType::kFrameReply, payload, mOptions.sendTimeoutMs, &error);
+    mReplyBuffer = std::move(payload);
+  }
+}
+
+int GroupSession::runRoot() {
+  for (;;) {
+    if (mSender && !mSender->error().empty()) {
+      log(mSender->error());
+      mSocket->close();
+      return quit(1);
+    }
+    Message message;
+    const ReceiveResult r = receiveMessage(*mSocket, message, 1000, mOptions.messageTimeoutMs);
+    if (r.status == ReceiveStatus::kIdle) continue;
+    if (r.status == ReceiveStatus::kClosed) {
+      log("the pipe closed the connection; exiting");
+      mSender.reset();
+      return quit(0);
+    }
+    if (!r.ok()) return refuse(r.reason);
+    const Stopwatch arrived;
+    Command command;
+    switch (message.type) {
+      case MessageType::kBye:
+        mSender.reset();  // sends what is queued first
+        return quit(0);
+      case MessageType::kVolumeBegin:
+        if (mUpload) return refuse("volume begin during another volume upload");
+        command = Command::kVolumeBegin;
+        break;
+      case MessageType::kVolumeChunk:
+        if (message.payload.size() < kChunkHeaderBytes) return refuse("volume chunk: no offset");
+        command = Command::kVolumeChunk;
+        break;
+      case MessageType::kVolumeEnd:
+        command = Command::kVolumeEnd;
+        break;
+      case MessageType::kParameters:
+        command = Command::kParameters;
+        break;
+      case MessageType::kFrameRequest:
+        command = Command::kFrame;
+        break;
+      default:
+        return refuse(std::string("unexpected ") + messageTypeName(message.type) + " message");
+    }
+    if (command == Command::kFrame) {
+      FrameRequest request;
+      try {
+        if (!mParallel) fail("frame request", "no volume has been loaded yet");
+        request = decodeFrameRequest(message.payload);
+      } catch (const Error& e) {
+        return refuse(e.what());
+      }
+      const size_t depth = static_cast<size_t>(mParameters.pipelineDepth);
+      if (depth > 1 && !mSender)
+        mSender = std::make_unique<ReplySender>(*mSocket, mOptions.sendTimeoutMs, depth);
+      if (depth == 1) mSender.reset();
+      broadcast(Command::kFrame, message.payload);
+      frame(request, arrived);
+      continue;
+    }
+    // The root applies a command first: if it cannot, the group never sees it.
+    try {
+      apply(command, message.payload.data(), message.payload.size());
+    } catch (const Error& e) {
+      return refuse(e.what());
+    }
+    broadcast(command, message.payload);
+    if (command == Command::kVolumeEnd) {
+      VolumeReady ready{mVolume->dims(), mVolume->spacing(), mVolume->type(),
+                        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
+                        mLoadClock.elapsedMs(), mVolume->info.note};
+      sendMessage(*mSocket, MessageType::kVolumeReady, encodeVolumeReady(ready),
+                  mOptions.sendTimeoutMs);
+    }
+  }
+}
+
+int GroupSession::runMember() {
+  for (;;) {
+    std::vector<uint8_t> bytes;
+    mGroup.broadcast(bytes);
+    SW_CHECK(!bytes.empty());
+    const auto command = static_cast<Command>(bytes[0]);
+    if (command == Command::kQuit) return bytes.size() > 1 ? bytes[1] : 0;
+    if (command == Command::kFrame) {
+      const std::vector<uint8_t> payload(bytes.begin() + 1, bytes.end());
+      frame(decodeFrameRequest(payload), Stopwatch());
+      continue;
+    }
+    try {
+      apply(command, bytes.data() + 1, bytes.size() - 1);
+    } catch (const Error& e) {
+      // The root carried this command out; a rank that cannot (its own memory budget) would
+      // leave the group inconsistent, so the job ends.
+      mGroup.abort(std::string("rank ") + std::to_string(mGroup.rank()) + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+int serveGroup(compositor::GroupCommunicator& group, TcpSocket* socket,
+               const ServerOptions& options) {
+  GroupSession session(group, socket, options);
+  if (group.rank() == 0) {
+    SW_CHECK(socket != nullptr);
+    return session.runRoot();
+  }
+  return session.runMember();
+}
+
+}  // namespace sw::net

@@ -1,0 +1,59 @@
+#pragma once
+// Length-prefixed messages over one TCP socket. Every message is a 12-byte header
+//   magic "SWNP" (u32 0x504e5753), version u16, type u16, payload length u32
+// (little-endian) followed by the payload. The receiver checks the magic, the version, that
+// the type is known and that the length is within that type's limit before it allocates
+// anything, so a stray or malicious peer can make it allocate at most one message's limit.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "net/socket.h"
+
+namespace sw::net {
+
+constexpr uint32_t kMagic = 0x504e5753;  // "SWNP" as little-endian bytes
+constexpr uint16_t kProtocolVersion = 1;
+constexpr size_t kHeaderBytes = 12;
+
+enum class MessageType : uint16_t {
+  kHello = 1,          // dialer -> acceptor: token, role, group
+  kWelcome = 2,        // acceptor -> dialer: accepted
+  kError = 3,          // either way, then the sender closes: the reason
+  kBye = 4,            // display -> compositors: end of session, exit cleanly
+  kVolumeBegin = 5,    // display -> compositors
+  kVolumeChunk = 6,    // display -> compositors: offset, samples
+  kVolumeEnd = 7,      // display -> compositors
+  kVolumeReady = 8,    // compositors -> display: loaded, with its memory use
+  kParameters = 9,     // display -> compositors: TF and every rendering setting
+  kFrameRequest = 10,  // display -> compositors
+  kFrameReply = 11,    // compositors -> display
+};
+const char* messageTypeName(MessageType type);  // "hello", ...; "unknown" otherwise
+// The largest payload a message of this type may have (0 for an unknown type).
+uint32_t maxPayload(MessageType type);
+
+struct Message {
+  MessageType type = MessageType::kError;
+  std::vector<uint8_t> payload;
+};
+
+// kIdle: nothing arrived within waitMs (not an error); kTimeout: a message started but did
+// not finish in time (the connection is then out of step and must be closed).
+enum class ReceiveStatus { kOk, kIdle, kTimeout, kClosed, kMalformed, kError };
+
+struct ReceiveResult {
+  ReceiveStatus status = ReceiveStatus::kOk;
+  std::string reason;  // for anything but kOk: what happened, for the log
+  bool ok() const { return status == ReceiveStatus::kOk; }
+};
+
+// waitMs bounds the wait for the first byte (-1: forever, for an idle server); once a
+// message has started, the rest must arrive within messageMs.
+ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs);
+// The payload must be within maxPayload(type) (a programming error otherwise).
+IoStatus sendMessage(TcpSocket& socket, MessageType type, const std::vector<uint8_t>& payload,
+                     int timeoutMs, std::string* error = nullptr);
+
+}  // namespace sw::net

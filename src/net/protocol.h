@@ -1,0 +1,156 @@
+#pragma once
+// The messages between a display pipe and its compositor group (framing.h carries them).
+// Session, in order:
+//   dialer -> acceptor   hello (token, role, group); acceptor -> dialer   welcome or error
+//   display -> group     volume begin, volume chunk x n (consecutive offsets), volume end
+//   group -> display     volume ready (or error)
+//   display -> group     parameters (before the first frame, and whenever one changes)
+//   display -> group     frame request x n; group -> display frame reply x n, in request order
+//   display -> group     bye (or just closing the socket): the group exits cleanly
+// Anything else (a frame before a volume, a chunk out of order, a second hello) is a
+// protocol error: the receiver logs it, sends an error message and closes the connection.
+//
+// Every decode function validates what came over the network and throws sw::Error naming
+// the message and the field; every length and count is bounded before anything is sized by
+// it. Limits below are generous for any real installation and small enough that a bad peer
+// cannot make either side allocate more than a frame's worth of memory.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compositor/parallel_compositor.h"
+#include "compositor/shear_warp_renderer.h"
+#include "compositor/view_spec.h"
+#include "net/codec.h"
+#include "net/wire.h"
+#include "volume/volume.h"
+
+namespace sw::net {
+
+constexpr int kMaxImageExtent = 16384;                    // screen and intermediate, each axis
+constexpr int64_t kMaxPartPixels = int64_t{4096} * 4096;  // one intermediate image
+constexpr int kMaxParts = 6;                              // pyramids of a view
+constexpr int kMaxSegments = 65536;                       // per part
+constexpr int kMaxGroupSize = 65536;
+constexpr size_t kMaxTextBytes = 4096;  // names, paths, notes, reasons
+constexpr size_t kMaxTransferFunctionBytes = 1 << 20;
+constexpr uint32_t kMaxChunkBytes = 16u << 20;
+
+enum class Role : uint8_t { kCompositor = 1, kDisplay = 2 };
+
+struct Hello {
+  std::string token;
+  Role role = Role::kCompositor;
+  int32_t groupIndex = 0, groupCount = 1, groupSize = 1;
+  std::string host;
+};
+
+struct Welcome {
+  Role role = Role::kDisplay;
+};
+
+struct VolumeBegin {
+  bool synthetic = false;  // the group generates `spec` itself; no chunks follow
+  std::string spec;
+  volume::SampleType type = volume::SampleType::kUint8;
+  volume::Dims dims;
+  glm::dvec3 spacing{1.0};
+  volume::VolumeInfo info;
+  uint64_t byteSize = 0;  // of the samples that follow
+};
+
+struct VolumeReady {
+  volume::Dims dims;
+  glm::dvec3 spacing{1.0};
+  volume::SampleType type = volume::SampleType::kUint8;
+  uint64_t bytesPerRank = 0;
+  double loadMs = 0.0;
+  std::string note;  // the loaded volume's info.note (conversions, non-finite samples)
+};
+
+// Every setting the compositors use, sent whole so that a change is one message.
+struct RenderParameters {
+  std::string transferFunction = "ramp";  // TransferFunction text (inline or file contents)
+  compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
+  double quality = 1.0;            // 0 < q <= 16
+  double earlyTermination = 0.99;  // (0, 1]
+  bool opacityCorrection = true;
+  Codec codec = Codec::kRleWindow;
+  PixelFormat pixelFormat = PixelFormat::kFloat32;
+  compositor::PartitionMode partition = compositor::PartitionMode::kEqual;
+  bool encodeOnRanks = true;  // each rank encodes its own section (the paper's future work)
+  // Frame requests the display may have outstanding; above 1 the root sends replies from a
+  // thread while the group composites the next frame (latency hiding).
+  int32_t pipelineDepth = 1;  // 1..8
+};
+
+struct FrameRequest {
+  uint64_t frameId = 0;
+  compositor::ViewSpec view;
+  std::optional<compositor::PixelWindow> screenWindow;  // the part of the screen to cover
+};
+
+// One part's encoded image as it travels.
+struct EncodedPart {
+  int32_t width = 0, height = 0;         // the intermediate image
+  compositor::PixelWindow region;        // composited rows x columns
+  std::vector<EncodedSegment> segments;  // in row order, inside the region
+};
+
+struct FrameReply {
+  uint64_t frameId = 0;
+  std::string error;  // empty: a frame; else why the compositors could not render it
+  compositor::ViewPlan plan;
+  Codec codec = Codec::kRaw;
+  PixelFormat pixelFormat = PixelFormat::kFloat32;
+  std::vector<EncodedPart> parts;
+  std::vector<compositor::RankReport> reports;  // rank order
+  double planMs = 0.0;
+  double rootEncodeMs = 0.0;  // serial encoding on the root (when ranks do not encode)
+  double groupMs = 0.0;       // from the request's arrival to the reply's first byte
+};
+
+std::vector<uint8_t> encodeHello(const Hello& m);
+Hello decodeHello(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeWelcome(const Welcome& m);
+Welcome decodeWelcome(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeError(const std::string& reason);
+std::string decodeError(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeVolumeBegin(const VolumeBegin& m);
+VolumeBegin decodeVolumeBegin(const std::vector<uint8_t>& payload);
+// Chunk: u64 offset, then the samples (the rest of the payload).
+std::vector<uint8_t> encodeVolumeChunkHeader(uint64_t offset);
+uint64_t decodeVolumeChunkOffset(const std::vector<uint8_t>& payload);
+constexpr size_t kChunkHeaderBytes = 8;
+// End: the byte count sent, and how many float64 samples overflowed float32 on the way (the
+// receiver's Volume notes it, as loading the file would).
+struct VolumeEnd {
+  uint64_t byteSize = 0;
+  uint64_t overflowed = 0;
+};
+std::vector<uint8_t> encodeVolumeEnd(const VolumeEnd& m);
+VolumeEnd decodeVolumeEnd(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeVolumeReady(const VolumeReady& m);
+VolumeReady decodeVolumeReady(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeParameters(const RenderParameters& m);
+RenderParameters decodeParameters(const std::vector<uint8_t>& payload);
+std::vector<uint8_t> encodeFrameRequest(const FrameRequest& m);
+FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload);
+
+// A frame reply is written in pieces, so that sections encoded on the ranks are copied into
+// the payload once, as they arrive.
+void writeFrameReplyHead(WireWriter& w, const FrameReply& m);  // id .. codec, part count
+void writePartHead(WireWriter& w, const EncodedPart& part, uint32_t segments);
+// A segment as it travels: window (4 x i32), u32 length, bytes. Ranks produce exactly this.
+void writeSegment(WireWriter& w, const EncodedSegment& segment);
+std::vector<uint8_t> segmentBytes(const EncodedSegment& segment);
+void writeFrameReplyTail(WireWriter& w, const FrameReply& m);  // reports and timings
+std::vector<uint8_t> encodeFrameReply(const FrameReply& m);    // all of the above
+FrameReply decodeFrameReply(const std::vector<uint8_t>& payload);
+// Into `reply`, reusing its vectors' capacity (segment bytes above all) across frames.
+void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& reply);
+
+}  // namespace sw::net

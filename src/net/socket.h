@@ -1,0 +1,72 @@
+#pragma once
+// TCP sockets with deadlines: every blocking call takes a timeout, so neither end can hang
+// on a peer that stopped answering (tests use loopback and port 0). Listeners bind to
+// loopback unless an address is configured. SIGPIPE is never raised (MSG_NOSIGNAL): a lost
+// peer is a status, not a signal.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace sw::net {
+
+enum class IoStatus { kOk, kTimeout, kClosed, kError };
+const char* ioStatusName(IoStatus status);
+
+class TcpSocket {
+ public:
+  TcpSocket() = default;
+  explicit TcpSocket(int fd);
+  ~TcpSocket();
+  TcpSocket(TcpSocket&& other) noexcept;
+  TcpSocket& operator=(TcpSocket&& other) noexcept;
+  TcpSocket(const TcpSocket&) = delete;
+  TcpSocket& operator=(const TcpSocket&) = delete;
+
+  // Throws sw::Error "connect HOST:PORT: reason" (unresolvable, refused, timed out).
+  static TcpSocket connect(const std::string& host, int port, int timeoutMs);
+
+  bool valid() const { return mFd >= 0; }
+  // All `size` bytes, or a status saying why not; `error` gets the system's reason.
+  IoStatus sendAll(const void* data, size_t size, int timeoutMs, std::string* error = nullptr);
+  IoStatus receiveAll(void* data, size_t size, int timeoutMs, std::string* error = nullptr);
+  // Waits until a byte (or the peer's close) can be read; timeoutMs < 0 waits forever.
+  IoStatus waitReadable(int timeoutMs);
+  // Stops both directions, so a thread blocked on this socket wakes up.
+  void shutdown();
+  void close();
+  std::string peerName() const;  // "127.0.0.1:40312"
+
+ private:
+  int mFd = -1;
+};
+
+class TcpListener {
+ public:
+  // address: a numeric IPv4 address or host name to bind ("127.0.0.1" by default, "0.0.0.0"
+  // for every interface); port 0 picks a free port. Throws sw::Error naming address and port.
+  explicit TcpListener(int port = 0, const std::string& address = "127.0.0.1");
+  ~TcpListener();
+  TcpListener(const TcpListener&) = delete;
+  TcpListener& operator=(const TcpListener&) = delete;
+  int port() const { return mPort; }
+  const std::string& address() const { return mAddress; }
+  // The next connection, or nothing when none arrived within timeoutMs.
+  std::optional<TcpSocket> accept(int timeoutMs);
+
+ private:
+  int mFd = -1;
+  int mPort = 0;
+  std::string mAddress;
+};
+
+// "HOST:PORT" -> host and port; throws sw::Error naming `where` for a malformed endpoint.
+// Port 0 ("any free port") only where the caller listens.
+struct Endpoint {
+  std::string host;
+  int port = 0;
+};
+Endpoint parseEndpoint(const std::string& text, const std::string& where, bool listening = false);
+
+}  // namespace sw::net

@@ -1,0 +1,158 @@
+// Distributed equals serial, without mpirun: a group of 1 to 4 rank threads serves frames
+// over loopback, and every decoded intermediate image and the warped screen image must equal
+// the single-process renderer's (renderFrame) bit for bit, for every partition mode, codec
+// and encoding place. Oracle: renderFrame, itself checked against the reference ray caster
+// (tests/unit/compositor); float32 codecs are lossless, so any difference is a bug.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "compositor/frame_renderer.h"
+#include "compositor/shear_warp_renderer.h"
+#include "local_session.h"
+#include "test_support.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_loader.h"
+
+namespace sw::net {
+namespace {
+
+namespace swc = sw::compositor;
+
+constexpr const char* kVolume = "synthetic:engine:64x64x28";
+constexpr const char* kTf = "0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9";
+
+CameraSpec orbitCamera(double degrees, double distance = 2.8) {
+  CameraSpec camera;
+  const double a = degrees * 3.14159265358979323846 / 180.0;
+  camera.eye = {distance * std::sin(a), 0.3, distance * std::cos(a)};
+  return camera;
+}
+
+bool sameBits(const swc::IntermediateImage& a, const swc::IntermediateImage& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
+}
+
+bool sameBits(const Image& a, const Image& b) {
+  if (a.width() != b.width() || a.height() != b.height()) return false;
+  for (int y = 0; y < a.height(); ++y)
+    if (std::memcmp(&a.at(0, y), &b.at(0, y), sizeof(glm::vec4) * static_cast<size_t>(a.width())) != 0)
+      return false;
+  return true;
+}
+
+struct Serial {
+  volume::Volume volume = volume::loadVolume(kVolume, {});
+  volume::TransferFunction tf = volume::TransferFunction::parse(kTf);
+  swc::ShearWarpRenderer renderer{volume, tf};
+  swc::FrameBuffers buffers;
+  swc::FrameResult render(const CameraSpec& camera, int size) {
+    swc::FrameSettings settings;
+    settings.width = settings.height = size;
+    return swc::renderFrame(renderer, camera, settings, buffers);
+  }
+};
+
+RenderParameters parametersFor(Codec codec, swc::PartitionMode partition, bool encodeOnRanks) {
+  RenderParameters p;
+  p.transferFunction = kTf;
+  p.codec = codec;
+  p.partition = partition;
+  p.encodeOnRanks = encodeOnRanks;
+  return p;
+}
+
+class SessionMatrix : public testing::TestWithParam<int> {};
+
+TEST_P(SessionMatrix, EveryCodecAndPartitionReproducesTheSerialImage) {
+  const int ranks = GetParam();
+  Serial serial;
+  test::LocalSession session(ranks);
+  CompositorConnection& link = session.connection();
+  const VolumeReady ready = link.uploadVolume(kVolume, {});
+  EXPECT_EQ(ready.dims, serial.volume.dims());
+  EXPECT_EQ(ready.note, serial.volume.info.note);
+  uint64_t id = 0;
+  for (Codec codec : {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window, Codec::kZstdWindow}) {
+    for (swc::PartitionMode partition : {swc::PartitionMode::kEqual, swc::PartitionMode::kCost}) {
+      for (bool onRanks : {false, true}) {
+        link.setParameters(parametersFor(codec, partition, onRanks));
+        // Three frames: the cost partition only differs from the equal one from frame 2 on.
+        // The third view puts the eye inside the volume (a split view with several parts).
+        for (int f = 0; f < 3; ++f) {
+          const CameraSpec camera = f < 2 ? orbitCamera(37.0 * f + 10.0) : orbitCamera(20.0, 0.2);
+          const int size = 96;
+          const swc::FrameResult expected = serial.render(camera, size);
+          // The oracle is not trivial: content on screen, and the inside view is split.
+          ASSERT_GT(expected.stats.samples, 1000);
+          if (f == 2) {
+            ASSERT_GT(expected.plan.parts.size(), 1u);
+          }
+          ASSERT_TRUE(link.requestFrame({++id, swc::viewSpecOf(camera, size, size), {}}));
+          ReceivedFrame frame;
+          ASSERT_EQ(link.receiveFrame(frame, 20000), FrameStatus::kOk) << link.lastError();
+          ASSERT_TRUE(frame.error.empty()) << frame.error;
+          EXPECT_EQ(frame.frameId, id);
+          ASSERT_EQ(frame.images.size(), serial.buffers.intermediate.size());
+          for (size_t p = 0; p < frame.images.size(); ++p)
+            EXPECT_TRUE(sameBits(frame.images[p], serial.buffers.intermediate[p]))
+                << codecName(codec) << " " << swc::partitionModeName(partition) << " ranks "
+                << ranks << " on ranks " << onRanks << " frame " << f << " part " << p;
+          const Image warped = swc::warpPlanToScreen(frame.plan, frame.images, size, size, glm::dvec3(0.0));
+          EXPECT_TRUE(sameBits(warped, serial.buffers.screen));
+          ASSERT_EQ(frame.reports.size(), static_cast<size_t>(ranks));
+          int64_t rows = 0;
+          for (const swc::RankReport& r : frame.reports) rows += r.rows;
+          int64_t expectedRows = 0;
+          for (const swc::Factorization& part : expected.plan.parts) expectedRows += part.imageHeight;
+          EXPECT_EQ(rows, expectedRows);
+        }
+      }
+    }
+  }
+  const std::vector<int> status = session.finish();
+  for (int s : status) EXPECT_EQ(s, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ranks, SessionMatrix, testing::Values(1, 2, 3, 4));
+
+// A file volume that converts on loading (float64 with overflow and NaN) arrives as loading
+// it here would make it: same note, same pixels. Oracle: loadVolume + renderFrame.
+TEST(Session, StreamedConversionsArriveAsLoadingWouldMakeThem) {
+  test::ScratchDir scratch;
+  const std::string path = scratch.file("values.nrrd");
+  std::string bytes = "NRRD0004\ntype: double\ndimension: 3\nsizes: 8 7 6\nencoding: raw\nendian: little\n\n";
+  for (int i = 0; i < 8 * 7 * 6; ++i) {
+    double v = std::sin(i * 0.37) * 100.0;
+    if (i == 5) v = 1e300;       // beyond float32: +Inf
+    if (i == 77) v = std::nan("");
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  test::writeText(path, bytes);
+  const volume::Volume local = volume::loadVolume(path, {});
+  ASSERT_FALSE(local.info.note.empty());
+  test::LocalSession session(2);
+  CompositorConnection& link = session.connection();
+  const VolumeReady ready = link.uploadVolume(path, {});
+  EXPECT_EQ(ready.note, local.info.note);
+  EXPECT_EQ(ready.type, volume::SampleType::kFloat32);
+  RenderParameters p;
+  p.transferFunction = kTf;
+  link.setParameters(p);
+  const CameraSpec camera = orbitCamera(25.0);
+  swc::ShearWarpRenderer renderer(local, volume::TransferFunction::parse(kTf));
+  swc::FrameBuffers buffers;
+  swc::FrameSettings settings;
+  settings.width = settings.height = 64;
+  swc::renderFrame(renderer, camera, settings, buffers);
+  ASSERT_TRUE(link.requestFrame({1, swc::viewSpecOf(camera, 64, 64), {}}));
+  ReceivedFrame frame;
+  ASSERT_EQ(link.receiveFrame(frame, 20000), FrameStatus::kOk) << link.lastError();
+  ASSERT_EQ(frame.images.size(), buffers.intermediate.size());
+  for (size_t i = 0; i < frame.images.size(); ++i) EXPECT_TRUE(sameBits(frame.images[i], buffers.intermediate[i]));
+}
+
+}  // namespace
+}  // namespace sw::net

@@ -1,0 +1,217 @@
+// The wire protocol. Oracles: a message decodes to exactly what was encoded (every field);
+// each kind of malformed payload (truncated at every byte, trailing bytes, out-of-range and
+// non-finite values) is one sw::Error naming the message and the field.
+
+#include "net/protocol.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "compositor/camera_matrices.h"
+#include "core/error.h"
+
+namespace sw::net {
+namespace {
+
+namespace swc = sw::compositor;
+
+// Every prefix of a valid payload is refused, and so is the payload with a byte appended.
+template <class Decode>
+void expectTruncationsRefused(const std::vector<uint8_t>& payload, Decode decode) {
+  for (size_t n = 0; n < payload.size(); ++n) {
+    const std::vector<uint8_t> prefix(payload.begin(), payload.begin() + static_cast<long>(n));
+    EXPECT_THROW(decode(prefix), Error) << "prefix of " << n << " bytes";
+  }
+  std::vector<uint8_t> longer = payload;
+  longer.push_back(0);
+  EXPECT_THROW(decode(longer), Error);
+}
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Protocol, HelloRoundTripAndTruncations) {
+  const Hello hello{"00112233445566778899aabbccddeeff", Role::kCompositor, 2, 3, 4, "node7"};
+  const std::vector<uint8_t> bytes = encodeHello(hello);
+  const Hello back = decodeHello(bytes);
+  EXPECT_EQ(back.token, hello.token);
+  EXPECT_EQ(back.role, hello.role);
+  EXPECT_EQ(back.groupIndex, 2);
+  EXPECT_EQ(back.groupCount, 3);
+  EXPECT_EQ(back.groupSize, 4);
+  EXPECT_EQ(back.host, "node7");
+  expectTruncationsRefused(bytes, decodeHello);
+  Hello bad = hello;
+  bad.groupIndex = 3;  // index must be below the count
+  EXPECT_NE(messageOf([&] { decodeHello(encodeHello(bad)); }).find("group index"), std::string::npos);
+}
+
+TEST(Protocol, ParametersRoundTripAndRanges) {
+  RenderParameters p;
+  p.transferFunction = "0:0:0:0:0,1:1:0.5:0.25:0.75";
+  p.interpolation = swc::Interpolation::kNearest;
+  p.quality = 1.75;
+  p.earlyTermination = 0.95;
+  p.opacityCorrection = false;
+  p.codec = Codec::kZstdWindow;
+  p.pixelFormat = PixelFormat::kFloat16;
+  p.partition = swc::PartitionMode::kCost;
+  p.encodeOnRanks = false;
+  p.pipelineDepth = 3;
+  const std::vector<uint8_t> bytes = encodeParameters(p);
+  const RenderParameters back = decodeParameters(bytes);
+  EXPECT_EQ(back.transferFunction, p.transferFunction);
+  EXPECT_EQ(back.interpolation, p.interpolation);
+  EXPECT_EQ(back.quality, p.quality);
+  EXPECT_EQ(back.earlyTermination, p.earlyTermination);
+  EXPECT_EQ(back.opacityCorrection, p.opacityCorrection);
+  EXPECT_EQ(back.codec, p.codec);
+  EXPECT_EQ(back.pixelFormat, p.pixelFormat);
+  EXPECT_EQ(back.partition, p.partition);
+  EXPECT_EQ(back.encodeOnRanks, p.encodeOnRanks);
+  EXPECT_EQ(back.pipelineDepth, 3);
+  expectTruncationsRefused(bytes, decodeParameters);
+  for (double q : {0.0, -1.0, 17.0, std::nan(""), HUGE_VAL}) {
+    RenderParameters bad = p;
+    bad.quality = q;
+    EXPECT_NE(messageOf([&] { decodeParameters(encodeParameters(bad)); }).find("quality"),
+              std::string::npos) << q;
+  }
+  RenderParameters badDepth = p;
+  badDepth.pipelineDepth = 9;
+  EXPECT_NE(messageOf([&] { decodeParameters(encodeParameters(badDepth)); }).find("pipeline depth"),
+            std::string::npos);
+  std::vector<uint8_t> badCodec = bytes;
+  badCodec[4 + p.transferFunction.size() + 1 + 8 + 8 + 1] = 9;  // the codec byte
+  EXPECT_NE(messageOf([&] { decodeParameters(badCodec); }).find("codec"), std::string::npos);
+}
+
+TEST(Protocol, FrameRequestRoundTripAndBadViews) {
+  CameraSpec camera;
+  camera.near = 0.5;
+  FrameRequest request{77, swc::viewSpecOf(camera, 640, 480), swc::PixelWindow{10, 20, 300, 400}};
+  const std::vector<uint8_t> bytes = encodeFrameRequest(request);
+  const FrameRequest back = decodeFrameRequest(bytes);
+  EXPECT_EQ(back.frameId, 77u);
+  EXPECT_EQ(back.view.eyeWorld, request.view.eyeWorld);
+  EXPECT_EQ(back.view.clipFromRelative, request.view.clipFromRelative);
+  ASSERT_TRUE(back.view.halfSpaceRelative.has_value());
+  EXPECT_EQ(*back.view.halfSpaceRelative, *request.view.halfSpaceRelative);
+  EXPECT_EQ(back.view.width, 640);
+  EXPECT_EQ(back.view.height, 480);
+  ASSERT_TRUE(back.screenWindow.has_value());
+  EXPECT_EQ(back.screenWindow->x1, 300);
+  expectTruncationsRefused(bytes, decodeFrameRequest);
+
+  FrameRequest nonFinite = request;
+  nonFinite.view.clipFromRelative[1][2] = NAN;
+  EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(nonFinite)); }).find("clip from relative"),
+            std::string::npos);
+  FrameRequest outside = request;
+  outside.screenWindow = swc::PixelWindow{0, 0, 641, 10};
+  EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(outside)); }).find("screen window"),
+            std::string::npos);
+  FrameRequest huge = request;
+  huge.view.width = kMaxImageExtent + 1;
+  EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(huge)); }).find("width"),
+            std::string::npos);
+}
+
+TEST(Protocol, VolumeBeginChecksSizes) {
+  VolumeBegin begin;
+  begin.spec = "/data/ct.nrrd";
+  begin.type = volume::SampleType::kUint16;
+  begin.dims = {10, 20, 30};
+  begin.spacing = {1.0, 0.5, 2.0};
+  begin.info.source = "/data/ct.nrrd";
+  begin.info.format = "nrrd";
+  begin.byteSize = 10 * 20 * 30 * 2;
+  const std::vector<uint8_t> bytes = encodeVolumeBegin(begin);
+  const VolumeBegin back = decodeVolumeBegin(bytes);
+  EXPECT_EQ(back.dims, begin.dims);
+  EXPECT_EQ(back.spacing, begin.spacing);
+  EXPECT_EQ(back.type, begin.type);
+  EXPECT_EQ(back.info.format, "nrrd");
+  expectTruncationsRefused(bytes, decodeVolumeBegin);
+  VolumeBegin wrongSize = begin;
+  wrongSize.byteSize += 1;
+  EXPECT_NE(messageOf([&] { decodeVolumeBegin(encodeVolumeBegin(wrongSize)); }).find("byte size"),
+            std::string::npos);
+  VolumeBegin overflow = begin;
+  overflow.dims = {int64_t{1} << 31, int64_t{1} << 31, int64_t{1} << 31};
+  EXPECT_THROW(decodeVolumeBegin(encodeVolumeBegin(overflow)), Error);
+  VolumeBegin badSpacing = begin;
+  badSpacing.spacing.y = 0.0;
+  EXPECT_NE(messageOf([&] { decodeVolumeBegin(encodeVolumeBegin(badSpacing)); }).find("spacing"),
+            std::string::npos);
+}
+
+FrameReply sampleReply() {
+  FrameReply reply;
+  reply.frameId = 9;
+  swc::Factorization f;
+  f.imageWidth = 6;
+  f.imageHeight = 4;
+  f.shearI = 0.25;
+  f.screenFromIntermediate = glm::dmat3(2.0);
+  reply.plan.parts = {f};
+  reply.plan.single = true;
+  reply.plan.partOfPyramid = {0, -1, -1, -1, -1, -1};
+  reply.codec = Codec::kRaw;
+  EncodedPart part{6, 4, {1, 1, 5, 3}, {}};
+  swc::IntermediateImage image(6, 4);
+  image.row(2)[3] = glm::vec4(0.5f, 0.25f, 0.125f, 0.75f);
+  part.segments.push_back(encodeRegion(image, {1, 1, 5, 3}, Codec::kRaw, PixelFormat::kFloat32));
+  reply.parts = {part};
+  swc::RankReport report;
+  report.rows = 4;
+  report.compositeMs = 1.5;
+  reply.reports = {report};
+  reply.groupMs = 3.0;
+  return reply;
+}
+
+TEST(Protocol, FrameReplyRoundTripAndBounds) {
+  const FrameReply reply = sampleReply();
+  const std::vector<uint8_t> bytes = encodeFrameReply(reply);
+  const FrameReply back = decodeFrameReply(bytes);
+  EXPECT_EQ(back.frameId, 9u);
+  ASSERT_EQ(back.plan.parts.size(), 1u);
+  EXPECT_EQ(back.plan.parts[0].shearI, 0.25);
+  EXPECT_EQ(back.plan.parts[0].screenFromIntermediate, glm::dmat3(2.0));
+  ASSERT_EQ(back.parts.size(), 1u);
+  ASSERT_EQ(back.parts[0].segments.size(), 1u);
+  EXPECT_EQ(back.parts[0].segments[0].bytes, reply.parts[0].segments[0].bytes);
+  ASSERT_EQ(back.reports.size(), 1u);
+  EXPECT_EQ(back.reports[0].compositeMs, 1.5);
+  EXPECT_EQ(back.groupMs, 3.0);
+  expectTruncationsRefused(bytes, [](const std::vector<uint8_t>& b) { return decodeFrameReply(b); });
+
+  FrameReply outside = reply;
+  outside.parts[0].segments[0].window = {0, 0, 4, 2};  // starts outside the region
+  EXPECT_NE(messageOf([&] { decodeFrameReply(encodeFrameReply(outside)); }).find("segment window"),
+            std::string::npos);
+  FrameReply tooManyBytes = reply;
+  tooManyBytes.parts[0].segments[0].bytes.resize(8 * 16 + 1);  // a raw 4x2 window holds 128
+  EXPECT_NE(messageOf([&] { decodeFrameReply(encodeFrameReply(tooManyBytes)); }).find("segment bytes"),
+            std::string::npos);
+  FrameReply hugeImage = reply;
+  hugeImage.plan.parts[0].imageWidth = kMaxImageExtent;
+  hugeImage.plan.parts[0].imageHeight = kMaxImageExtent;
+  EXPECT_NE(messageOf([&] { decodeFrameReply(encodeFrameReply(hugeImage)); }).find("over the limit"),
+            std::string::npos);
+  FrameReply error;
+  error.frameId = 4;
+  error.error = "view matrix is not finite";
+  EXPECT_EQ(decodeFrameReply(encodeFrameReply(error)).error, error.error);
+}
+
+}  // namespace
+}  // namespace sw::net

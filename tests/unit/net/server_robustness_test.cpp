@@ -1,0 +1,194 @@
+// Bad peers. A compositor group fed malformed, oversized, truncated or out-of-order messages
+// must log the reason, send an error message, close the connection and return 1 on every
+// rank: no crash, no hang (each test ends within the group's 2 s message timeout), no
+// allocation beyond a message's limit. Oracle: the error message the group sends and every
+// rank's exit status. The handshake refuses a wrong token before reading anything else.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "core/error.h"
+#include "local_session.h"
+#include "net/framing.h"
+#include "net/wire.h"
+
+namespace sw::net {
+namespace {
+
+// Sends raw bytes, then expects the group's error message (containing `reason`) and the
+// connection closed, and every rank to return 1.
+void expectRefused(int ranks, const std::vector<uint8_t>& bytes, const std::string& reason,
+                   const std::vector<std::pair<MessageType, std::vector<uint8_t>>>& before = {}) {
+  std::FILE* log = std::tmpfile();
+  test::LocalSession session(ranks, test::LocalSession::Client::kRawSocket, log);
+  TcpSocket& socket = session.raw();
+  for (const auto& [type, payload] : before) ASSERT_EQ(sendMessage(socket, type, payload, 5000), IoStatus::kOk);
+  ASSERT_EQ(socket.sendAll(bytes.data(), bytes.size(), 5000), IoStatus::kOk);
+  Message reply;
+  ReceiveResult r = receiveMessage(socket, reply, 10000, 10000);
+  // A volume upload before the bad message is answered first.
+  if (r.ok() && reply.type == MessageType::kVolumeReady) r = receiveMessage(socket, reply, 10000, 10000);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_EQ(reply.type, MessageType::kError);
+  EXPECT_NE(decodeError(reply.payload).find(reason), std::string::npos) << decodeError(reply.payload);
+  Message after;
+  EXPECT_EQ(receiveMessage(socket, after, 10000, 10000).status, ReceiveStatus::kClosed);
+  for (int s : session.finish()) EXPECT_EQ(s, 1);
+  std::fclose(log);
+}
+
+std::vector<uint8_t> header(uint32_t magic, uint16_t version, uint16_t type, uint32_t length) {
+  WireWriter w;
+  w.u32(magic);
+  w.u16(version);
+  w.u16(type);
+  w.u32(length);
+  return w.take();
+}
+
+std::vector<uint8_t> framed(MessageType type, const std::vector<uint8_t>& payload) {
+  std::vector<uint8_t> bytes = header(kMagic, kProtocolVersion, static_cast<uint16_t>(type),
+                                      static_cast<uint32_t>(payload.size()));
+  bytes.insert(bytes.end(), payload.begin(), payload.end());
+  return bytes;
+}
+
+const std::vector<std::pair<MessageType, std::vector<uint8_t>>> kUpload = {
+    {MessageType::kVolumeBegin,
+     encodeVolumeBegin({true, "synthetic:sphere:16x16x16", volume::SampleType::kUint8, {16, 16, 16}, glm::dvec3(1.0), {}, 0})},
+    {MessageType::kVolumeEnd, encodeVolumeEnd({0, 0})}};
+
+TEST(ServerRobustness, BadMagicVersionTypeAndLength) {
+  for (int ranks : {1, 3}) {
+    expectRefused(ranks, header(0x12345678, kProtocolVersion, 9, 0), "bad magic");
+    expectRefused(ranks, header(kMagic, kProtocolVersion + 1, 9, 0), "protocol version");
+    expectRefused(ranks, header(kMagic, kProtocolVersion, 999, 0), "unknown message type");
+    // Announces 2 GiB: refused from the header alone, nothing allocated.
+    expectRefused(ranks, header(kMagic, kProtocolVersion, static_cast<uint16_t>(MessageType::kParameters), 0x80000000u),
+                  "over its limit");
+  }
+}
+
+TEST(ServerRobustness, TruncatedMessageTimesOutInsteadOfHanging) {
+  std::vector<uint8_t> bytes = framed(MessageType::kParameters, encodeParameters({}));
+  bytes.resize(bytes.size() - 3);  // the peer stops sending mid-message
+  expectRefused(2, bytes, "incomplete");
+}
+
+TEST(ServerRobustness, OutOfOrderMessages) {
+  FrameRequest request;
+  request.view = compositor::viewSpecOf(CameraSpec{}, 32, 32);
+  expectRefused(2, framed(MessageType::kFrameRequest, encodeFrameRequest(request)), "no volume");
+  expectRefused(2, framed(MessageType::kVolumeChunk, encodeVolumeChunkHeader(0)), "no file volume upload");
+  expectRefused(2, framed(MessageType::kVolumeEnd, encodeVolumeEnd({0, 0})), "no volume upload");
+  expectRefused(2, framed(MessageType::kHello, encodeHello({"x", Role::kDisplay, 0, 1, 1, ""})), "unexpected hello");
+  expectRefused(2, framed(MessageType::kFrameReply, {}), "unexpected frame reply");
+}
+
+TEST(ServerRobustness, BadVolumeUploads) {
+  VolumeBegin begin{false, "test.raw", volume::SampleType::kUint8, {4, 4, 4}, glm::dvec3(1.0), {}, 64};
+  const std::vector<std::pair<MessageType, std::vector<uint8_t>>> started = {
+      {MessageType::kVolumeBegin, encodeVolumeBegin(begin)}};
+  std::vector<uint8_t> skip = encodeVolumeChunkHeader(8);  // offset must be 0
+  skip.resize(skip.size() + 8);
+  expectRefused(2, framed(MessageType::kVolumeChunk, skip), "expected 0", started);
+  std::vector<uint8_t> tooMuch = encodeVolumeChunkHeader(0);
+  tooMuch.resize(tooMuch.size() + 65);
+  expectRefused(2, framed(MessageType::kVolumeChunk, tooMuch), "beyond the volume", started);
+  expectRefused(2, framed(MessageType::kVolumeEnd, encodeVolumeEnd({64, 0})), "received 0 of 64", started);
+  VolumeBegin huge = begin;
+  huge.dims = {1 << 20, 1 << 20, 1 << 10};
+  huge.byteSize = uint64_t{1} << 50;
+  expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(huge)), "memory");
+  VolumeBegin notSynthetic{true, "/etc/passwd", volume::SampleType::kUint8, {1, 1, 1}, glm::dvec3(1.0), {}, 0};
+  expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(notSynthetic)), "not a synthetic");
+}
+
+TEST(ServerRobustness, BadParametersAfterAVolume) {
+  RenderParameters badTf;
+  badTf.transferFunction = "0:0:0";
+  expectRefused(2, framed(MessageType::kParameters, encodeParameters(badTf)), "transfer function", kUpload);
+  std::vector<uint8_t> trailing = encodeParameters({});
+  trailing.push_back(1);
+  expectRefused(2, framed(MessageType::kParameters, trailing), "unexpected bytes", kUpload);
+}
+
+TEST(ServerRobustness, ABadViewIsAnErrorReplyAndTheSessionGoesOn) {
+  test::LocalSession session(2);
+  CompositorConnection& link = session.connection();
+  link.uploadVolume("synthetic:sphere:16x16x16", {});
+  RenderParameters p;
+  link.setParameters(p);
+  FrameRequest bad;
+  bad.frameId = 1;
+  bad.view = compositor::viewSpecOf(CameraSpec{}, 32, 32);
+  bad.view.clipFromRelative = glm::dmat4(0.0);  // finite but degenerate: no eye
+  ASSERT_TRUE(link.requestFrame(bad));
+  ReceivedFrame frame;
+  ASSERT_EQ(link.receiveFrame(frame, 10000), FrameStatus::kOk);
+  EXPECT_FALSE(frame.error.empty());
+  FrameRequest good{2, compositor::viewSpecOf(CameraSpec{}, 32, 32), {}};
+  ASSERT_TRUE(link.requestFrame(good));
+  ASSERT_EQ(link.receiveFrame(frame, 10000), FrameStatus::kOk) << link.lastError();
+  EXPECT_TRUE(frame.error.empty()) << frame.error;
+  EXPECT_EQ(frame.frameId, 2u);
+  for (int s : session.finish()) EXPECT_EQ(s, 0);
+}
+
+TEST(Handshake, WrongTokenIsRefusedBeforeAnythingElse) {
+  const SessionToken token = SessionToken::generate();
+  TcpListener listener(0);
+  std::thread dialer([&] {
+    TcpSocket socket = TcpSocket::connect("127.0.0.1", listener.port(), 5000);
+    Hello hello{SessionToken::generate().text(), Role::kCompositor, 0, 1, 1, "stray"};
+    try {
+      greet(socket, hello, 5000);
+      ADD_FAILURE() << "a wrong token was welcomed";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("wrong session token"), std::string::npos) << e.what();
+    }
+  });
+  std::optional<TcpSocket> socket = listener.accept(5000);
+  ASSERT_TRUE(socket.has_value());
+  EXPECT_THROW(welcome(*socket, token, Role::kCompositor, Role::kDisplay, 5000), Error);
+  dialer.join();
+}
+
+TEST(Handshake, TheClientKeepsWaitingAfterAStrayConnection) {
+  const SessionToken token = SessionToken::generate();
+  TcpListener listener(0);
+  std::thread peers([&] {
+    // A stray client that sends garbage, then the real group.
+    TcpSocket stray = TcpSocket::connect("127.0.0.1", listener.port(), 5000);
+    const std::vector<uint8_t> junk(40, 0xab);
+    stray.sendAll(junk.data(), junk.size(), 5000);
+    TcpSocket real = TcpSocket::connect("127.0.0.1", listener.port(), 5000);
+    greet(real, {token.text(), Role::kCompositor, 0, 1, 1, "real"}, 5000);
+    Message bye;
+    receiveMessage(real, bye, 5000, 5000);
+  });
+  ConnectionOptions options;
+  options.handshakeTimeoutMs = 5000;
+  CompositorConnection link = CompositorConnection::accept(listener, token, options);
+  EXPECT_EQ(link.group().host, "real");
+  link.close();
+  peers.join();
+}
+
+TEST(SessionToken, GeneratedTokensAreLongRandomAndCheckedInFull) {
+  const SessionToken a = SessionToken::generate(), b = SessionToken::generate();
+  EXPECT_EQ(a.text().size(), 64u);
+  EXPECT_NE(a.text(), b.text());
+  EXPECT_TRUE(a.matches(a.text()));
+  EXPECT_FALSE(a.matches(b.text()));
+  EXPECT_FALSE(a.matches(a.text().substr(0, 63)));
+  EXPECT_FALSE(a.matches(a.text() + "0"));
+  EXPECT_FALSE(a.matches(""));
+  EXPECT_THROW(SessionToken::fromText("short", "test"), Error);
+  EXPECT_THROW(SessionToken::fromText(std::string(40, 'g'), "test"), Error);
+  EXPECT_EQ(SessionToken::fromText(" " + a.text() + "\n", "test").text(), a.text());
+}
+
+}  // namespace
+}  // namespace sw::net

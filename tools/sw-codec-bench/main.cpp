@@ -1,0 +1,256 @@
+// sw-codec-bench: the intermediate-image codecs of src/net/codec.h on real intermediate
+// images, Schulze & Lang's Fig. 10 experiment (raw vs RLE of the whole image vs RLE of the
+// touched window) with LZ4 and zstd over the window added. Frames are rendered by the
+// shear-warp renderer exactly as sw-render and sw-bench drive it (compositor/frame_renderer.h),
+// on the paper's rotation path (eye circling the volume's vertical axis at 2.8 volume
+// lengths, fovy 30, 2-degree steps); every intermediate image of every frame (one per part of
+// the view plan) is encoded and decoded by each codec and pixel format, as the ranks would
+// send their sections. Prints, per codec and format, the median bytes per frame, the median
+// ratio to the raw float32 full image, and the median encode and decode milliseconds on one
+// thread, with the segment and scratch buffers kept across frames as a frame loop keeps them.
+// A benchmark, not a test: it checks nothing against a threshold. It does verify that
+// float32 decodes bit for bit (a failure there is a bug and exits non-zero) and reports the
+// float16 error.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "compositor/frame_renderer.h"
+#include "compositor/shear_warp_renderer.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/parse.h"
+#include "core/stopwatch.h"
+#include "net/codec.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_loader.h"
+
+namespace {
+
+namespace swc = sw::compositor;
+namespace swn = sw::net;
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+struct Settings {
+  std::string volume = "synthetic:engine";
+  std::string tf = "ramp";
+  int width = 1024, height = 1024;
+  // 4 intermediate pixels per voxel makes the 256-voxel engine's intermediate image about
+  // 1024 wide, the paper's setting (its Fig. 10 image is 1024x1024).
+  double quality = 4.0;
+  int frames = 90;
+  double stepDeg = 2.0;
+  double distance = 2.8;  // volume lengths (the volume's longest edge is 1 world unit)
+  double fovyDeg = 30.0;
+  int sections = 1;  // row sections per intermediate image, as that many ranks would send
+  int threads = 0;   // rendering only; codecs always run on one thread
+  std::string json;
+};
+
+struct Variant {
+  swn::Codec codec;
+  swn::PixelFormat format;
+  std::vector<double> bytes, ratio, encodeMs, decodeMs;
+  double maxAbsError = 0.0;  // over every channel of every frame
+};
+
+int64_t pixelCount(const swc::PixelWindow& w) {
+  return w.empty() ? 0 : static_cast<int64_t>(w.x1 - w.x0) * (w.y1 - w.y0);
+}
+
+int run(const Settings& s) {
+  const sw::volume::Volume volume = sw::volume::loadVolume(s.volume, {});
+  const sw::volume::TransferFunction tf = sw::volume::TransferFunction::parse(s.tf);
+  swc::ShearWarpRenderer renderer(volume, tf);
+  swc::FrameBuffers buffers;
+  swc::FrameSettings frameSettings;
+  frameSettings.width = s.width;
+  frameSettings.height = s.height;
+  frameSettings.quality = s.quality;
+  frameSettings.threads = s.threads;
+
+  std::vector<Variant> variants;
+  for (const swn::Codec codec : {swn::Codec::kRaw, swn::Codec::kRleImage, swn::Codec::kRleWindow,
+                                 swn::Codec::kLz4Window, swn::Codec::kZstdWindow})
+    for (const swn::PixelFormat format : {swn::PixelFormat::kFloat32, swn::PixelFormat::kFloat16})
+      variants.push_back({codec, format, {}, {}, {}, {}, 0.0});
+
+  // widths and heights per part image; the rest per frame.
+  std::vector<double> widths, heights, parts, framePixels, touchedFraction, renderMs;
+  swc::IntermediateImage decoded;
+  // Kept across frames, as a rank's and the display's frame loops keep them, so the times are
+  // of the codecs and not of mapping fresh buffers (see CodecScratch in codec.h).
+  swn::EncodedSegment segment;
+  swn::CodecScratch encodeScratch, decodeScratch;
+  for (int frame = 0; frame < s.frames; ++frame) {
+    const double radians = frame * s.stepDeg * std::numbers::pi / 180.0;
+    sw::CameraSpec camera;
+    camera.eye = glm::dvec3(std::sin(radians), 0.0, std::cos(radians)) * s.distance;
+    camera.fovyDeg = s.fovyDeg;
+    const sw::Stopwatch renderClock;
+    const swc::FrameResult result = swc::renderFrame(renderer, camera, frameSettings, buffers);
+    renderMs.push_back(renderClock.elapsedMs());
+    parts.push_back(static_cast<double>(result.plan.parts.size()));
+
+    int64_t imagePixels = 0, touchedPixels = 0;
+    for (const swc::IntermediateImage& image : buffers.intermediate) {
+      widths.push_back(image.width());
+      heights.push_back(image.height());
+      imagePixels += static_cast<int64_t>(image.width()) * image.height();
+      touchedPixels += pixelCount(image.touchedWindow());
+    }
+    framePixels.push_back(static_cast<double>(imagePixels));
+    touchedFraction.push_back(static_cast<double>(touchedPixels) /
+                              static_cast<double>(std::max<int64_t>(1, imagePixels)));
+    const double rawImageBytes =
+        static_cast<double>(imagePixels) *
+        static_cast<double>(swn::bytesPerPixel(swn::PixelFormat::kFloat32));
+
+    for (Variant& v : variants) {
+      double bytes = 0.0, encodeMs = 0.0, decodeMs = 0.0;
+      for (const swc::IntermediateImage& image : buffers.intermediate) {
+        decoded.resize(image.width(), image.height());
+        for (int section = 0; section < s.sections; ++section) {
+          const swc::PixelWindow region{0, image.height() * section / s.sections, image.width(),
+                                        image.height() * (section + 1) / s.sections};
+          sw::Stopwatch clock;
+          swn::encodeRegion(image, region, v.codec, v.format, segment, encodeScratch);
+          encodeMs += clock.elapsedMs();
+          bytes += static_cast<double>(segment.bytes.size());
+          clock.restart();
+          swn::decodeSegment(segment, v.codec, v.format, decoded, decodeScratch);
+          decodeMs += clock.elapsedMs();
+        }
+        if (v.format == swn::PixelFormat::kFloat32) {
+          if (std::memcmp(decoded.pixels().data(), image.pixels().data(),
+                          image.pixels().size() * sizeof(glm::vec4)) != 0)
+            sw::fail(swn::codecName(v.codec), "float32 did not decode bit for bit in frame " +
+                                                  std::to_string(frame) + " (a codec bug)");
+        } else {
+          for (size_t i = 0; i < image.pixels().size(); ++i)
+            for (int c = 0; c < 4; ++c)
+              v.maxAbsError = std::max(
+                  v.maxAbsError,
+                  std::fabs(static_cast<double>(decoded.pixels()[i][c] - image.pixels()[i][c])));
+        }
+      }
+      v.bytes.push_back(bytes);
+      v.ratio.push_back(bytes / rawImageBytes);
+      v.encodeMs.push_back(encodeMs);
+      v.decodeMs.push_back(decodeMs);
+    }
+    std::fprintf(stderr, "\rframe %d/%d", frame + 1, s.frames);
+  }
+  std::fprintf(stderr, "\n");
+
+  const auto minmax = [](const std::vector<double>& values) {
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    return nlohmann::json{{"min", *lo}, {"median", median(values)}, {"max", *hi}};
+  };
+  std::printf("%s %s, screen %dx%d, quality %g, %d frames of %g degrees, %d section(s)\n",
+              s.volume.c_str(), tf.text().c_str(), s.width, s.height, s.quality, s.frames,
+              s.stepDeg, s.sections);
+  std::printf(
+      "intermediate pixels per frame %.0f median (%.0f..%.0f), %g..%g part(s) per frame, part "
+      "images %g..%g x %g..%g; touched window (alpha > 0) %.1f%% of them (median); render "
+      "%.0f ms median\n",
+      median(framePixels), *std::min_element(framePixels.begin(), framePixels.end()),
+      *std::max_element(framePixels.begin(), framePixels.end()),
+      *std::min_element(parts.begin(), parts.end()), *std::max_element(parts.begin(), parts.end()),
+      *std::min_element(widths.begin(), widths.end()),
+      *std::max_element(widths.begin(), widths.end()),
+      *std::min_element(heights.begin(), heights.end()),
+      *std::max_element(heights.begin(), heights.end()), 100.0 * median(touchedFraction),
+      median(renderMs));
+  std::printf("%-12s %-8s %12s %8s %10s %10s %12s\n", "codec", "format", "bytes", "ratio",
+              "encode ms", "decode ms", "max |error|");
+  nlohmann::json results = nlohmann::json::array();
+  for (const Variant& v : variants) {
+    std::printf("%-12s %-8s %12.0f %8.4f %10.2f %10.2f %12.3g\n", swn::codecName(v.codec),
+                swn::pixelFormatName(v.format), median(v.bytes), median(v.ratio),
+                median(v.encodeMs), median(v.decodeMs), v.maxAbsError);
+    results.push_back({{"codec", swn::codecName(v.codec)},
+                       {"format", swn::pixelFormatName(v.format)},
+                       {"median_bytes", median(v.bytes)},
+                       {"median_ratio_to_raw_float32_image", median(v.ratio)},
+                       {"median_encode_ms", median(v.encodeMs)},
+                       {"median_decode_ms", median(v.decodeMs)},
+                       {"max_abs_error", v.maxAbsError}});
+  }
+  if (!s.json.empty()) {
+    const nlohmann::json out = {{"volume", s.volume},
+                                {"dims", {volume.dims().x, volume.dims().y, volume.dims().z}},
+                                {"transfer_function", tf.text()},
+                                {"size", {s.width, s.height}},
+                                {"quality", s.quality},
+                                {"frames", s.frames},
+                                {"step_deg", s.stepDeg},
+                                {"eye_distance", s.distance},
+                                {"fovy_deg", s.fovyDeg},
+                                {"sections", s.sections},
+                                {"codec_threads", 1},
+                                {"intermediate_pixels_per_frame", minmax(framePixels)},
+                                {"part_width", minmax(widths)},
+                                {"part_height", minmax(heights)},
+                                {"parts_per_frame", minmax(parts)},
+                                {"median_touched_fraction", median(touchedFraction)},
+                                {"median_render_ms", median(renderMs)},
+                                {"results", results}};
+    const std::string text = out.dump(2) + "\n";
+    sw::writeFileAtomically(s.json,
+                            [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  CLI::App app{
+      "sw-codec-bench: bytes and encode/decode time of the intermediate-image codecs (raw, "
+      "rle-image, rle-window, lz4-window, zstd-window; float32 and float16) on rendered "
+      "frames of the paper's rotation path"};
+  std::string size = "1024x1024";
+  app.add_option("--volume", s.volume, "volume (default synthetic:engine)");
+  app.add_option("--tf", s.tf, "transfer function (default ramp)");
+  app.add_option("--size", size, "screen WxH (default 1024x1024)");
+  app.add_option("--quality", s.quality,
+                 "intermediate pixels per voxel (default 4: about 1024 wide for the engine)");
+  app.add_option("--frames", s.frames, "frames (default 90)");
+  app.add_option("--step-deg", s.stepDeg, "degrees per frame about the vertical axis (default 2)");
+  app.add_option("--distance", s.distance, "eye distance in volume lengths (default 2.8)");
+  app.add_option("--fovy", s.fovyDeg, "vertical field of view (default 30)");
+  app.add_option("--sections", s.sections,
+                 "row sections per intermediate image, each encoded on its own (default 1)");
+  app.add_option("--threads", s.threads, "rendering threads (default 0: all cores)");
+  app.add_option("--json", s.json, "also write the result here");
+  if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-codec-bench")) return *status;
+  try {
+    int64_t w = 0, h = 0;
+    sw::parseSize2(size, "--size", 16384, w, h);
+    s.width = static_cast<int>(w);
+    s.height = static_cast<int>(h);
+    if (s.frames < 1) sw::fail("--frames", "at least one frame");
+    if (s.sections < 1) sw::fail("--sections", "at least one section");
+    if (!(s.quality > 0.0)) sw::fail("--quality", "must be positive");
+    return run(s);
+  } catch (const sw::Error& e) {
+    std::fprintf(stderr, "sw-codec-bench: %s\n", e.what());
+    return 1;
+  }
+}

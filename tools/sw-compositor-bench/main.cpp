@@ -1,0 +1,309 @@
+// sw-compositor-bench: the parallel compositor on the paper's benchmark (Schulze & Lang,
+// section 5: the volume seen from 90 views 2 degrees apart, 1024x1024 intermediate image),
+// for each rank count and partition mode, through the real path: this program is the
+// display side, it starts `mpirun -np N sw-compositor` on this machine (or waits for one
+// started elsewhere, --listen), uploads the volume and requests every frame over TCP.
+// Prints median per-stage milliseconds (composite, wait, gather, encode, transfer, decode,
+// warp), the compositing speed-up over one rank and the imbalance of the slowest rank's
+// compositing over the mean (the paper's Fig. 9 metric) for equal and cost partitions.
+// A benchmark, not a test: it checks nothing unless --check is given, and never fails on a
+// number. --check compares every frame with the single-process renderer bit for bit.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "compositor/frame_renderer.h"
+#include "compositor/shear_warp_renderer.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/parse.h"
+#include "core/stopwatch.h"
+#include "net/compositor_client.h"
+#include "net/local_launch.h"
+#include "net/session_token.h"
+#include "volume/transfer_function.h"
+#include "volume/volume_description.h"
+#include "volume/volume_loader.h"
+
+namespace {
+
+namespace swc = sw::compositor;
+namespace swn = sw::net;
+
+struct Settings {
+  std::string volume = "synthetic:engine";
+  std::string tf = "ramp";
+  std::vector<int> ranks{1, 2, 3, 4};
+  std::vector<std::string> partitions{"equal", "cost"};
+  int frames = 90;
+  double stepDeg = 2.0;
+  double distance = 2.8;
+  double fovyDeg = 30.0;
+  int size = 512;
+  double quality = 4.0;  // engine 256^3-class volumes: a ~1024x1024 intermediate image
+  std::string codec = "rle-window";
+  std::string format = "float32";
+  bool encodeOnRanks = true;
+  int pipeline = 1;
+  std::string mca;
+  int listenPort = -1;  // >= 0: wait for an external mpirun instead of starting one
+  bool check = false;
+  std::string outDir;
+  std::string json;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+sw::CameraSpec rotationCamera(const Settings& s, int frame) {
+  sw::CameraSpec camera;
+  const double a = frame * s.stepDeg * std::numbers::pi / 180.0;
+  camera.eye = {s.distance * std::sin(a), 0.0, s.distance * std::cos(a)};
+  camera.fovyDeg = s.fovyDeg;
+  return camera;
+}
+
+struct Series {
+  std::vector<double> compositeMax, compositeMean, imbalance, wait, gather, encode, group,
+      transfer, decode, warp, frame, bytes, intermediate;
+  double sumMax = 0.0, sumMean = 0.0;
+  int mismatches = 0;
+};
+
+nlohmann::json summary(const Series& s) {
+  return {{"composite_max_ms", median(s.compositeMax)},
+          {"composite_mean_ms", median(s.compositeMean)},
+          {"imbalance_median", median(s.imbalance)},
+          {"imbalance_max", s.imbalance.empty() ? 0.0 : *std::max_element(s.imbalance.begin(), s.imbalance.end())},
+          {"imbalance_run", s.sumMean > 0.0 ? s.sumMax / s.sumMean : 1.0},
+          {"wait_ms", median(s.wait)},
+          {"gather_ms", median(s.gather)},
+          {"encode_ms", median(s.encode)},
+          {"group_ms", median(s.group)},
+          {"transfer_ms", median(s.transfer)},
+          {"decode_ms", median(s.decode)},
+          {"warp_ms", median(s.warp)},
+          {"frame_ms", median(s.frame)},
+          {"reply_bytes", median(s.bytes)},
+          {"intermediate_pixels", median(s.intermediate)},
+          {"mismatched_frames", s.mismatches}};
+}
+
+// Runs the rotation once on a connected group with one partition mode.
+Series runRotation(swn::CompositorConnection& link, const Settings& s, swc::PartitionMode partition,
+                   const sw::volume::Volume* serialVolume, const std::string& label) {
+  swn::RenderParameters p;
+  p.transferFunction = sw::volume::TransferFunction::parse(s.tf).text();
+  p.quality = s.quality;
+  p.codec = *swn::parseCodec(s.codec);
+  p.pixelFormat = *swn::parsePixelFormat(s.format);
+  p.partition = partition;
+  p.encodeOnRanks = s.encodeOnRanks;
+  p.pipelineDepth = s.pipeline;
+  link.setParameters(p);
+  std::unique_ptr<swc::ShearWarpRenderer> serial;
+  swc::FrameBuffers serialBuffers;
+  if (serialVolume)
+    serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume, sw::volume::TransferFunction::parse(s.tf));
+  Series series;
+  sw::Image screen(s.size, s.size);
+  swn::ReceivedFrame frame;
+  // One warm-up frame (classification of the first axis, page faults of the buffers).
+  const int total = s.frames + 1;
+  int sent = 0, received = 0;
+  while (received < total) {
+    while (sent < total && link.outstanding() < static_cast<size_t>(s.pipeline)) {
+      const int f = std::max(0, sent - 1);
+      if (!link.requestFrame({static_cast<uint64_t>(sent), swc::viewSpecOf(rotationCamera(s, f), s.size, s.size), {}}))
+        sw::fail("frame " + std::to_string(sent), link.lastError());
+      ++sent;
+    }
+    const sw::Stopwatch frameClock;
+    const swn::FrameStatus status = link.receiveFrame(frame, 120000);
+    if (status != swn::FrameStatus::kOk) sw::fail("frame " + std::to_string(received), link.lastError());
+    if (!frame.error.empty()) sw::fail("frame " + std::to_string(received), frame.error);
+    const sw::Stopwatch warpClock;
+    swc::warpPlanToScreen(frame.plan, frame.images, glm::dvec3(0.0), screen);
+    const double warpMs = warpClock.elapsedMs();
+    const int f = std::max(0, received - 1);
+    if (received > 0) {
+      double maxMs = 0.0, sumMs = 0.0, waitMs = 0.0, encodeMs = frame.rootEncodeMs;
+      for (const swc::RankReport& r : frame.reports) {
+        maxMs = std::max(maxMs, r.compositeMs);
+        sumMs += r.compositeMs;
+        waitMs = std::max(waitMs, r.waitMs);
+        encodeMs = std::max(encodeMs, r.encodeMs);
+      }
+      const double meanMs = sumMs / static_cast<double>(frame.reports.size());
+      series.compositeMax.push_back(maxMs);
+      series.compositeMean.push_back(meanMs);
+      series.imbalance.push_back(meanMs > 0.0 ? maxMs / meanMs : 1.0);
+      series.sumMax += maxMs;
+      series.sumMean += meanMs;
+      series.wait.push_back(waitMs);
+      series.gather.push_back(frame.reports[0].gatherMs);
+      series.encode.push_back(encodeMs);
+      series.group.push_back(frame.groupMs);
+      // Request and reply on the wire, and the root's serialisation: what the round trip
+      // holds beyond the group's own time (meaningful without pipelining).
+      series.transfer.push_back(std::max(0.0, frame.roundTripMs - frame.groupMs));
+      series.decode.push_back(frame.decodeMs);
+      series.warp.push_back(warpMs);
+      series.frame.push_back(frame.roundTripMs + frame.decodeMs + warpMs);
+      series.bytes.push_back(static_cast<double>(frame.bytes));
+      double pixels = 0.0;
+      for (const swc::IntermediateImage& image : frame.images)
+        pixels += static_cast<double>(image.width()) * image.height();
+      series.intermediate.push_back(pixels);
+    }
+    if (serial) {
+      swc::FrameSettings fs;
+      fs.width = fs.height = s.size;
+      fs.quality = s.quality;
+      swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
+      bool same = serialBuffers.intermediate.size() == frame.images.size();
+      for (size_t i = 0; same && i < frame.images.size(); ++i)
+        same = frame.images[i].pixels().size() == serialBuffers.intermediate[i].pixels().size() &&
+               std::memcmp(frame.images[i].pixels().data(), serialBuffers.intermediate[i].pixels().data(),
+                           frame.images[i].pixels().size() * sizeof(glm::vec4)) == 0;
+      if (!same) ++series.mismatches;
+    }
+    if (!s.outDir.empty() && received > 0)
+      sw::writePng(screen, s.outDir + "/" + label + "-frame" + std::to_string(f) + ".png");
+    (void)frameClock;
+    ++received;
+  }
+  return series;
+}
+
+void printRow(const std::string& label, const Series& s) {
+  std::printf("%-16s %8.2f %8.2f %6.3f %7.2f %7.2f %7.2f %8.2f %7.2f %7.2f %8.2f %9.0f\n", label.c_str(),
+              median(s.compositeMax), median(s.compositeMean), median(s.imbalance), median(s.wait),
+              median(s.gather), median(s.encode), median(s.transfer), median(s.decode),
+              median(s.warp), median(s.frame), median(s.bytes) / 1024.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sw-compositor-bench: per-stage times of the MPI compositor on the paper's path"};
+  Settings s;
+  app.add_option("--volume", s.volume, "volume file or synthetic:NAME (default synthetic:engine)");
+  app.add_option("--tf", s.tf, "transfer function (default ramp)");
+  app.add_option("--ranks", s.ranks, "rank counts to run (default 1,2,3,4)")->delimiter(',');
+  app.add_option("--partition", s.partitions, "equal and/or cost (default both)")->delimiter(',');
+  app.add_option("--frames", s.frames, "frames of the rotation (default 90)")->check(CLI::Range(1, 100000));
+  app.add_option("--step", s.stepDeg, "degrees between frames (default 2)");
+  app.add_option("--size", s.size, "screen pixels, square (default 512)")->check(CLI::Range(1, 16384));
+  app.add_option("--quality", s.quality, "intermediate pixels per voxel (default 4: ~1024^2 for a 256^3 volume)")
+      ->check(CLI::Range(0.01, 16.0));
+  app.add_option("--codec", s.codec, "raw, rle-image, rle-window, lz4-window, zstd-window");
+  app.add_option("--format", s.format, "float32 or float16");
+  app.add_option("--encode", s.encodeOnRanks, "true: each rank encodes its section; false: the root encodes");
+  app.add_option("--pipeline", s.pipeline, "frame requests in flight (default 1)")->check(CLI::Range(1, 8));
+  app.add_option("--mca", s.mca, "extra mpirun MCA pair, e.g. 'btl tcp,self'");
+  app.add_option("--listen", s.listenPort,
+                 "wait on this port for `mpirun ... sw-compositor --connect` started by hand");
+  app.add_flag("--check", s.check, "compare every frame with the single-process renderer");
+  app.add_option("--out-dir", s.outDir, "write every warped frame as PNG here");
+  app.add_option("--json", s.json, "write the results as JSON");
+  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, "sw-compositor-bench")) return *exit;
+  try {
+    if (!swn::parseCodec(s.codec)) sw::fail("--codec", "unknown codec '" + s.codec + "'");
+    if (!swn::parsePixelFormat(s.format)) sw::fail("--format", "unknown pixel format '" + s.format + "'");
+    for (const std::string& p : s.partitions)
+      if (p != "equal" && p != "cost") sw::fail("--partition", "'" + p + "' is not equal or cost");
+    std::optional<sw::volume::Volume> serialVolume;
+    if (s.check) serialVolume = sw::volume::loadVolume(s.volume, {});
+    const sw::volume::VolumeDescription description = sw::volume::describeVolume(s.volume, {});
+    std::printf("volume %s %s, %d frames of %.1f deg, %dx%d screen, q %.2f, codec %s %s, encode on %s, pipeline %d\n",
+                s.volume.c_str(), sw::volume::dimsText(description.dims).c_str(), s.frames, s.stepDeg,
+                s.size, s.size, s.quality, s.codec.c_str(), s.format.c_str(),
+                s.encodeOnRanks ? "ranks" : "root", s.pipeline);
+    std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition", "comp.max",
+                "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode", "warp", "frame", "KiB");
+    nlohmann::json results = nlohmann::json::array();
+    std::optional<double> oneRank;
+    const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
+    for (int ranks : rankCounts) {
+      const swn::SessionToken token = swn::SessionToken::generate();
+      swn::TcpListener listener(std::max(0, s.listenPort));
+      std::unique_ptr<swn::MpiJob> job;
+      const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + ".log";
+      if (s.listenPort < 0) {
+        std::vector<std::string> mpirun{"-np", std::to_string(ranks)};
+        if (!s.mca.empty()) {
+          const std::vector<std::string_view> pair = sw::split(s.mca, ' ');
+          if (pair.size() != 2) sw::fail("--mca", "expected 'NAME VALUE'");
+          mpirun.insert(mpirun.end(), {"--mca", std::string(pair[0]), std::string(pair[1])});
+        }
+        job = std::make_unique<swn::MpiJob>(mpirun, swn::compositorProgram(),
+                                            std::vector<std::string>{"--connect", "127.0.0.1:" + std::to_string(listener.port())},
+                                            token.text(), log);
+      } else {
+        const std::string tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
+        token.writeFile(tokenFile);
+        std::printf("waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
+                    "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
+                    listener.port(), tokenFile.c_str(), listener.port());
+        std::fflush(stdout);
+      }
+      swn::ConnectionOptions options;
+      options.handshakeTimeoutMs = s.listenPort >= 0 ? 600000 : 60000;
+      swn::CompositorConnection link = swn::CompositorConnection::accept(listener, token, options);
+      ranks = link.group().groupSize;
+      const sw::Stopwatch uploadClock;
+      const swn::VolumeReady ready = link.uploadVolume(s.volume, {});
+      const double uploadMs = uploadClock.elapsedMs();
+      for (const std::string& name : s.partitions) {
+        const swc::PartitionMode mode = name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
+        const std::string label = std::to_string(ranks) + "/" + name;
+        const Series series = runRotation(link, s, mode, serialVolume ? &*serialVolume : nullptr, "r" + std::to_string(ranks) + "-" + name);
+        printRow(label, series);
+        if (s.check) std::printf("%-16s %d of %d frames differ from the single-process image\n", "", series.mismatches, s.frames + 1);
+        nlohmann::json row = summary(series);
+        row["ranks"] = ranks;
+        row["partition"] = name;
+        row["upload_ms"] = uploadMs;
+        row["bytes_per_rank"] = ready.bytesPerRank;
+        if (ranks == 1 && mode == swc::PartitionMode::kEqual) oneRank = median(series.compositeMax);
+        if (oneRank && median(series.compositeMax) > 0.0) row["composite_speedup"] = *oneRank / median(series.compositeMax);
+        results.push_back(row);
+      }
+      link.close();
+      if (job && !job->wait(30000)) std::fprintf(stderr, "the compositors did not exit; killed\n");
+    }
+    std::printf("\n");
+    for (const nlohmann::json& row : results)
+      if (row.contains("composite_speedup"))
+        std::printf("%d ranks %-5s composite speed-up over 1 rank %.2fx, imbalance median %.3f (run %.3f, worst frame %.3f)\n",
+                    row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
+                    row["composite_speedup"].get<double>(), row["imbalance_median"].get<double>(),
+                    row["imbalance_run"].get<double>(), row["imbalance_max"].get<double>());
+    if (!s.json.empty()) {
+      nlohmann::json out = {{"volume", s.volume}, {"frames", s.frames}, {"size", s.size}, {"quality", s.quality},
+                            {"codec", s.codec}, {"format", s.format}, {"encode_on_ranks", s.encodeOnRanks},
+                            {"pipeline", s.pipeline}, {"results", results}};
+      sw::writeFileAtomically(s.json, [&](std::FILE* f) { std::fputs((out.dump(2) + "\n").c_str(), f); });
+    }
+  } catch (const sw::Error& e) {
+    std::fprintf(stderr, "sw-compositor-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

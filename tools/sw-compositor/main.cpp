@@ -1,0 +1,161 @@
+// sw-compositor: the parallel compositor, the paper's remote renderer. A batch MPI program:
+//   mpirun -np N sw-compositor --connect HOST:PORT[,HOST:PORT...]
+// splits MPI_COMM_WORLD into one group per endpoint (one per display pipe); the root of each
+// group dials its pipe, shows the session token, and then serves that pipe until it closes
+// the connection. Nothing else is on the command line: the volume, the transfer function
+// and every setting arrive over the socket. No X, no GL.
+//
+// The token comes from the environment (SW_SESSION_TOKEN, or a file named by
+// SW_SESSION_TOKEN_FILE); pass it to remote hosts with `mpirun -x SW_SESSION_TOKEN`.
+
+#include <mpi.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "compositor/mpi_communicator.h"
+#include "core/error.h"
+#include "core/parse.h"
+#include "net/compositor_server.h"
+#include "net/handshake.h"
+#include "net/session_token.h"
+#include "net/socket.h"
+#include "sw-compositor/group_layout.h"
+#include "volume/memory_budget.h"
+
+namespace {
+
+constexpr const char* kProgram = "sw-compositor";
+
+struct Options {
+  std::string connect;
+  std::string listen;
+  double memoryBudgetGib = 0.0;
+  int timeoutMs = 30000;
+};
+
+std::vector<sw::net::Endpoint> endpointsOf(const std::string& list, const std::string& flag,
+                                           bool listening) {
+  std::vector<sw::net::Endpoint> endpoints;
+  for (const std::string_view part : sw::split(list, ',')) {
+    const std::string item(part);
+    // --listen accepts a bare port (bound to loopback).
+    if (listening && item.find(':') == std::string::npos)
+      endpoints.push_back(sw::net::parseEndpoint("127.0.0.1:" + item, flag, true));
+    else
+      endpoints.push_back(sw::net::parseEndpoint(item, flag, listening));
+  }
+  return endpoints;
+}
+
+std::string hostName() {
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  return name;
+}
+
+// The root's connection to its pipe; aborts the job when it cannot be made (a fatal error
+// on one rank ends the job rather than leaving the other groups waiting).
+sw::net::TcpSocket openPipe(const Options& options, const sw::net::Endpoint& endpoint,
+                            const sw::tools::GroupSlot& slot, int groups,
+                            sw::compositor::GroupCommunicator& group) {
+  try {
+    const sw::net::SessionToken token = sw::net::SessionToken::fromEnvironment();
+    if (!options.listen.empty()) {
+      sw::net::TcpListener listener(endpoint.port, endpoint.host);
+      std::printf("%s: group %d listening on %s:%d\n", kProgram, slot.group,
+                  listener.address().c_str(), listener.port());
+      std::fflush(stdout);
+      for (;;) {
+        std::optional<sw::net::TcpSocket> socket = listener.accept(options.timeoutMs * 10);
+        if (!socket) sw::fail("listen", "no display connected");
+        try {
+          sw::net::welcome(*socket, token, sw::net::Role::kDisplay, sw::net::Role::kCompositor,
+                           options.timeoutMs);
+          return std::move(*socket);
+        } catch (const sw::Error& e) {
+          std::fprintf(stderr, "%s: group %d refused %s\n", kProgram, slot.group, e.what());
+        }
+      }
+    }
+    sw::net::TcpSocket socket =
+        sw::net::TcpSocket::connect(endpoint.host, endpoint.port, options.timeoutMs);
+    sw::net::greet(socket,
+                   {token.text(), sw::net::Role::kCompositor, slot.group, groups, slot.groupSize,
+                    hostName()},
+                   options.timeoutMs);
+    return socket;
+  } catch (const sw::Error& e) {
+    group.abort(std::string("group ") + std::to_string(slot.group) + ": " + e.what());
+  }
+  std::abort();  // not reached: abort() ends the job
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sw-compositor: parallel shear-warp compositing over MPI, one group per pipe"};
+  Options options;
+  app.add_option("--connect", options.connect,
+                 "HOST:PORT[,HOST:PORT...]: the pipes to dial, one group of ranks each");
+  app.add_option("--listen", options.listen,
+                 "[ADDR:]PORT[,...]: wait for the pipes to dial instead (loopback unless ADDR)");
+  app.add_option("--memory-budget", options.memoryBudgetGib,
+                 "largest volume per rank, GiB (default 3/4 of RAM)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--timeout-ms", options.timeoutMs, "handshake and message timeout")
+      ->check(CLI::Range(100, 3600000));
+  // Parse errors are the same on every rank: each exits without starting MPI.
+  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram)) return *exit;
+  if (options.connect.empty() == options.listen.empty()) {
+    std::fprintf(stderr, "%s: give exactly one of --connect and --listen (see --help)\n", kProgram);
+    return 1;
+  }
+  std::vector<sw::net::Endpoint> endpoints;
+  sw::net::ServerOptions server;
+  try {
+    endpoints = options.listen.empty() ? endpointsOf(options.connect, "--connect", false)
+                                       : endpointsOf(options.listen, "--listen", true);
+    if (options.memoryBudgetGib > 0.0)
+      server.memoryBudgetBytes = static_cast<uint64_t>(options.memoryBudgetGib * 1073741824.0);
+  } catch (const sw::Error& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return 1;
+  }
+  server.messageTimeoutMs = options.timeoutMs;
+
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int worldRank = 0, worldSize = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &worldRank);
+  MPI_Comm_size(MPI_COMM_WORLD, &worldSize);
+  const int groups = static_cast<int>(endpoints.size());
+  if (groups > worldSize) {
+    if (worldRank == 0)
+      std::fprintf(stderr, "%s: %d endpoints need at least %d ranks (mpirun -np %d)\n", kProgram,
+                   groups, groups, groups);
+    MPI_Finalize();
+    return 1;
+  }
+  const sw::tools::GroupSlot slot = sw::tools::groupSlot(worldRank, worldSize, groups);
+  MPI_Comm groupComm = MPI_COMM_NULL;
+  sw::compositor::checkMpi(MPI_Comm_split(MPI_COMM_WORLD, slot.group, worldRank, &groupComm),
+                           "MPI_Comm_split");
+  int status = 0;
+  {
+    sw::compositor::MpiCommunicator group(&groupComm);
+    server.name = std::string(kProgram) + " group " + std::to_string(slot.group);
+    std::optional<sw::net::TcpSocket> socket;
+    if (group.rank() == 0)
+      socket = openPipe(options, endpoints[static_cast<size_t>(slot.group)], slot, groups, group);
+    status = sw::net::serveGroup(group, socket ? &*socket : nullptr, server);
+  }
+  MPI_Comm_free(&groupComm);
+  MPI_Finalize();
+  return status;
+}
