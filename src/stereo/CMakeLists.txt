@@ -1,0 +1,23 @@
+# Display geometry of an installation: screens, observer and eyes, off-axis projection, head
+# paths, configuration files. Depends on sw_core and GLM only; toml++ stays private (no
+# public header includes it).
+find_package(tomlplusplus REQUIRED)
+
+add_library(sw_stereo
+  check_report.cpp
+  config_table.cpp
+  display_config.cpp
+  head_path.cpp
+  observer.cpp
+  off_axis_camera.cpp
+  off_axis_projection.cpp
+  orientation.cpp
+  screen.cpp
+  screen_seams.cpp
+  tracker_recording.cpp
+  volume_placement.cpp
+  volume_visibility.cpp
+  wall_grid.cpp)
+target_include_directories(sw_stereo PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(sw_stereo PUBLIC sw_core glm::glm PRIVATE tomlplusplus::tomlplusplus)
+sw_set_warnings(sw_stereo)

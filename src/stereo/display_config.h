@@ -1,0 +1,57 @@
+#pragma once
+// A display installation read from a TOML configuration file (schema: config/README.md):
+// the observer, the volume's placement, the screens (walls expanded into their tiles), the
+// pipes (one image each: a screen seen by one eye) and the head path. Every length is in
+// metres, in the room frame, whatever `units` the file used.
+//
+// loadDisplayConfig validates everything it can before anything is rendered, and throws
+// sw::Error naming the file, the line and the key for each kind of problem: TOML syntax,
+// unknown or missing keys, wrong types, implausible lengths (the wrong `units`), corners
+// that are not a rectangle, a screen the observer stands behind, gaps or overlaps between
+// screens, duplicate or unsafe names, pipes naming no screen, output sizes outside
+// 1..16384, compositor groups that are not 0..K-1, and errors in a tracker file.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "stereo/head_path.h"
+#include "stereo/observer.h"
+#include "stereo/screen.h"
+#include "stereo/volume_placement.h"
+
+namespace sw::stereo {
+
+inline constexpr int kMaxOutputSize = 16384;
+
+struct Pipe {
+  std::string name;
+  std::string screen;      // a name in DisplayConfig::screens
+  size_t screenIndex = 0;  // its index there
+  Eye eye = Eye::kMono;
+  int width = 1;  // output pixels, 1..kMaxOutputSize
+  int height = 1;
+  int group = 0;           // compositor group, 0..groupCount-1
+  std::string outputFile;  // "<name>.png"
+};
+
+struct DisplayConfig {
+  std::string sourcePath;
+  double metresPerUnit = 1.0;  // what `units` said; already applied to every length here
+  Observer observer;           // at the head pose of frame 0 before any path moves it
+  VolumePlacement volume;
+  std::vector<Screen> screens;  // in file order, a wall's tiles in row-major order
+  std::vector<Pipe> pipes;      // in file order
+  int groupCount = 1;
+  HeadPath path;  // fixed when the file has no [path]
+};
+
+DisplayConfig loadDisplayConfig(const std::string& path);
+// The same from text; `sourcePath` names the file in messages and anchors a tracker file's
+// relative path (its folder).
+DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourcePath);
+
+// The observer at frame `frame` of the config's path, and the volume's placement then.
+Observer observerAtFrame(const DisplayConfig& config, int64_t frame);
+
+}  // namespace sw::stereo
