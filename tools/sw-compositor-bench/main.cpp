@@ -6,6 +6,11 @@
 // Prints median per-stage milliseconds (composite, wait, gather, encode, transfer, decode,
 // warp), the compositing speed-up over one rank and the imbalance of the slowest rank's
 // compositing over the mean (the paper's Fig. 9 metric) for equal and cost partitions.
+// Every rank count's group is started at once and the frames are interleaved (frame f for
+// 1 rank, then for 2, ...): this machine's speed drifts by tens of percent over minutes
+// (shared host), and interleaving puts the same drift into every column, so the speed-ups
+// are ratios of times measured side by side. Idle groups sleep (no busy-polling), so they
+// do not slow the one at work.
 // A benchmark, not a test: it checks nothing unless --check is given, and never fails on a
 // number. --check compares every frame with the single-process renderer bit for bit.
 
@@ -104,9 +109,15 @@ nlohmann::json summary(const Series& s) {
           {"mismatched_frames", s.mismatches}};
 }
 
-// Runs the rotation once on a connected group with one partition mode.
-Series runRotation(swn::CompositorConnection& link, const Settings& s, swc::PartitionMode partition,
-                   const sw::volume::Volume* serialVolume, const std::string& label) {
+struct Group {
+  std::unique_ptr<swn::MpiJob> job;  // none when started by hand (--listen)
+  std::unique_ptr<swn::CompositorConnection> link;
+  int ranks = 0;
+  Series series;
+  swn::ReceivedFrame frame;
+};
+
+void setParameters(Group& g, const Settings& s, swc::PartitionMode partition) {
   swn::RenderParameters p;
   p.transferFunction = sw::volume::TransferFunction::parse(s.tf).text();
   p.quality = s.quality;
@@ -115,80 +126,90 @@ Series runRotation(swn::CompositorConnection& link, const Settings& s, swc::Part
   p.partition = partition;
   p.encodeOnRanks = s.encodeOnRanks;
   p.pipelineDepth = s.pipeline;
-  link.setParameters(p);
+  g.link->setParameters(p);
+  g.series = Series{};
+}
+
+// Adds one received frame's stages to the group's series.
+void record(Group& g, double warpMs) {
+  const swn::ReceivedFrame& frame = g.frame;
+  double maxMs = 0.0, sumMs = 0.0, waitMs = 0.0, encodeMs = frame.rootEncodeMs;
+  for (const swc::RankReport& r : frame.reports) {
+    maxMs = std::max(maxMs, r.compositeMs);
+    sumMs += r.compositeMs;
+    waitMs = std::max(waitMs, r.waitMs);
+    encodeMs = std::max(encodeMs, r.encodeMs);
+  }
+  const double meanMs = sumMs / static_cast<double>(frame.reports.size());
+  Series& series = g.series;
+  series.compositeMax.push_back(maxMs);
+  series.compositeMean.push_back(meanMs);
+  series.imbalance.push_back(meanMs > 0.0 ? maxMs / meanMs : 1.0);
+  series.sumMax += maxMs;
+  series.sumMean += meanMs;
+  series.wait.push_back(waitMs);
+  series.gather.push_back(frame.reports[0].gatherMs);
+  series.encode.push_back(encodeMs);
+  series.group.push_back(frame.groupMs);
+  // Request and reply on the wire and the root's serialisation: what the round trip holds
+  // beyond the group's own time (meaningful without pipelining).
+  series.transfer.push_back(std::max(0.0, frame.roundTripMs - frame.groupMs));
+  series.decode.push_back(frame.decodeMs);
+  series.warp.push_back(warpMs);
+  series.frame.push_back(frame.roundTripMs + frame.decodeMs + warpMs);
+  series.bytes.push_back(static_cast<double>(frame.bytes));
+  double pixels = 0.0;
+  for (const swc::IntermediateImage& image : frame.images)
+    pixels += static_cast<double>(image.width()) * image.height();
+  series.intermediate.push_back(pixels);
+}
+
+// The rotation with one partition mode, frames interleaved across the groups. Frame 0 is a
+// warm-up (the first axis's classification, first touch of the buffers) and not recorded.
+void runRotation(std::vector<Group>& groups, const Settings& s, const sw::volume::Volume* serialVolume,
+                 const std::string& partition) {
   std::unique_ptr<swc::ShearWarpRenderer> serial;
   swc::FrameBuffers serialBuffers;
   if (serialVolume)
     serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume, sw::volume::TransferFunction::parse(s.tf));
-  Series series;
   sw::Image screen(s.size, s.size);
-  swn::ReceivedFrame frame;
-  // One warm-up frame (classification of the first axis, page faults of the buffers).
   const int total = s.frames + 1;
-  int sent = 0, received = 0;
-  while (received < total) {
-    while (sent < total && link.outstanding() < static_cast<size_t>(s.pipeline)) {
-      const int f = std::max(0, sent - 1);
-      if (!link.requestFrame({static_cast<uint64_t>(sent), swc::viewSpecOf(rotationCamera(s, f), s.size, s.size), {}}))
-        sw::fail("frame " + std::to_string(sent), link.lastError());
-      ++sent;
-    }
-    const sw::Stopwatch frameClock;
-    const swn::FrameStatus status = link.receiveFrame(frame, 120000);
-    if (status != swn::FrameStatus::kOk) sw::fail("frame " + std::to_string(received), link.lastError());
-    if (!frame.error.empty()) sw::fail("frame " + std::to_string(received), frame.error);
-    const sw::Stopwatch warpClock;
-    swc::warpPlanToScreen(frame.plan, frame.images, glm::dvec3(0.0), screen);
-    const double warpMs = warpClock.elapsedMs();
-    const int f = std::max(0, received - 1);
-    if (received > 0) {
-      double maxMs = 0.0, sumMs = 0.0, waitMs = 0.0, encodeMs = frame.rootEncodeMs;
-      for (const swc::RankReport& r : frame.reports) {
-        maxMs = std::max(maxMs, r.compositeMs);
-        sumMs += r.compositeMs;
-        waitMs = std::max(waitMs, r.waitMs);
-        encodeMs = std::max(encodeMs, r.encodeMs);
+  std::vector<int> sent(groups.size(), 0);
+  for (int step = 0; step < total; ++step) {
+    for (size_t gi = 0; gi < groups.size(); ++gi) {
+      Group& g = groups[gi];
+      // Keep `pipeline` requests in flight per group.
+      while (sent[gi] < total && g.link->outstanding() < static_cast<size_t>(s.pipeline)) {
+        const int f = std::max(0, sent[gi] - 1);
+        if (!g.link->requestFrame({static_cast<uint64_t>(sent[gi]), swc::viewSpecOf(rotationCamera(s, f), s.size, s.size), {}}))
+          sw::fail("frame " + std::to_string(sent[gi]), g.link->lastError());
+        ++sent[gi];
       }
-      const double meanMs = sumMs / static_cast<double>(frame.reports.size());
-      series.compositeMax.push_back(maxMs);
-      series.compositeMean.push_back(meanMs);
-      series.imbalance.push_back(meanMs > 0.0 ? maxMs / meanMs : 1.0);
-      series.sumMax += maxMs;
-      series.sumMean += meanMs;
-      series.wait.push_back(waitMs);
-      series.gather.push_back(frame.reports[0].gatherMs);
-      series.encode.push_back(encodeMs);
-      series.group.push_back(frame.groupMs);
-      // Request and reply on the wire, and the root's serialisation: what the round trip
-      // holds beyond the group's own time (meaningful without pipelining).
-      series.transfer.push_back(std::max(0.0, frame.roundTripMs - frame.groupMs));
-      series.decode.push_back(frame.decodeMs);
-      series.warp.push_back(warpMs);
-      series.frame.push_back(frame.roundTripMs + frame.decodeMs + warpMs);
-      series.bytes.push_back(static_cast<double>(frame.bytes));
-      double pixels = 0.0;
-      for (const swc::IntermediateImage& image : frame.images)
-        pixels += static_cast<double>(image.width()) * image.height();
-      series.intermediate.push_back(pixels);
+      if (g.link->receiveFrame(g.frame, 120000) != swn::FrameStatus::kOk)
+        sw::fail("frame " + std::to_string(step), g.link->lastError());
+      if (!g.frame.error.empty()) sw::fail("frame " + std::to_string(step), g.frame.error);
+      const sw::Stopwatch warpClock;
+      swc::warpPlanToScreen(g.frame.plan, g.frame.images, glm::dvec3(0.0), screen);
+      const double warpMs = warpClock.elapsedMs();
+      const int f = std::max(0, step - 1);
+      if (step > 0) record(g, warpMs);
+      if (serial) {
+        swc::FrameSettings fs;
+        fs.width = fs.height = s.size;
+        fs.quality = s.quality;
+        swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
+        bool same = serialBuffers.intermediate.size() == g.frame.images.size();
+        for (size_t i = 0; same && i < g.frame.images.size(); ++i)
+          same = g.frame.images[i].pixels().size() == serialBuffers.intermediate[i].pixels().size() &&
+                 std::memcmp(g.frame.images[i].pixels().data(), serialBuffers.intermediate[i].pixels().data(),
+                             g.frame.images[i].pixels().size() * sizeof(glm::vec4)) == 0;
+        if (!same) ++g.series.mismatches;
+      }
+      if (!s.outDir.empty() && step > 0)
+        sw::writePng(screen, s.outDir + "/r" + std::to_string(g.ranks) + "-" + partition + "-frame" +
+                                 std::to_string(f) + ".png");
     }
-    if (serial) {
-      swc::FrameSettings fs;
-      fs.width = fs.height = s.size;
-      fs.quality = s.quality;
-      swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
-      bool same = serialBuffers.intermediate.size() == frame.images.size();
-      for (size_t i = 0; same && i < frame.images.size(); ++i)
-        same = frame.images[i].pixels().size() == serialBuffers.intermediate[i].pixels().size() &&
-               std::memcmp(frame.images[i].pixels().data(), serialBuffers.intermediate[i].pixels().data(),
-                           frame.images[i].pixels().size() * sizeof(glm::vec4)) == 0;
-      if (!same) ++series.mismatches;
-    }
-    if (!s.outDir.empty() && received > 0)
-      sw::writePng(screen, s.outDir + "/" + label + "-frame" + std::to_string(f) + ".png");
-    (void)frameClock;
-    ++received;
   }
-  return series;
 }
 
 void printRow(const std::string& label, const Series& s) {
@@ -238,13 +259,14 @@ int main(int argc, char** argv) {
     std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition", "comp.max",
                 "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode", "warp", "frame", "KiB");
     nlohmann::json results = nlohmann::json::array();
-    std::optional<double> oneRank;
+    const sw::net::SessionToken token = swn::SessionToken::generate();
+    std::vector<Group> groups;
+    std::vector<std::unique_ptr<swn::TcpListener>> listeners;
     const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
     for (int ranks : rankCounts) {
-      const swn::SessionToken token = swn::SessionToken::generate();
-      swn::TcpListener listener(std::max(0, s.listenPort));
-      std::unique_ptr<swn::MpiJob> job;
-      const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + ".log";
+      listeners.push_back(std::make_unique<swn::TcpListener>(std::max(0, s.listenPort)));
+      Group g;
+      g.ranks = ranks;
       if (s.listenPort < 0) {
         std::vector<std::string> mpirun{"-np", std::to_string(ranks)};
         if (!s.mca.empty()) {
@@ -252,49 +274,75 @@ int main(int argc, char** argv) {
           if (pair.size() != 2) sw::fail("--mca", "expected 'NAME VALUE'");
           mpirun.insert(mpirun.end(), {"--mca", std::string(pair[0]), std::string(pair[1])});
         }
-        job = std::make_unique<swn::MpiJob>(mpirun, swn::compositorProgram(),
-                                            std::vector<std::string>{"--connect", "127.0.0.1:" + std::to_string(listener.port())},
-                                            token.text(), log);
+        const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + "-" +
+                                std::to_string(ranks) + ".log";
+        g.job = std::make_unique<swn::MpiJob>(
+            mpirun, swn::compositorProgram(),
+            std::vector<std::string>{"--connect", "127.0.0.1:" + std::to_string(listeners.back()->port())},
+            token.text(), log);
       } else {
         const std::string tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
         token.writeFile(tokenFile);
         std::printf("waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
                     "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
-                    listener.port(), tokenFile.c_str(), listener.port());
+                    listeners.back()->port(), tokenFile.c_str(), listeners.back()->port());
         std::fflush(stdout);
       }
+      groups.push_back(std::move(g));
+    }
+    for (size_t gi = 0; gi < groups.size(); ++gi) {
       swn::ConnectionOptions options;
       options.handshakeTimeoutMs = s.listenPort >= 0 ? 600000 : 60000;
-      swn::CompositorConnection link = swn::CompositorConnection::accept(listener, token, options);
-      ranks = link.group().groupSize;
+      groups[gi].link = std::make_unique<swn::CompositorConnection>(
+          swn::CompositorConnection::accept(*listeners[gi], token, options));
+      groups[gi].ranks = groups[gi].link->group().groupSize;
+    }
+    std::vector<double> uploadMs;
+    for (Group& g : groups) {
       const sw::Stopwatch uploadClock;
-      const swn::VolumeReady ready = link.uploadVolume(s.volume, {});
-      const double uploadMs = uploadClock.elapsedMs();
-      for (const std::string& name : s.partitions) {
-        const swc::PartitionMode mode = name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
-        const std::string label = std::to_string(ranks) + "/" + name;
-        const Series series = runRotation(link, s, mode, serialVolume ? &*serialVolume : nullptr, "r" + std::to_string(ranks) + "-" + name);
-        printRow(label, series);
-        if (s.check) std::printf("%-16s %d of %d frames differ from the single-process image\n", "", series.mismatches, s.frames + 1);
-        nlohmann::json row = summary(series);
-        row["ranks"] = ranks;
+      g.link->uploadVolume(s.volume, {});
+      uploadMs.push_back(uploadClock.elapsedMs());
+    }
+    for (const std::string& name : s.partitions) {
+      const swc::PartitionMode mode = name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
+      for (Group& g : groups) setParameters(g, s, mode);
+      runRotation(groups, s, serialVolume ? &*serialVolume : nullptr, name);
+      std::optional<double> oneRank;
+      for (size_t gi = 0; gi < groups.size(); ++gi) {
+        const Group& g = groups[gi];
+        printRow(std::to_string(g.ranks) + "/" + name, g.series);
+        if (s.check)
+          std::printf("%-16s %d of %d frames differ from the single-process image\n", "", g.series.mismatches, s.frames + 1);
+        nlohmann::json row = summary(g.series);
+        row["ranks"] = g.ranks;
         row["partition"] = name;
-        row["upload_ms"] = uploadMs;
-        row["bytes_per_rank"] = ready.bytesPerRank;
-        if (ranks == 1 && mode == swc::PartitionMode::kEqual) oneRank = median(series.compositeMax);
-        if (oneRank && median(series.compositeMax) > 0.0) row["composite_speedup"] = *oneRank / median(series.compositeMax);
+        row["upload_ms"] = uploadMs[gi];
+        if (g.ranks == 1) oneRank = median(g.series.compositeMax);
+        if (oneRank && median(g.series.compositeMax) > 0.0) {
+          row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
+          // The same over the whole run: total time of the slowest rank, frame by frame.
+          double one = 0.0;
+          for (const nlohmann::json& r : results)
+            if (r["ranks"] == 1 && r["partition"] == name) one = r["composite_total_ms"].get<double>();
+          if (g.ranks == 1) one = g.series.sumMax;
+          row["composite_speedup_run"] = g.series.sumMax > 0.0 ? one / g.series.sumMax : 0.0;
+        }
+        row["composite_total_ms"] = g.series.sumMax;
         results.push_back(row);
       }
-      link.close();
-      if (job && !job->wait(30000)) std::fprintf(stderr, "the compositors did not exit; killed\n");
     }
+    for (Group& g : groups) g.link->close();
+    for (Group& g : groups)
+      if (g.job && !g.job->wait(30000)) std::fprintf(stderr, "a compositor job did not exit; killed\n");
     std::printf("\n");
     for (const nlohmann::json& row : results)
       if (row.contains("composite_speedup"))
-        std::printf("%d ranks %-5s composite speed-up over 1 rank %.2fx, imbalance median %.3f (run %.3f, worst frame %.3f)\n",
+        std::printf("%d ranks %-5s composite speed-up over 1 rank %.2fx median (%.2fx over the run), "
+                    "imbalance median %.3f (run %.3f, worst frame %.3f)\n",
                     row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
-                    row["composite_speedup"].get<double>(), row["imbalance_median"].get<double>(),
-                    row["imbalance_run"].get<double>(), row["imbalance_max"].get<double>());
+                    row["composite_speedup"].get<double>(), row["composite_speedup_run"].get<double>(),
+                    row["imbalance_median"].get<double>(), row["imbalance_run"].get<double>(),
+                    row["imbalance_max"].get<double>());
     if (!s.json.empty()) {
       nlohmann::json out = {{"volume", s.volume}, {"frames", s.frames}, {"size", s.size}, {"quality", s.quality},
                             {"codec", s.codec}, {"format", s.format}, {"encode_on_ranks", s.encodeOnRanks},
