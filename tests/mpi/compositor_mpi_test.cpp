@@ -25,6 +25,7 @@
 #include "net/compositor_client.h"
 #include "net/local_launch.h"
 #include "net/session_token.h"
+#include "net/frame_compare.h"
 #include "test_support.h"
 #include "volume/formats.h"
 #include "volume/transfer_function.h"
@@ -35,29 +36,12 @@ namespace {
 
 namespace swc = sw::compositor;
 
-constexpr const char* kTf = "0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9";
+constexpr const char* kTf = test::kSessionTf;
 constexpr int kSize = 96;
 constexpr int kTimeoutMs = 60000;
 
-CameraSpec orbitCamera(double degrees, double distance = 2.8) {
-  CameraSpec camera;
-  const double a = degrees * 3.14159265358979323846 / 180.0;
-  camera.eye = {distance * std::sin(a), 0.3, distance * std::cos(a)};
-  return camera;
-}
-
-bool sameBits(const swc::IntermediateImage& a, const swc::IntermediateImage& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
-}
-
-bool sameBits(const Image& a, const Image& b) {
-  if (a.width() != b.width() || a.height() != b.height()) return false;
-  for (int y = 0; y < a.height(); ++y)
-    if (std::memcmp(&a.at(0, y), &b.at(0, y), sizeof(glm::vec4) * static_cast<size_t>(a.width())) != 0)
-      return false;
-  return true;
-}
+using test::orbitCamera;
+using test::sameBits;
 
 // A test's own volume file, its serial renderer, and a listener for the compositors.
 class Session : public testing::Test {
@@ -107,6 +91,17 @@ class Session : public testing::Test {
   std::string mPath;
   volume::Volume mVolume;
 };
+
+// The port a `sw-compositor --listen 0` group printed in its log (0 after 30 s without it).
+int listeningPort(const MpiJob& job) {
+  for (int attempt = 0; attempt < 300; ++attempt) {
+    const std::string log = job.log();
+    const size_t at = log.find("listening on 127.0.0.1:");
+    if (at != std::string::npos) return std::atoi(log.c_str() + at + 23);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return 0;
+}
 
 class RankCount : public Session, public testing::WithParamInterface<int> {};
 
@@ -266,13 +261,7 @@ TEST_F(Session, TheDisplayCanDialCompositorsThatListen) {
   // sw-compositor --listen 0: the root binds a free loopback port and prints it.
   MpiJob job({"-np", "2"}, SW_COMPOSITOR_PATH, {"--listen", "0"}, mToken.text(),
              mScratch.file("listen.log"));
-  int port = 0;
-  for (int attempt = 0; attempt < 300 && port == 0; ++attempt) {
-    const std::string log = job.log();
-    const size_t at = log.find("listening on 127.0.0.1:");
-    if (at != std::string::npos) port = std::atoi(log.c_str() + at + 23);
-    if (port == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  const int port = listeningPort(job);
   ASSERT_GT(port, 0) << job.log();
   CompositorConnection link = CompositorConnection::connect({"127.0.0.1", port}, mToken);
   link.uploadVolume(mPath, {});
@@ -289,13 +278,7 @@ TEST_F(Session, TheDisplayCanDialCompositorsThatListen) {
 TEST_F(Session, AWrongTokenIsRefusedByAListeningGroup) {
   MpiJob job({"-np", "1"}, SW_COMPOSITOR_PATH, {"--listen", "0"}, mToken.text(),
              mScratch.file("listen.log"));
-  int port = 0;
-  for (int attempt = 0; attempt < 300 && port == 0; ++attempt) {
-    const std::string log = job.log();
-    const size_t at = log.find("listening on 127.0.0.1:");
-    if (at != std::string::npos) port = std::atoi(log.c_str() + at + 23);
-    if (port == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  const int port = listeningPort(job);
   ASSERT_GT(port, 0) << job.log();
   try {
     CompositorConnection::connect({"127.0.0.1", port}, SessionToken::generate());

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "cli_support.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
@@ -33,12 +34,7 @@ namespace {
 
 namespace swc = sw::compositor;
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+using sw::tools::median;
 
 struct Settings {
   std::string volume = "synthetic:engine";

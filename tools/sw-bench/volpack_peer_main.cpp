@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "cli_support.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -26,12 +27,7 @@
 
 namespace {
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t mid = values.size() / 2;
-  return values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
-}
+using sw::tools::median;
 
 struct BenchSettings {
   std::string volume = "synthetic:engine";

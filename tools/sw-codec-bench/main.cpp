@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "cli_support.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
@@ -38,12 +39,7 @@ namespace {
 namespace swc = sw::compositor;
 namespace swn = sw::net;
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+using sw::tools::median;
 
 struct Settings {
   std::string volume = "synthetic:engine";
@@ -97,10 +93,7 @@ int run(const Settings& s) {
   swn::EncodedSegment segment;
   swn::CodecScratch encodeScratch, decodeScratch;
   for (int frame = 0; frame < s.frames; ++frame) {
-    const double radians = frame * s.stepDeg * std::numbers::pi / 180.0;
-    sw::CameraSpec camera;
-    camera.eye = glm::dvec3(std::sin(radians), 0.0, std::cos(radians)) * s.distance;
-    camera.fovyDeg = s.fovyDeg;
+    const sw::CameraSpec camera = sw::tools::rotationCamera(frame, s.stepDeg, s.distance, s.fovyDeg);
     const sw::Stopwatch renderClock;
     const swc::FrameResult result = swc::renderFrame(renderer, camera, frameSettings, buffers);
     renderMs.push_back(renderClock.elapsedMs());

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -26,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "cli_support.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
@@ -68,19 +70,10 @@ struct Settings {
   std::string json;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using sw::tools::median;
 
 sw::CameraSpec rotationCamera(const Settings& s, int frame) {
-  sw::CameraSpec camera;
-  const double a = frame * s.stepDeg * std::numbers::pi / 180.0;
-  camera.eye = {s.distance * std::sin(a), 0.0, s.distance * std::cos(a)};
-  camera.fovyDeg = s.fovyDeg;
-  return camera;
+  return sw::tools::rotationCamera(frame, s.stepDeg, s.distance, s.fovyDeg);
 }
 
 struct Series {
@@ -262,6 +255,7 @@ int main(int argc, char** argv) {
     const sw::net::SessionToken token = swn::SessionToken::generate();
     std::vector<Group> groups;
     std::vector<std::unique_ptr<swn::TcpListener>> listeners;
+    std::string tokenFile;
     const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
     for (int ranks : rankCounts) {
       listeners.push_back(std::make_unique<swn::TcpListener>(std::max(0, s.listenPort)));
@@ -281,7 +275,7 @@ int main(int argc, char** argv) {
             std::vector<std::string>{"--connect", "127.0.0.1:" + std::to_string(listeners.back()->port())},
             token.text(), log);
       } else {
-        const std::string tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
+        tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
         token.writeFile(tokenFile);
         std::printf("waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
                     "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
@@ -297,6 +291,8 @@ int main(int argc, char** argv) {
           swn::CompositorConnection::accept(*listeners[gi], token, options));
       groups[gi].ranks = groups[gi].link->group().groupSize;
     }
+    // Connected: the token has done its work and leaves no file behind.
+    if (!tokenFile.empty()) std::filesystem::remove(tokenFile);
     std::vector<double> uploadMs;
     for (Group& g : groups) {
       const sw::Stopwatch uploadClock;

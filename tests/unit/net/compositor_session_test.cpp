@@ -10,6 +10,7 @@
 
 #include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
+#include "frame_compare.h"
 #include "local_session.h"
 #include "test_support.h"
 #include "volume/transfer_function.h"
@@ -21,27 +22,10 @@ namespace {
 namespace swc = sw::compositor;
 
 constexpr const char* kVolume = "synthetic:engine:64x64x28";
-constexpr const char* kTf = "0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9";
+constexpr const char* kTf = test::kSessionTf;
 
-CameraSpec orbitCamera(double degrees, double distance = 2.8) {
-  CameraSpec camera;
-  const double a = degrees * 3.14159265358979323846 / 180.0;
-  camera.eye = {distance * std::sin(a), 0.3, distance * std::cos(a)};
-  return camera;
-}
-
-bool sameBits(const swc::IntermediateImage& a, const swc::IntermediateImage& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
-}
-
-bool sameBits(const Image& a, const Image& b) {
-  if (a.width() != b.width() || a.height() != b.height()) return false;
-  for (int y = 0; y < a.height(); ++y)
-    if (std::memcmp(&a.at(0, y), &b.at(0, y), sizeof(glm::vec4) * static_cast<size_t>(a.width())) != 0)
-      return false;
-  return true;
-}
+using test::orbitCamera;
+using test::sameBits;
 
 struct Serial {
   volume::Volume volume = volume::loadVolume(kVolume, {});
