@@ -33,6 +33,7 @@ add_subdirectory(src/reference)
 add_subdirectory(src/compositor)
 add_subdirectory(src/net)
 add_subdirectory(src/stereo)
+add_subdirectory(src/pipes)
 add_subdirectory(tools)
 
 option(SW_BUILD_TESTS "Build the test suite" ON)

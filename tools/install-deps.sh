@@ -11,6 +11,7 @@ packages=(
   libopenmpi-dev openmpi-bin                 # the parallel compositor
   liblz4-dev libzstd-dev                     # intermediate-image codecs
   libtomlplusplus-dev                        # display configurations (config/)
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GLES 3 (Mesa llvmpipe)
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz

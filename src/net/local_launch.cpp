@@ -63,12 +63,15 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
 }
 
 void MpiJob::kill() {
-  if (mPid > 0 && !mStatus) {
-    ::kill(-mPid, SIGKILL);
-    int status = 0;
-    ::waitpid(mPid, &status, 0);
-    mStatus = 128 + SIGKILL;
-  }
+  if (mPid <= 0 || mStatus) return;
+  // SIGTERM first: mpirun then ends its ranks (Open MPI puts each rank in its own process
+  // group, so only mpirun reaches them); SIGKILL if it has not gone within 3 s.
+  ::kill(-mPid, SIGTERM);
+  if (wait(3000)) return;
+  ::kill(-mPid, SIGKILL);
+  int status = 0;
+  ::waitpid(mPid, &status, 0);
+  mStatus = 128 + SIGKILL;
 }
 
 MpiJob::~MpiJob() { kill(); }

@@ -33,7 +33,7 @@ class MpiJob {
 
   // The job's exit status once it ended within timeoutMs, or nothing.
   std::optional<int> wait(int timeoutMs);
-  // Ends the job now (SIGKILL to its process group) and reaps it.
+  // Ends the job now (SIGTERM to mpirun's process group, SIGKILL after 3 s) and reaps it.
   void kill();
   // The PID of the sw-compositor process of world rank `rank` (mpirun's children).
   std::optional<pid_t> rankPid(int rank) const;

@@ -1,0 +1,139 @@
+#include "pipes/display_pipe.h"
+
+#include <algorithm>
+
+#include "compositor/shear_warp_renderer.h"
+#include "core/error.h"
+#include "core/stopwatch.h"
+#include "pipes/egl_context.h"
+#include "pipes/gl_warp.h"
+
+namespace sw::pipes {
+
+DisplayPipe::DisplayPipe(std::string name, int width, int height, net::CompositorConnection link,
+                         WarpBackend backend, const glm::dvec3& background)
+    : mName(std::move(name)), mWidth(width), mHeight(height), mLink(std::move(link)),
+      mBackend(backend), mBackground(background), mImage(width, height) {
+  for (int y = 0; y < height; ++y)
+    std::fill(&mImage.at(0, y), &mImage.at(0, y) + width, glm::vec4(glm::vec3(background), 0.0f));
+}
+
+DisplayPipe::~DisplayPipe() {
+  mGl.reset();
+  mContext.reset();
+}
+
+void DisplayPipe::startWarp() {
+  if (mBackend == WarpBackend::kCpu) {
+    mWarpDescription = "CPU (asked for)";
+    return;
+  }
+  std::string reason;
+  EglOptions options;
+  options.width = mWidth;
+  options.height = mHeight;
+  mContext = EglContext::tryCreate(options, &reason);
+  // A software rasteriser (Mesa llvmpipe) runs the GL warp on the same cores that
+  // composite, and slower than the CPU warp (sw-display measures both: README): `auto` uses
+  // GL only where the EGL device is real hardware. `--warp gl` still forces it.
+  const auto software = [](const std::string& renderer) {
+    for (const char* name : {"llvmpipe", "softpipe", "swrast"})
+      if (renderer.find(name) != std::string::npos) return true;
+    return false;
+  };
+  if (mContext && mBackend == WarpBackend::kAuto && software(mContext->glRenderer())) {
+    mWarpDescription = "CPU (EGL offers only a software renderer, " + mContext->glRenderer() +
+                       ", slower than the CPU warp; --warp gl forces it)";
+    mContext.reset();
+    return;
+  }
+  if (mContext) {
+    try {
+      mGl = std::make_unique<GlWarp>(*mContext);
+      mWarpDescription = "GL: " + mContext->description();
+      return;
+    } catch (const Error& e) {
+      reason = e.what();
+      mContext.reset();
+    }
+  }
+  mWarpDescription = "CPU: no GL warp (" + reason + ")";
+}
+
+PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool culled,
+                               int timeoutMs) {
+  const Stopwatch total;
+  mTimings = PipeTimings{};
+  mError.clear();
+  if (culled) {
+    for (int y = 0; y < mHeight; ++y)
+      std::fill(&mImage.at(0, y), &mImage.at(0, y) + mWidth, glm::vec4(glm::vec3(mBackground), 0.0f));
+    mImageFrame = frameId;
+    return PipeResult::kCulled;
+  }
+  net::FrameRequest request;
+  request.frameId = frameId;
+  try {
+    request.view = compositor::viewSpecOf(camera, mWidth, mHeight);
+  } catch (const Error& e) {
+    mError = e.what();
+    return PipeResult::kFailed;
+  }
+  // The whole viewport: the compositors composite only rows whose warp lands on this screen.
+  request.screenWindow = compositor::PixelWindow{0, 0, mWidth, mHeight};
+  // A reply still due from a frame that missed the barrier comes first: drain it.
+  while (mLink.outstanding() > 0) {
+    const net::FrameStatus s = mLink.receiveFrame(mFrame, timeoutMs);
+    if (s != net::FrameStatus::kOk) {
+      mError = s == net::FrameStatus::kTimeout ? "no reply within the timeout" : mLink.lastError();
+      return s == net::FrameStatus::kLost ? PipeResult::kLost : PipeResult::kFailed;
+    }
+  }
+  if (!mLink.requestFrame(request)) {
+    mError = mLink.lastError();
+    return mLink.connected() ? PipeResult::kFailed : PipeResult::kLost;
+  }
+  const net::FrameStatus s = mLink.receiveFrame(mFrame, timeoutMs);
+  if (s == net::FrameStatus::kLost) {
+    mError = mLink.lastError();
+    return PipeResult::kLost;
+  }
+  if (s == net::FrameStatus::kTimeout) {
+    mError = "no reply within " + std::to_string(timeoutMs) + " ms";
+    return PipeResult::kFailed;
+  }
+  if (!mFrame.error.empty()) {
+    mError = mFrame.error;
+    return PipeResult::kFailed;
+  }
+  mTimings.roundTripMs = mFrame.roundTripMs;
+  mTimings.groupMs = mFrame.groupMs;
+  mTimings.decodeMs = mFrame.decodeMs;
+  mTimings.replyBytes = static_cast<int64_t>(mFrame.bytes);
+  mTimings.encodeMs = mFrame.rootEncodeMs;
+  for (const compositor::RankReport& r : mFrame.reports) {
+    mTimings.compositeMs = std::max(mTimings.compositeMs, r.compositeMs);
+    mTimings.encodeMs = std::max(mTimings.encodeMs, r.encodeMs);
+    mTimings.compositedRows += r.rows;
+  }
+  for (const compositor::Factorization& f : mFrame.plan.parts) mTimings.planRows += f.imageHeight;
+  const Stopwatch warpClock;
+  bool warped = false;
+  if (mGl) {
+    warped = mGl->warp(mFrame.plan, mFrame.images, mBackground, mImage, mFrame.regions);
+    if (warped) {
+      mTimings.uploadMs = mGl->timings().uploadMs;
+      mTimings.drawMs = mGl->timings().drawMs;
+      mTimings.readbackMs = mGl->timings().readbackMs;
+    } else {
+      mError = "GL warp failed, warped on the CPU: " + mGl->error();
+    }
+  }
+  if (!warped) compositor::warpPlanToScreen(mFrame.plan, mFrame.images, mBackground, mImage);
+  mTimings.warpMs = warpClock.elapsedMs();
+  mImageFrame = frameId;
+  mTimings.totalMs = total.elapsedMs();
+  return PipeResult::kDone;
+}
+
+}  // namespace sw::pipes

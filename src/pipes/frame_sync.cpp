@@ -1,0 +1,170 @@
+#include "pipes/frame_sync.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include "core/stopwatch.h"
+
+namespace sw::pipes {
+
+const char* pipeStatusName(PipeStatus status) {
+  switch (status) {
+    case PipeStatus::kFresh: return "fresh";
+    case PipeStatus::kCulled: return "culled";
+    case PipeStatus::kStale: return "stale";
+    case PipeStatus::kLost: return "lost";
+  }
+  return "?";
+}
+
+struct FrameSync::Worker {
+  std::thread thread;
+  bool started = false;          // the GL warp is open (or fell back)
+  std::optional<PipeJob> job;    // posted, not yet taken
+  uint64_t jobFrame = 0;
+  bool busy = false;             // taken and running
+  bool finished = false;         // finished jobFrame, not yet reported
+  PipeResult result = PipeResult::kDone;
+  PipeTimings timings;
+  std::string error;
+  double doneMs = 0.0;
+  bool lost = false;
+  // Double buffer: the worker copies each finished image into `latest` (under the lock);
+  // runFrame swaps it into `published`, which only the caller's thread reads.
+  Image latest;
+  uint64_t latestFrame = 0;
+  bool hasLatest = false;
+  Image published;
+  uint64_t publishedFrame = 0;
+  Stopwatch frameClock;          // restarted by runFrame
+};
+
+FrameSync::FrameSync(std::vector<DisplayPipe*> pipes, int barrierTimeoutMs, int replyTimeoutMs)
+    : mPipes(std::move(pipes)), mBarrierTimeoutMs(barrierTimeoutMs), mReplyTimeoutMs(replyTimeoutMs) {
+  for (DisplayPipe* pipe : mPipes) {
+    auto worker = std::make_unique<Worker>();
+    worker->published = pipe->image();
+    mWorkers.push_back(std::move(worker));
+  }
+  for (size_t p = 0; p < mPipes.size(); ++p) mWorkers[p]->thread = std::thread([this, p] { work(p); });
+  // Every pipe has opened its warp before the first frame, so no frame times a GL start.
+  std::unique_lock<std::mutex> lock(mMutex);
+  mChanged.wait(lock, [&] {
+    return std::all_of(mWorkers.begin(), mWorkers.end(), [](const auto& w) { return w->started; });
+  });
+}
+
+FrameSync::~FrameSync() {
+  {
+    const std::lock_guard<std::mutex> lock(mMutex);
+    mStopping = true;
+  }
+  mChanged.notify_all();
+  for (auto& w : mWorkers) w->thread.join();
+}
+
+void FrameSync::work(size_t p) {
+  DisplayPipe& pipe = *mPipes[p];
+  Worker& w = *mWorkers[p];
+  pipe.startWarp();
+  std::unique_lock<std::mutex> lock(mMutex);
+  w.started = true;
+  mChanged.notify_all();
+  for (;;) {
+    mChanged.wait(lock, [&] { return mStopping || w.job.has_value(); });
+    if (mStopping) return;
+    const PipeJob job = *w.job;
+    const uint64_t frameId = w.jobFrame;
+    w.job.reset();
+    w.busy = true;
+    lock.unlock();
+    const PipeResult result = pipe.render(frameId, job.camera, job.culled, mReplyTimeoutMs);
+    lock.lock();
+    w.busy = false;
+    w.finished = true;
+    w.result = result;
+    w.timings = pipe.timings();
+    w.error = pipe.lastError();
+    w.doneMs = w.frameClock.elapsedMs();
+    if (result == PipeResult::kLost) w.lost = true;
+    if (result == PipeResult::kDone || result == PipeResult::kCulled) {
+      w.latest = pipe.image();
+      w.latestFrame = frameId;
+      w.hasLatest = true;
+    }
+    mChanged.notify_all();
+  }
+}
+
+FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs) {
+  SW_CHECK_EQ(jobs.size(), mPipes.size());
+  FrameReport report;
+  report.frameId = frameId;
+  report.pipes.resize(mPipes.size());
+  const Stopwatch clock;
+  std::unique_lock<std::mutex> lock(mMutex);
+  std::vector<bool> posted(mPipes.size(), false);
+  for (size_t p = 0; p < mPipes.size(); ++p) {
+    Worker& w = *mWorkers[p];
+    w.finished = false;  // a late finish of an older frame was reported stale already
+    if (w.lost || w.busy) continue;
+    w.frameClock.restart();
+    w.job = jobs[p];
+    w.jobFrame = frameId;
+    posted[p] = true;
+  }
+  mChanged.notify_all();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(mBarrierTimeoutMs);
+  mChanged.wait_until(lock, deadline, [&] {
+    for (size_t p = 0; p < mPipes.size(); ++p)
+      if (posted[p] && !(mWorkers[p]->finished && !mWorkers[p]->busy && !mWorkers[p]->job)) return false;
+    return true;
+  });
+  double first = 0.0, last = 0.0;
+  bool any = false;
+  for (size_t p = 0; p < mPipes.size(); ++p) {
+    Worker& w = *mWorkers[p];
+    PipeReport& r = report.pipes[p];
+    if (w.hasLatest) {
+      std::swap(w.published, w.latest);
+      w.publishedFrame = w.latestFrame;
+      w.hasLatest = false;
+    }
+    r.imageFrame = w.publishedFrame;
+    const bool done = posted[p] && w.finished && !w.busy && !w.job;
+    if (w.lost) {
+      r.status = PipeStatus::kLost;
+      r.note = w.error;
+    } else if (done && w.result == PipeResult::kCulled) {
+      r.status = PipeStatus::kCulled;
+    } else if (done && w.result == PipeResult::kDone) {
+      r.status = PipeStatus::kFresh;
+      r.note = w.error;  // e.g. a GL warp redone on the CPU
+      r.timings = w.timings;
+      r.doneMs = w.doneMs;
+      first = any ? std::min(first, w.doneMs) : w.doneMs;
+      last = any ? std::max(last, w.doneMs) : w.doneMs;
+      any = true;
+    } else {
+      r.status = PipeStatus::kStale;
+      r.note = done ? w.error
+                    : (posted[p] ? "missed the barrier (" + std::to_string(mBarrierTimeoutMs) + " ms)"
+                                 : "still on an earlier frame");
+    }
+    if (!posted[p] && w.job) w.job.reset();
+    switch (r.status) {
+      case PipeStatus::kFresh: ++report.fresh; break;
+      case PipeStatus::kCulled: ++report.culled; break;
+      case PipeStatus::kStale: ++report.stale; break;
+      case PipeStatus::kLost: ++report.lost; break;
+    }
+  }
+  report.skewMs = any ? last - first : 0.0;
+  report.frameMs = clock.elapsedMs();
+  return report;
+}
+
+const Image& FrameSync::image(size_t p) const { return mWorkers[p]->published; }
+
+}  // namespace sw::pipes

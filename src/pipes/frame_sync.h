@@ -1,0 +1,84 @@
+#pragma once
+// The software swap barrier of a multi-pipe display. For each frame one head sample is
+// latched by the caller and turned into one job per pipe (its camera, or "culled"), all with
+// the same frame id; every pipe works on its own thread (its socket, its EGL context), and
+// the frame is complete when every pipe that got a job has warped it. A pipe that misses the
+// barrier's timeout is reported stale and shows its last image while the others go on; it
+// gets no new job until it has finished the old one, and then rejoins. A pipe whose
+// compositors are gone is lost and stays stale.
+//
+// Images are double-buffered: a pipe renders into its own buffer and publishes it when done,
+// so the images read after a frame (PNGs, montage) are never half-written.
+
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/camera_spec.h"
+#include "core/image.h"
+#include "pipes/display_pipe.h"
+
+namespace sw::pipes {
+
+struct PipeJob {
+  CameraSpec camera;
+  bool culled = false;
+};
+
+enum class PipeStatus {
+  kFresh,   // warped this frame
+  kCulled,  // its screen does not see the volume: background, nothing requested
+  kStale,   // missed the barrier (still working, or its last frame failed): last image shown
+  kLost,    // its compositors are gone
+};
+const char* pipeStatusName(PipeStatus status);
+
+struct PipeReport {
+  PipeStatus status = PipeStatus::kFresh;
+  uint64_t imageFrame = 0;  // the frame its published image shows
+  PipeTimings timings;      // of the frame it finished now (fresh only)
+  double doneMs = 0.0;      // since the frame started (fresh only)
+  std::string note;         // why it is stale or lost; for a fresh pipe, what it worked around
+};
+
+struct FrameReport {
+  uint64_t frameId = 0;
+  double frameMs = 0.0;  // start .. barrier released
+  double skewMs = 0.0;   // latest minus earliest completion among fresh pipes
+  int fresh = 0, culled = 0, stale = 0, lost = 0;
+  std::vector<PipeReport> pipes;  // in pipe order
+};
+
+class FrameSync {
+ public:
+  // Starts one worker per pipe (each opens its GL warp in its own thread). The pipes must
+  // outlive the FrameSync. replyTimeoutMs bounds one pipe's wait for a reply.
+  FrameSync(std::vector<DisplayPipe*> pipes, int barrierTimeoutMs, int replyTimeoutMs);
+  ~FrameSync();
+  FrameSync(const FrameSync&) = delete;
+  FrameSync& operator=(const FrameSync&) = delete;
+
+  // jobs: one per pipe. Returns when the barrier is released.
+  FrameReport runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs);
+  // The published image of pipe `p` (valid until the next runFrame).
+  const Image& image(size_t p) const;
+  const DisplayPipe& pipe(size_t p) const { return *mPipes[p]; }
+  size_t size() const { return mPipes.size(); }
+
+ private:
+  struct Worker;
+  void work(size_t p);
+
+  std::vector<DisplayPipe*> mPipes;
+  int mBarrierTimeoutMs, mReplyTimeoutMs;
+  std::vector<std::unique_ptr<Worker>> mWorkers;
+  std::mutex mMutex;
+  std::condition_variable mChanged;
+  bool mStopping = false;
+};
+
+}  // namespace sw::pipes

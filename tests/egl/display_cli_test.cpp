@@ -1,0 +1,204 @@
+// sw-display's command line: its user-facing errors and its check report.
+//
+// Oracle for the errors (config/README.md "Validation", STYLE.md "Errors"): a bad
+// configuration file or a bad flag is a user-fixable error: exit status 1, nothing on stdout,
+// exactly one line on stderr, "sw-display: ...". A configuration error names the file as it
+// was given, the line (checked against the line of the file that holds the offending key or
+// value) and the key; a TOML syntax error names the file, the line and the column (the parser
+// stops before it knows a key). A flag error names the flag, and is raised before any
+// compositor starts (no compositors-group log appears under --out).
+// Oracle for the check report: config/README.md's table of the shipped configurations (1, 2,
+// 8, 8 and 10 pipes), and the report's own promises: valid JSON, one entry per pipe with its
+// image file f0000/<pipe>.png and the sw-render view of its size.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "display_test_support.h"
+#include "test_support.h"
+
+namespace sw::test::display {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The 1-based number of the only line of `text` that contains `needle`.
+int lineOf(const std::string& text, const std::string& needle) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0, found = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find(needle) != std::string::npos) {
+      EXPECT_EQ(found, 0) << "'" << needle << "' is on more than one line";
+      found = number;
+    }
+  }
+  EXPECT_GT(found, 0) << "'" << needle << "' is on no line";
+  return found;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// One clear line: status 1, no stdout, a single "sw-display: " line on stderr.
+void expectOneLineError(const ToolRun& run) {
+  EXPECT_EQ(run.status, 1) << describe(run);
+  EXPECT_EQ(run.out, "") << describe(run);
+  EXPECT_EQ(run.err.rfind("sw-display: ", 0), 0u) << describe(run);
+  ASSERT_FALSE(run.err.empty());
+  EXPECT_EQ(run.err.back(), '\n') << describe(run);
+  EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "more than one line:\n" << run.err;
+}
+
+struct BadConfig {
+  const char* name;
+  std::string text;
+  std::string lineHolding;  // text on the offending line
+  std::string key;          // "" for a syntax error: the message gives the column instead
+};
+
+TEST(DisplayCli, BadConfigFilesGiveOneLineNamingFileLineAndKey) {
+  const ScratchDir scratch;
+  const std::string stereo = readText(shippedConfig("desktop-stereo.toml"));
+  const std::string nonRectangular = R"(# The corners are not a rectangle: upper_left leans inwards.
+[observer]
+position = [0.0, 0.0, 0.6]
+
+[volume]
+centre = [0.0, 0.0, -0.15]
+size = 0.25
+
+[[screen]]
+name = "monitor"
+lower_left = [-0.3, -0.17, 0.0]
+lower_right = [0.3, -0.17, 0.0]
+upper_left = [-0.25, 0.17, 0.0]
+
+[[pipe]]
+name = "monitor-mono"
+screen = "monitor"
+eye = "mono"
+size = [120, 68]
+)";
+  const std::vector<BadConfig> cases = {
+      {"syntax", replaced(stereo, "iod = 0.064", "iod = = 0.064"), "iod = = 0.064", ""},
+      {"missing-screen",
+       replaced(stereo, "screen = \"monitor\"\neye = \"right\"",
+                "screen = \"monitr\"\neye = \"right\""),
+       "screen = \"monitr\"", "screen"},
+      {"non-rectangular", nonRectangular, "upper_left = [-0.25", "upper_left"},
+      {"duplicate-name",
+       replaced(stereo, "name = \"monitor-right\"", "name = \"monitor-left\" # again"),
+       "name = \"monitor-left\" # again", "name"},
+      {"unknown-key", replaced(stereo, "iod = 0.064", "iod = 0.064\neye_separation = 0.064"),
+       "eye_separation", "eye_separation"},
+  };
+  for (const BadConfig& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = scratch.file(std::string(c.name) + ".toml");
+    writeText(path, c.text);
+    const std::string where = path + ":" + std::to_string(lineOf(c.text, c.lineHolding)) + ":";
+    for (const char* mode : {"--check", "--volume synthetic:engine:64x64x28 --launch local"}) {
+      SCOPED_TRACE(mode);
+      const ToolRun run =
+          runTool(scratch, c.name, tool("sw-display"), "--config '" + path + "' " + mode, 60);
+      expectOneLineError(run);
+      if (std::string(mode) == "--check") std::printf("  %-16s %s", c.name, run.err.c_str());
+      EXPECT_NE(run.err.find(where), std::string::npos) << "expected " << where << "\n" << run.err;
+      if (c.key.empty()) {
+        EXPECT_NE(run.err.find("column"), std::string::npos) << run.err;
+      } else {
+        EXPECT_NE(run.err.find(c.key + "'"), std::string::npos)
+            << "expected the key '" << c.key << "'\n"
+            << run.err;
+      }
+    }
+  }
+}
+
+TEST(DisplayCli, BadFlagsGiveOneClearLineBeforeAnythingStarts) {
+  const ScratchDir scratch;
+  const std::string config = shippedConfig("desktop-stereo.toml");
+  const std::string out = scratch.file("out");
+  const std::string volume = std::string("--volume ") + kEngineVolume;
+  struct BadFlag {
+    const char* name;
+    std::string args;
+    std::string named;  // what the line must name
+  };
+  const std::vector<BadFlag> cases = {
+      {"pipe-size", volume + " --launch local --pipe-size 0x5", "--pipe-size"},
+      {"launch", volume + " --launch remote", "--launch"},
+      {"no-volume", "--launch local", "--volume"},
+  };
+  for (const BadFlag& c : cases) {
+    SCOPED_TRACE(c.name);
+    const ToolRun run = runTool(scratch, c.name, tool("sw-display"),
+                                "--config '" + config + "' " + c.args + " --out '" + out + "'", 60);
+    expectOneLineError(run);
+    std::printf("  %-10s %s", c.name, run.err.c_str());
+    EXPECT_NE(run.err.find(c.named), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(out + "/compositors-group0.log")) << "a compositor job was started";
+  }
+  // The offending value is quoted where there is one.
+  const ToolRun size = runTool(scratch, "pipe-size-value", tool("sw-display"),
+                               "--config '" + config + "' " + volume + " --pipe-size 0x5", 60);
+  EXPECT_NE(size.err.find("0x5"), std::string::npos) << size.err;
+}
+
+TEST(DisplayCli, CheckJsonOfTheShippedConfigs) {
+  const ScratchDir scratch;
+  const std::vector<std::pair<std::string, size_t>> shipped = {{"desktop-mono.toml", 1},
+                                                               {"desktop-stereo.toml", 2},
+                                                               {"powerwall-2x2-stereo.toml", 8},
+                                                               {"cave-4wall-stereo.toml", 8},
+                                                               {"cave-5wall-stereo.toml", 10}};
+  for (const auto& [name, pipes] : shipped) {
+    SCOPED_TRACE(name);
+    const ToolRun run = runTool(scratch, name, tool("sw-display"),
+                                "--config '" + shippedConfig(name) + "' --check --json", 60);
+    ASSERT_EQ(run.status, 0) << describe(run);
+    EXPECT_EQ(run.err, "");
+    nlohmann::json check;
+    ASSERT_NO_THROW(check = nlohmann::json::parse(run.out)) << run.out;
+    EXPECT_EQ(check.at("config").get<std::string>(), shippedConfig(name));
+    EXPECT_EQ(check.at("frame"), 0);
+    ASSERT_EQ(check.at("pipes").size(), pipes);
+    std::set<std::string> names;
+    std::set<int> groups;
+    for (const nlohmann::json& p : check.at("pipes")) {
+      const std::string pipe = p.at("pipe").get<std::string>();
+      names.insert(pipe);
+      groups.insert(p.at("group").get<int>());
+      EXPECT_EQ(p.at("file").get<std::string>(), "f0000/" + pipe + ".png");
+      for (const char* key : {"eye", "screen_ll", "screen_lr", "screen_ul"}) {
+        EXPECT_EQ(p.at(key).size(), 3u) << pipe << " " << key;
+      }
+      const std::string size = std::to_string(p.at("size").at(0).get<int>()) + "x" +
+                               std::to_string(p.at("size").at(1).get<int>());
+      const std::string view = p.at("sw_render_view").get<std::string>();
+      EXPECT_EQ(view.rfind("--eye ", 0), 0u) << view;
+      EXPECT_NE(view.find(" --screen "), std::string::npos) << view;
+      EXPECT_NE(view.find(" --size " + size), std::string::npos) << view;
+      const std::string eyeName = p.at("eye_name").get<std::string>();
+      EXPECT_TRUE(eyeName == "left" || eyeName == "right" || eyeName == "mono") << eyeName;
+    }
+    EXPECT_EQ(names.size(), pipes) << "pipe names are unique";
+    EXPECT_EQ(check.at("groups").get<size_t>(), groups.size());
+    EXPECT_EQ(*groups.begin(), 0);
+    EXPECT_EQ(*groups.rbegin(), static_cast<int>(groups.size()) - 1);
+  }
+}
+
+}  // namespace
+}  // namespace sw::test::display
