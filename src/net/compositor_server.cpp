@@ -147,6 +147,7 @@ class GroupSession {
   std::unique_ptr<swc::ShearWarpRenderer> mRenderer;
   std::unique_ptr<swc::ParallelCompositor> mParallel;
   std::unique_ptr<ReplySender> mSender;
+  size_t mSenderDepth = 0;
   std::unique_ptr<Progress> mProgress;
   Stopwatch mLoadClock;
   // Per-frame buffers kept across frames (each rank is one thread): see codec.h CodecScratch.
@@ -362,10 +363,14 @@ int GroupSession::runRoot() {
       } catch (const Error& e) {
         return refuse(e.what());
       }
+      // A new depth gets a new sender; the old one's destructor sends what it still holds
+      // first, so replies keep their order.
       const size_t depth = static_cast<size_t>(mParameters.pipelineDepth);
-      if (depth > 1 && !mSender)
+      if (mSender && mSenderDepth != depth) mSender.reset();
+      if (depth > 1 && !mSender) {
         mSender = std::make_unique<ReplySender>(*mSocket, mOptions.sendTimeoutMs, depth);
-      if (depth == 1) mSender.reset();
+        mSenderDepth = depth;
+      }
       broadcast(Command::kFrame, message.payload);
       frame(request, arrived);
       continue;
