@@ -65,6 +65,7 @@ struct Settings {
   int pipeline = 1;
   std::string mca;
   int listenPort = -1;  // >= 0: wait for an external mpirun instead of starting one
+  std::string listenAddress = "127.0.0.1";
   bool check = false;
   std::string outDir;
   std::string json;
@@ -233,6 +234,8 @@ int main(int argc, char** argv) {
   app.add_option("--mca", s.mca, "extra mpirun MCA pair, e.g. 'btl tcp,self'");
   app.add_option("--listen", s.listenPort,
                  "wait on this port for `mpirun ... sw-compositor --connect` started by hand");
+  app.add_option("--listen-address", s.listenAddress,
+                 "with --listen: the address to bind (default 127.0.0.1; 0.0.0.0 for a cluster)");
   app.add_flag("--check", s.check, "compare every frame with the single-process renderer");
   app.add_option("--out-dir", s.outDir, "write every warped frame as PNG here");
   app.add_option("--json", s.json, "write the results as JSON");
@@ -258,7 +261,7 @@ int main(int argc, char** argv) {
     std::string tokenFile;
     const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
     for (int ranks : rankCounts) {
-      listeners.push_back(std::make_unique<swn::TcpListener>(std::max(0, s.listenPort)));
+      listeners.push_back(std::make_unique<swn::TcpListener>(std::max(0, s.listenPort), s.listenAddress));
       Group g;
       g.ranks = ranks;
       if (s.listenPort < 0) {
