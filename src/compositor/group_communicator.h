@@ -16,9 +16,9 @@ namespace sw::compositor {
 
 // Tags of point-to-point messages inside a group (nothing crosses groups).
 enum GroupTag : int {
-  kTagSectionRows = 1,   // a rank's composited rows, straight into the root's image
-  kTagSectionBlob = 2,   // a rank's encoded section: size, then bytes
-  kTagRankReport = 3,    // a rank's timings and per-row costs: size, then bytes
+  kTagSectionRows = 1,  // a rank's composited rows, straight into the root's image
+  kTagSectionBlob = 2,  // a rank's encoded section: size, then bytes
+  kTagRankReport = 3,   // a rank's timings and per-row costs: size, then bytes
 };
 
 class GroupCommunicator {

@@ -28,7 +28,8 @@ Partition partitionOf(const std::vector<uint8_t>& bytes, int ranks) {
 std::vector<uint8_t> reportBytes(const RankReport& report, const std::vector<double>& costs) {
   std::vector<uint8_t> bytes(sizeof report + costs.size() * sizeof(double));
   std::memcpy(bytes.data(), &report, sizeof report);
-  if (!costs.empty()) std::memcpy(bytes.data() + sizeof report, costs.data(), costs.size() * sizeof(double));
+  if (!costs.empty())
+    std::memcpy(bytes.data() + sizeof report, costs.data(), costs.size() * sizeof(double));
   return bytes;
 }
 
@@ -45,8 +46,7 @@ double ParallelFrame::imbalance() const {
   return mean > 0.0 ? slowest / mean : 1.0;
 }
 
-ParallelCompositor::ParallelCompositor(GroupCommunicator& communicator,
-                                       ShearWarpRenderer& renderer)
+ParallelCompositor::ParallelCompositor(GroupCommunicator& communicator, ShearWarpRenderer& renderer)
     : mCommunicator(communicator), mRenderer(renderer) {}
 
 const ParallelFrame& ParallelCompositor::compositeFrame(
@@ -111,7 +111,10 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
   clock.restart();
   for (const RowRun& run : mine) {
     IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-    std::fill(image.row(run.first), image.row(run.first) + static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width()), glm::vec4(0.0f));
+    std::fill(image.row(run.first),
+              image.row(run.first) +
+                  static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width()),
+              glm::vec4(0.0f));
     for (int first = run.first; first < run.last; first += blockRows) {
       const int last = std::min(run.last, first + blockRows);
       const Stopwatch block;
@@ -175,15 +178,15 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
         mCommunicator.receiveBlob(r, kTagSectionBlob, pixels * sizeof(glm::vec4) + 4096,
                                   slot.bytes);
       } else {
-        mCommunicator.receive(r, kTagSectionRows, image.row(run.first),
-                              pixels * sizeof(glm::vec4));
+        mCommunicator.receive(r, kTagSectionRows, image.row(run.first), pixels * sizeof(glm::vec4));
       }
     }
     mCommunicator.receiveBlob(
         r, kTagRankReport, sizeof(RankReport) + static_cast<size_t>(rEnd - rBegin) * sizeof(double),
         mReportBytes);
     const std::vector<uint8_t>& bytes = mReportBytes;
-    SW_CHECK_EQ(bytes.size(), sizeof(RankReport) + static_cast<size_t>(rEnd - rBegin) * sizeof(double));
+    SW_CHECK_EQ(bytes.size(),
+                sizeof(RankReport) + static_cast<size_t>(rEnd - rBegin) * sizeof(double));
     std::memcpy(&reports[static_cast<size_t>(r)], bytes.data(), sizeof(RankReport));
     if (rEnd > rBegin)
       std::memcpy(costs.data() + rBegin, bytes.data() + sizeof(RankReport),

@@ -37,7 +37,9 @@ Partition costPartition(const std::vector<double>& rowCost, int ranks) {
     // The boundary whose prefix sum is closest to the target.
     const auto it = std::lower_bound(prefix.begin(), prefix.end(), target);
     int64_t b = it - prefix.begin();
-    if (b > 0 && target - prefix[static_cast<size_t>(b) - 1] < prefix[static_cast<size_t>(b)] - target) --b;
+    if (b > 0 &&
+        target - prefix[static_cast<size_t>(b) - 1] < prefix[static_cast<size_t>(b)] - target)
+      --b;
     bounds[static_cast<size_t>(r)] = std::clamp(b, bounds[static_cast<size_t>(r) - 1], rows);
   }
   return bounds;
@@ -48,7 +50,8 @@ std::vector<double> resampleCosts(const std::vector<double>& rowCost, int64_t ro
   if (rowCost.empty() || rows <= 0) return out;
   const double scale = static_cast<double>(rowCost.size()) / static_cast<double>(rows);
   for (int64_t y = 0; y < rows; ++y) {
-    const size_t source = std::min(rowCost.size() - 1, static_cast<size_t>((static_cast<double>(y) + 0.5) * scale));
+    const size_t source =
+        std::min(rowCost.size() - 1, static_cast<size_t>((static_cast<double>(y) + 0.5) * scale));
     out[static_cast<size_t>(y)] = rowCost[source];
   }
   return out;

@@ -12,8 +12,7 @@ namespace sw::compositor {
 
 ViewSpec viewSpecOf(const CameraSpec& camera, int width, int height) {
   if (width <= 0 || height <= 0)
-    fail("view", "viewport " + std::to_string(width) + "x" + std::to_string(height) +
-                     " is empty");
+    fail("view", "viewport " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
   const CameraMatrices m = cameraMatrices(camera, width, height);
   return {m.eyeWorld, m.clipFromRelative, compositeHalfSpace(camera, glm::dmat4(1.0)), width,
           height};
@@ -23,8 +22,8 @@ FramePlan planFrame(const ViewSpec& view, const volume::Dims& dims, const glm::d
                     double quality) {
   const glm::dmat4 relative = relativeFromIndex(dims, spacing, glm::dvec3(0.0), view.eyeWorld);
   FramePlan result;
-  result.plan = planView({view.clipFromRelative * relative, view.width, view.height, quality},
-                         dims, spacing);
+  result.plan =
+      planView({view.clipFromRelative * relative, view.width, view.height, quality}, dims, spacing);
   // A plane n . R + d >= 0 with R = relative * X is (transpose(relative) * (n, d)) . X >= 0.
   if (view.halfSpaceRelative)
     result.halfSpaceIndex = glm::transpose(relative) * *view.halfSpaceRelative;

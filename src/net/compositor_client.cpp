@@ -25,7 +25,8 @@ std::string hostName() {
 
 void zeroWindow(compositor::IntermediateImage& image, const compositor::PixelWindow& w) {
   if (w.empty()) return;
-  for (int y = w.y0; y < w.y1; ++y) std::fill(image.row(y) + w.x0, image.row(y) + w.x1, glm::vec4(0.0f));
+  for (int y = w.y0; y < w.y1; ++y)
+    std::fill(image.row(y) + w.x0, image.row(y) + w.x1, glm::vec4(0.0f));
 }
 
 }  // namespace
@@ -71,7 +72,8 @@ CompositorConnection CompositorConnection::accept(TcpListener& listener, const S
     std::optional<TcpSocket> socket = listener.accept(left);
     if (!socket) continue;
     try {
-      Hello hello = welcome(*socket, token, Role::kCompositor, Role::kDisplay, options.handshakeTimeoutMs);
+      Hello hello =
+          welcome(*socket, token, Role::kCompositor, Role::kDisplay, options.handshakeTimeoutMs);
       return CompositorConnection(std::move(*socket), std::move(hello), options);
     } catch (const Error& e) {
       // A stray or wrong-token connection is refused and logged; keep waiting for ours.
@@ -80,7 +82,8 @@ CompositorConnection CompositorConnection::accept(TcpListener& listener, const S
   }
 }
 
-CompositorConnection CompositorConnection::connect(const Endpoint& endpoint, const SessionToken& token,
+CompositorConnection CompositorConnection::connect(const Endpoint& endpoint,
+                                                   const SessionToken& token,
                                                    const ConnectionOptions& options) {
   TcpSocket socket = TcpSocket::connect(endpoint.host, endpoint.port, options.handshakeTimeoutMs);
   Hello hello{token.text(), Role::kDisplay, 0, 1, 1, hostName()};
@@ -118,9 +121,11 @@ VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
   }
   send(MessageType::kVolumeEnd, encodeVolumeEnd({begin.byteSize, report.overflowed}));
   Message reply;
-  const ReceiveResult r = receiveMessage(mSocket, reply, mOptions.volumeReadyTimeoutMs, mOptions.sendTimeoutMs);
+  const ReceiveResult r =
+      receiveMessage(mSocket, reply, mOptions.volumeReadyTimeoutMs, mOptions.sendTimeoutMs);
   if (!r.ok()) fail(where, "no answer from the compositors: " + r.reason);
-  if (reply.type == MessageType::kError) fail(where, "compositors refused it: " + decodeError(reply.payload));
+  if (reply.type == MessageType::kError)
+    fail(where, "compositors refused it: " + decodeError(reply.payload));
   if (reply.type != MessageType::kVolumeReady)
     fail(where, std::string("expected volume ready, got ") + messageTypeName(reply.type));
   return decodeVolumeReady(reply.payload);
@@ -177,7 +182,8 @@ FrameStatus CompositorConnection::receiveFrame(ReceivedFrame& frame, int timeout
   Message& message = mMessage;
   const ReceiveResult r = receiveMessage(mSocket, message, timeoutMs, mOptions.sendTimeoutMs);
   if (r.status == ReceiveStatus::kIdle) return FrameStatus::kTimeout;
-  if (r.status == ReceiveStatus::kClosed) return lose("compositor group closed the connection (did a compositor die?)");
+  if (r.status == ReceiveStatus::kClosed)
+    return lose("compositor group closed the connection (did a compositor die?)");
   if (!r.ok()) return lose(r.reason);
   if (message.type == MessageType::kError) {
     std::string reason = "compositor group error";
@@ -190,7 +196,9 @@ FrameStatus CompositorConnection::receiveFrame(ReceivedFrame& frame, int timeout
   if (message.type != MessageType::kFrameReply)
     return lose(std::string("expected a frame reply, got ") + messageTypeName(message.type));
   const Pending pending = mOutstanding.front();
-  frame.roundTripMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pending.sent).count();
+  frame.roundTripMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pending.sent)
+          .count();
   try {
     FrameReply& reply = mReply;
     decodeFrameReply(message.payload, reply);

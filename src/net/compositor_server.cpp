@@ -28,7 +28,14 @@ namespace {
 namespace swc = sw::compositor;
 
 // What the root broadcasts to its group: one byte of command, then the message's payload.
-enum class Command : uint8_t { kQuit = 0, kVolumeBegin, kVolumeChunk, kVolumeEnd, kParameters, kFrame };
+enum class Command : uint8_t {
+  kQuit = 0,
+  kVolumeBegin,
+  kVolumeChunk,
+  kVolumeEnd,
+  kParameters,
+  kFrame
+};
 
 // Replies leave the root from this thread when pipelining, so that the group composites the
 // next frame while the last one is on the wire. Replies keep their order (one FIFO queue).
@@ -73,7 +80,8 @@ class ReplySender {
       mQueue.pop_front();
       lock.unlock();
       std::string error;
-      const IoStatus s = sendMessage(mSocket, MessageType::kFrameReply, payload, mTimeoutMs, &error);
+      const IoStatus s =
+          sendMessage(mSocket, MessageType::kFrameReply, payload, mTimeoutMs, &error);
       lock.lock();
       if (s != IoStatus::kOk) {
         mError = std::string("sending a frame reply: ") + ioStatusName(s) + " " + error;
@@ -101,8 +109,7 @@ class ReplySender {
 class GroupSession {
  public:
   GroupSession(swc::GroupCommunicator& group, TcpSocket* socket, const ServerOptions& options)
-      : mGroup(group), mSocket(socket), mOptions(options),
-        mTf(volume::TransferFunction::ramp()) {}
+      : mGroup(group), mSocket(socket), mOptions(options), mTf(volume::TransferFunction::ramp()) {}
 
   int runRoot();
   int runMember();
@@ -190,10 +197,13 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
       const size_t count = size - kChunkHeaderBytes;
       if (!mUpload || mUpload->synthetic) fail("volume chunk", "no file volume upload in progress");
       if (offset != mReceived)
-        fail("volume chunk", "offset " + std::to_string(offset) + ", expected " + std::to_string(mReceived));
+        fail("volume chunk",
+             "offset " + std::to_string(offset) + ", expected " + std::to_string(mReceived));
       if (count > mUpload->byteSize - mReceived)
-        fail("volume chunk", "samples beyond the volume's " + std::to_string(mUpload->byteSize) + " bytes");
-      std::memcpy(static_cast<uint8_t*>(mVolume->data()) + offset, payload + kChunkHeaderBytes, count);
+        fail("volume chunk",
+             "samples beyond the volume's " + std::to_string(mUpload->byteSize) + " bytes");
+      std::memcpy(static_cast<uint8_t*>(mVolume->data()) + offset, payload + kChunkHeaderBytes,
+                  count);
       mReceived += count;
       if (mProgress) mProgress->update(mReceived);
       return;
@@ -201,7 +211,8 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
     case Command::kVolumeEnd: {
       const VolumeEnd end = decodeVolumeEnd(bytes);
       if (!mUpload) fail("volume end", "no volume upload in progress");
-      if (!mUpload->synthetic && (end.byteSize != mUpload->byteSize || mReceived != mUpload->byteSize))
+      if (!mUpload->synthetic &&
+          (end.byteSize != mUpload->byteSize || mReceived != mUpload->byteSize))
         fail("volume end", "received " + std::to_string(mReceived) + " of " +
                                std::to_string(mUpload->byteSize) + " bytes");
       if (!mUpload->synthetic) volume::finishVolume(*mVolume, volume::SampleReport{end.overflowed});
@@ -291,9 +302,9 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   };
   std::vector<uint8_t> payload;
   try {
-    const swc::ParallelFrame& f = mParallel->compositeFrame(
-        request.view, request.screenWindow, settings,
-        mParameters.encodeOnRanks ? &encoder : nullptr);
+    const swc::ParallelFrame& f =
+        mParallel->compositeFrame(request.view, request.screenWindow, settings,
+                                  mParameters.encodeOnRanks ? &encoder : nullptr);
     if (mGroup.rank() != 0) return;
     payload = replyPayload(request, f, arrived);
   } catch (const Error& e) {
@@ -383,9 +394,10 @@ int GroupSession::runRoot() {
     }
     broadcast(command, message.payload);
     if (command == Command::kVolumeEnd) {
-      VolumeReady ready{mVolume->dims(), mVolume->spacing(), mVolume->type(),
-                        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
-                        mLoadClock.elapsedMs(), mVolume->info.note};
+      VolumeReady ready{
+          mVolume->dims(),        mVolume->spacing(),
+          mVolume->type(),        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
+          mLoadClock.elapsedMs(), mVolume->info.note};
       sendMessage(*mSocket, MessageType::kVolumeReady, encodeVolumeReady(ready),
                   mOptions.sendTimeoutMs);
     }

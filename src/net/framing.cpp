@@ -11,47 +11,72 @@ constexpr uint32_t kKiB = 1024, kMiB = 1024 * 1024;
 
 const char* messageTypeName(MessageType type) {
   switch (type) {
-    case MessageType::kHello: return "hello";
-    case MessageType::kWelcome: return "welcome";
-    case MessageType::kError: return "error";
-    case MessageType::kBye: return "bye";
-    case MessageType::kVolumeBegin: return "volume begin";
-    case MessageType::kVolumeChunk: return "volume chunk";
-    case MessageType::kVolumeEnd: return "volume end";
-    case MessageType::kVolumeReady: return "volume ready";
-    case MessageType::kParameters: return "parameters";
-    case MessageType::kFrameRequest: return "frame request";
-    case MessageType::kFrameReply: return "frame reply";
+    case MessageType::kHello:
+      return "hello";
+    case MessageType::kWelcome:
+      return "welcome";
+    case MessageType::kError:
+      return "error";
+    case MessageType::kBye:
+      return "bye";
+    case MessageType::kVolumeBegin:
+      return "volume begin";
+    case MessageType::kVolumeChunk:
+      return "volume chunk";
+    case MessageType::kVolumeEnd:
+      return "volume end";
+    case MessageType::kVolumeReady:
+      return "volume ready";
+    case MessageType::kParameters:
+      return "parameters";
+    case MessageType::kFrameRequest:
+      return "frame request";
+    case MessageType::kFrameReply:
+      return "frame reply";
   }
   return "unknown";
 }
 
 uint32_t maxPayload(MessageType type) {
   switch (type) {
-    case MessageType::kHello: return 1 * kKiB;
-    case MessageType::kWelcome: return 1 * kKiB;
-    case MessageType::kError: return 8 * kKiB;
-    case MessageType::kBye: return 0;
-    case MessageType::kVolumeBegin: return 32 * kKiB;
-    case MessageType::kVolumeChunk: return 16 * kMiB + 64;
-    case MessageType::kVolumeEnd: return 64;
-    case MessageType::kVolumeReady: return 1 * kKiB;
-    case MessageType::kParameters: return 2 * kMiB;
-    case MessageType::kFrameRequest: return 1 * kKiB;
-    case MessageType::kFrameReply: return 1024 * kMiB;
+    case MessageType::kHello:
+      return 1 * kKiB;
+    case MessageType::kWelcome:
+      return 1 * kKiB;
+    case MessageType::kError:
+      return 8 * kKiB;
+    case MessageType::kBye:
+      return 0;
+    case MessageType::kVolumeBegin:
+      return 32 * kKiB;
+    case MessageType::kVolumeChunk:
+      return 16 * kMiB + 64;
+    case MessageType::kVolumeEnd:
+      return 64;
+    case MessageType::kVolumeReady:
+      return 1 * kKiB;
+    case MessageType::kParameters:
+      return 2 * kMiB;
+    case MessageType::kFrameRequest:
+      return 1 * kKiB;
+    case MessageType::kFrameReply:
+      return 1024 * kMiB;
   }
   return 0;
 }
 
 ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs) {
   const IoStatus ready = socket.waitReadable(waitMs);
-  if (ready == IoStatus::kTimeout) return {ReceiveStatus::kIdle, "no message within " + std::to_string(waitMs) + " ms"};
+  if (ready == IoStatus::kTimeout)
+    return {ReceiveStatus::kIdle, "no message within " + std::to_string(waitMs) + " ms"};
   if (ready != IoStatus::kOk) return {ReceiveStatus::kError, ioStatusName(ready)};
   uint8_t header[kHeaderBytes];
   std::string error;
   IoStatus s = socket.receiveAll(header, sizeof header, messageMs, &error);
   if (s == IoStatus::kClosed) return {ReceiveStatus::kClosed, "connection closed by peer"};
-  if (s == IoStatus::kTimeout) return {ReceiveStatus::kTimeout, "message header incomplete after " + std::to_string(messageMs) + " ms"};
+  if (s == IoStatus::kTimeout)
+    return {ReceiveStatus::kTimeout,
+            "message header incomplete after " + std::to_string(messageMs) + " ms"};
   if (s != IoStatus::kOk) return {ReceiveStatus::kError, "receive: " + error};
   WireReader reader(header, sizeof header, "message header");
   const uint32_t magic = reader.u32("magic");
@@ -61,17 +86,24 @@ ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, in
   if (magic != kMagic) return {ReceiveStatus::kMalformed, "not a shearwall message (bad magic)"};
   if (version != kProtocolVersion)
     return {ReceiveStatus::kMalformed, "protocol version " + std::to_string(version) +
-                                           ", this build speaks " + std::to_string(kProtocolVersion)};
+                                           ", this build speaks " +
+                                           std::to_string(kProtocolVersion)};
   if (maxPayload(type) == 0 && type != MessageType::kBye)
-    return {ReceiveStatus::kMalformed, "unknown message type " + std::to_string(static_cast<unsigned>(type))};
+    return {ReceiveStatus::kMalformed,
+            "unknown message type " + std::to_string(static_cast<unsigned>(type))};
   if (length > maxPayload(type))
-    return {ReceiveStatus::kMalformed, std::string(messageTypeName(type)) + " of " + std::to_string(length) +
-                                           " bytes is over its limit of " + std::to_string(maxPayload(type))};
+    return {ReceiveStatus::kMalformed, std::string(messageTypeName(type)) + " of " +
+                                           std::to_string(length) + " bytes is over its limit of " +
+                                           std::to_string(maxPayload(type))};
   message.type = type;
   message.payload.resize(length);
   s = socket.receiveAll(message.payload.data(), length, messageMs, &error);
-  if (s == IoStatus::kClosed) return {ReceiveStatus::kClosed, std::string(messageTypeName(type)) + " truncated: connection closed"};
-  if (s == IoStatus::kTimeout) return {ReceiveStatus::kTimeout, std::string(messageTypeName(type)) + " incomplete after " + std::to_string(messageMs) + " ms"};
+  if (s == IoStatus::kClosed)
+    return {ReceiveStatus::kClosed,
+            std::string(messageTypeName(type)) + " truncated: connection closed"};
+  if (s == IoStatus::kTimeout)
+    return {ReceiveStatus::kTimeout, std::string(messageTypeName(type)) + " incomplete after " +
+                                         std::to_string(messageMs) + " ms"};
   if (s != IoStatus::kOk) return {ReceiveStatus::kError, "receive: " + error};
   return {};
 }

@@ -12,8 +12,10 @@ const char* roleName(Role role) { return role == Role::kCompositor ? "compositor
 Welcome greet(TcpSocket& socket, const Hello& hello, int timeoutMs) {
   const std::string where = "handshake with " + socket.peerName();
   std::string error;
-  const IoStatus s = sendMessage(socket, MessageType::kHello, encodeHello(hello), timeoutMs, &error);
-  if (s != IoStatus::kOk) fail(where, std::string("sending hello: ") + ioStatusName(s) + " " + error);
+  const IoStatus s =
+      sendMessage(socket, MessageType::kHello, encodeHello(hello), timeoutMs, &error);
+  if (s != IoStatus::kOk)
+    fail(where, std::string("sending hello: ") + ioStatusName(s) + " " + error);
   Message reply;
   const ReceiveResult r = receiveMessage(socket, reply, timeoutMs, timeoutMs);
   if (!r.ok()) fail(where, "no welcome: " + r.reason);
@@ -48,10 +50,12 @@ Hello welcome(TcpSocket& socket, const SessionToken& token, Role expectedPeer, R
     refuse(e.what());
   }
   if (!token.matches(hello.token))
-    refuse("wrong session token (use the token of this run: SW_SESSION_TOKEN or "
-           "SW_SESSION_TOKEN_FILE)");
+    refuse(
+        "wrong session token (use the token of this run: SW_SESSION_TOKEN or "
+        "SW_SESSION_TOKEN_FILE)");
   if (hello.role != expectedPeer)
-    refuse(std::string("peer is a ") + roleName(hello.role) + ", expected a " + roleName(expectedPeer));
+    refuse(std::string("peer is a ") + roleName(hello.role) + ", expected a " +
+           roleName(expectedPeer));
   std::string error;
   if (sendMessage(socket, MessageType::kWelcome, encodeWelcome({self}), timeoutMs, &error) !=
       IoStatus::kOk)

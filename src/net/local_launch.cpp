@@ -9,8 +9,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -31,7 +31,6 @@ std::string compositorProgram() {
   }
   return "sw-compositor";
 }
-
 
 MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& program,
                const std::vector<std::string>& programArgs, const std::string& token,
@@ -56,7 +55,8 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     ::execvp("mpirun", argv.data());
-    std::fprintf(stderr, "cannot start mpirun: %s (apt-get install openmpi-bin)\n", std::strerror(errno));
+    std::fprintf(stderr, "cannot start mpirun: %s (apt-get install openmpi-bin)\n",
+                 std::strerror(errno));
     ::_exit(127);
   }
   if (mPid < 0) fail("mpirun", std::string("fork: ") + std::strerror(errno));

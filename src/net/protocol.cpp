@@ -66,7 +66,8 @@ void writeFactorization(WireWriter& w, const compositor::Factorization& f) {
   w.i64(f.nj);
   w.i64(f.nk);
   w.boolean(f.pyramid);
-  for (double v : {f.leadIn, f.shearI, f.shearJ, f.shearW, f.quality, f.offsetU, f.offsetV}) w.f64(v);
+  for (double v : {f.leadIn, f.shearI, f.shearJ, f.shearW, f.quality, f.offsetU, f.offsetV})
+    w.f64(v);
   w.i64(f.imageWidth);
   w.i64(f.imageHeight);
   writeMatrix(w, f.indexFromPermuted, 4);
@@ -119,7 +120,8 @@ compositor::ViewPlan readPlan(WireReader& r) {
   plan.eyeIndex = readVec4(r, "plan eye");
   plan.indexFromClip = readMatrix<glm::dmat4>(r, "index from clip", 4);
   plan.spacing = readVec3(r, "spacing");
-  for (int& p : plan.partOfPyramid) p = static_cast<int>(r.ranged("part of pyramid", -1, kMaxParts - 1));
+  for (int& p : plan.partOfPyramid)
+    p = static_cast<int>(r.ranged("part of pyramid", -1, kMaxParts - 1));
   const int64_t parts = r.ranged("part count", 1, kMaxParts);
   for (int64_t p = 0; p < parts; ++p) plan.parts.push_back(readFactorization(r));
   for (int p : plan.partOfPyramid)
@@ -245,7 +247,8 @@ VolumeBegin decodeVolumeBegin(const std::vector<uint8_t>& payload) {
   r.finish();
   uint64_t bytes = 0;
   const bool overflow =
-      __builtin_mul_overflow(static_cast<uint64_t>(m.dims.x), static_cast<uint64_t>(m.dims.y), &bytes) ||
+      __builtin_mul_overflow(static_cast<uint64_t>(m.dims.x), static_cast<uint64_t>(m.dims.y),
+                             &bytes) ||
       __builtin_mul_overflow(bytes, static_cast<uint64_t>(m.dims.z), &bytes) ||
       __builtin_mul_overflow(bytes, static_cast<uint64_t>(volume::bytesPerSample(m.type)), &bytes);
   if (!m.synthetic && (overflow || bytes != m.byteSize))
@@ -338,7 +341,8 @@ RenderParameters decodeParameters(const std::vector<uint8_t>& payload) {
     fail("parameters", "quality " + std::to_string(m.quality) + " is not in (0, 16]");
   m.earlyTermination = r.finite("early termination");
   if (!(m.earlyTermination > 0.0 && m.earlyTermination <= 1.0))
-    fail("parameters", "early termination " + std::to_string(m.earlyTermination) + " is not in (0, 1]");
+    fail("parameters",
+         "early termination " + std::to_string(m.earlyTermination) + " is not in (0, 1]");
   m.opacityCorrection = r.boolean("opacity correction");
   const auto codec = r.u8("codec");
   if (codec > static_cast<uint8_t>(Codec::kZstdWindow))
@@ -348,8 +352,8 @@ RenderParameters decodeParameters(const std::vector<uint8_t>& payload) {
   if (format > static_cast<uint8_t>(PixelFormat::kFloat16))
     fail("parameters", "pixel format: " + std::to_string(format) + " is unknown");
   m.pixelFormat = static_cast<PixelFormat>(format);
-  m.partition = r.boolean("partition") ? compositor::PartitionMode::kCost
-                                       : compositor::PartitionMode::kEqual;
+  m.partition =
+      r.boolean("partition") ? compositor::PartitionMode::kCost : compositor::PartitionMode::kEqual;
   m.encodeOnRanks = r.boolean("encode on ranks");
   m.pipelineDepth = static_cast<int32_t>(r.ranged("pipeline depth", 1, 8));
   r.finish();
@@ -382,7 +386,8 @@ FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload) {
   m.view.width = static_cast<int>(r.ranged("width", 1, kMaxImageExtent));
   m.view.height = static_cast<int>(r.ranged("height", 1, kMaxImageExtent));
   const bool window = r.boolean("has screen window");
-  const compositor::PixelWindow w = readWindow(r, "screen window", {0, 0, m.view.width, m.view.height});
+  const compositor::PixelWindow w =
+      readWindow(r, "screen window", {0, 0, m.view.width, m.view.height});
   if (window) m.screenWindow = w;
   r.finish();
   return m;
@@ -458,8 +463,9 @@ void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& m) {
     if (format > static_cast<uint8_t>(PixelFormat::kFloat16))
       fail("frame reply", "pixel format: " + std::to_string(format) + " is unknown");
     m.pixelFormat = static_cast<PixelFormat>(format);
-    partCount = static_cast<size_t>(r.ranged("part count", static_cast<int64_t>(m.plan.parts.size()),
-                                             static_cast<int64_t>(m.plan.parts.size())));
+    partCount =
+        static_cast<size_t>(r.ranged("part count", static_cast<int64_t>(m.plan.parts.size()),
+                                     static_cast<int64_t>(m.plan.parts.size())));
     if (m.parts.size() < partCount) m.parts.resize(partCount);
     for (size_t p = 0; p < partCount; ++p) {
       const compositor::Factorization& f = m.plan.parts[p];
@@ -485,7 +491,8 @@ void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& m) {
   m.parts.resize(partCount);
   const int64_t reports = r.ranged("report count", 0, kMaxGroupSize);
   m.reports.clear();
-  for (int64_t i = 0; i < reports; ++i) m.reports.push_back(readReport(r, static_cast<int>(reports)));
+  for (int64_t i = 0; i < reports; ++i)
+    m.reports.push_back(readReport(r, static_cast<int>(reports)));
   m.planMs = r.finite("plan ms");
   m.rootEncodeMs = r.finite("root encode ms");
   m.groupMs = r.finite("group ms");

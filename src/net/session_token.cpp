@@ -1,7 +1,7 @@
 #include "net/session_token.h"
 
-#include <sys/random.h>
 #include <fcntl.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -52,7 +52,8 @@ SessionToken SessionToken::fromEnvironment() {
   if (const char* value = std::getenv(kEnvironment)) return fromText(value, kEnvironment);
   if (const char* path = std::getenv(kFileEnvironment)) {
     std::ifstream in(path);
-    if (!in) fail(path, std::string("cannot read the session token file (") + kFileEnvironment + ")");
+    if (!in)
+      fail(path, std::string("cannot read the session token file (") + kFileEnvironment + ")");
     std::string text;
     std::getline(in, text, '\0');
     if (text.size() > kMaxLength + 2) fail(path, "session token file is too long");

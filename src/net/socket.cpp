@@ -56,10 +56,14 @@ void setOptions(int fd) {
 
 const char* ioStatusName(IoStatus status) {
   switch (status) {
-    case IoStatus::kOk: return "ok";
-    case IoStatus::kTimeout: return "timed out";
-    case IoStatus::kClosed: return "connection closed by peer";
-    case IoStatus::kError: return "socket error";
+    case IoStatus::kOk:
+      return "ok";
+    case IoStatus::kTimeout:
+      return "timed out";
+    case IoStatus::kClosed:
+      return "connection closed by peer";
+    case IoStatus::kError:
+      return "socket error";
   }
   return "?";
 }

@@ -80,8 +80,8 @@ bool WireReader::boolean(const char* field) {
 int64_t WireReader::ranged(const char* field, int64_t lo, int64_t hi) {
   const int64_t v = i64(field);
   if (v < lo || v > hi)
-    bad(field, std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                   "]");
+    bad(field,
+        std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
 }
 

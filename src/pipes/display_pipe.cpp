@@ -12,8 +12,13 @@ namespace sw::pipes {
 
 DisplayPipe::DisplayPipe(std::string name, int width, int height, net::CompositorConnection link,
                          WarpBackend backend, const glm::dvec3& background)
-    : mName(std::move(name)), mWidth(width), mHeight(height), mLink(std::move(link)),
-      mBackend(backend), mBackground(background), mImage(width, height) {
+    : mName(std::move(name)),
+      mWidth(width),
+      mHeight(height),
+      mLink(std::move(link)),
+      mBackend(backend),
+      mBackground(background),
+      mImage(width, height) {
   for (int y = 0; y < height; ++y)
     std::fill(&mImage.at(0, y), &mImage.at(0, y) + width, glm::vec4(glm::vec3(background), 0.0f));
 }
@@ -67,7 +72,8 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
   mError.clear();
   if (culled) {
     for (int y = 0; y < mHeight; ++y)
-      std::fill(&mImage.at(0, y), &mImage.at(0, y) + mWidth, glm::vec4(glm::vec3(mBackground), 0.0f));
+      std::fill(&mImage.at(0, y), &mImage.at(0, y) + mWidth,
+                glm::vec4(glm::vec3(mBackground), 0.0f));
     mImageFrame = frameId;
     return PipeResult::kCulled;
   }

@@ -10,21 +10,25 @@ namespace sw::pipes {
 
 const char* pipeStatusName(PipeStatus status) {
   switch (status) {
-    case PipeStatus::kFresh: return "fresh";
-    case PipeStatus::kCulled: return "culled";
-    case PipeStatus::kStale: return "stale";
-    case PipeStatus::kLost: return "lost";
+    case PipeStatus::kFresh:
+      return "fresh";
+    case PipeStatus::kCulled:
+      return "culled";
+    case PipeStatus::kStale:
+      return "stale";
+    case PipeStatus::kLost:
+      return "lost";
   }
   return "?";
 }
 
 struct FrameSync::Worker {
   std::thread thread;
-  bool started = false;          // the GL warp is open (or fell back)
-  std::optional<PipeJob> job;    // posted, not yet taken
+  bool started = false;        // the GL warp is open (or fell back)
+  std::optional<PipeJob> job;  // posted, not yet taken
   uint64_t jobFrame = 0;
-  bool busy = false;             // taken and running
-  bool finished = false;         // finished jobFrame, not yet reported
+  bool busy = false;      // taken and running
+  bool finished = false;  // finished jobFrame, not yet reported
   PipeResult result = PipeResult::kDone;
   PipeTimings timings;
   std::string error;
@@ -37,17 +41,20 @@ struct FrameSync::Worker {
   bool hasLatest = false;
   Image published;
   uint64_t publishedFrame = 0;
-  Stopwatch frameClock;          // restarted by runFrame
+  Stopwatch frameClock;  // restarted by runFrame
 };
 
 FrameSync::FrameSync(std::vector<DisplayPipe*> pipes, int barrierTimeoutMs, int replyTimeoutMs)
-    : mPipes(std::move(pipes)), mBarrierTimeoutMs(barrierTimeoutMs), mReplyTimeoutMs(replyTimeoutMs) {
+    : mPipes(std::move(pipes)),
+      mBarrierTimeoutMs(barrierTimeoutMs),
+      mReplyTimeoutMs(replyTimeoutMs) {
   for (DisplayPipe* pipe : mPipes) {
     auto worker = std::make_unique<Worker>();
     worker->published = pipe->image();
     mWorkers.push_back(std::move(worker));
   }
-  for (size_t p = 0; p < mPipes.size(); ++p) mWorkers[p]->thread = std::thread([this, p] { work(p); });
+  for (size_t p = 0; p < mPipes.size(); ++p)
+    mWorkers[p]->thread = std::thread([this, p] { work(p); });
   // Every pipe has opened its warp before the first frame, so no frame times a GL start.
   std::unique_lock<std::mutex> lock(mMutex);
   mChanged.wait(lock, [&] {
@@ -115,10 +122,12 @@ FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jo
     posted[p] = true;
   }
   mChanged.notify_all();
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(mBarrierTimeoutMs);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(mBarrierTimeoutMs);
   mChanged.wait_until(lock, deadline, [&] {
     for (size_t p = 0; p < mPipes.size(); ++p)
-      if (posted[p] && !(mWorkers[p]->finished && !mWorkers[p]->busy && !mWorkers[p]->job)) return false;
+      if (posted[p] && !(mWorkers[p]->finished && !mWorkers[p]->busy && !mWorkers[p]->job))
+        return false;
     return true;
   });
   double first = 0.0, last = 0.0;
@@ -148,16 +157,25 @@ FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jo
       any = true;
     } else {
       r.status = PipeStatus::kStale;
-      r.note = done ? w.error
-                    : (posted[p] ? "missed the barrier (" + std::to_string(mBarrierTimeoutMs) + " ms)"
-                                 : "still on an earlier frame");
+      r.note =
+          done ? w.error
+               : (posted[p] ? "missed the barrier (" + std::to_string(mBarrierTimeoutMs) + " ms)"
+                            : "still on an earlier frame");
     }
     if (!posted[p] && w.job) w.job.reset();
     switch (r.status) {
-      case PipeStatus::kFresh: ++report.fresh; break;
-      case PipeStatus::kCulled: ++report.culled; break;
-      case PipeStatus::kStale: ++report.stale; break;
-      case PipeStatus::kLost: ++report.lost; break;
+      case PipeStatus::kFresh:
+        ++report.fresh;
+        break;
+      case PipeStatus::kCulled:
+        ++report.culled;
+        break;
+      case PipeStatus::kStale:
+        ++report.stale;
+        break;
+      case PipeStatus::kLost:
+        ++report.lost;
+        break;
     }
   }
   report.skewMs = any ? last - first : 0.0;

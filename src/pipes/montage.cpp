@@ -31,7 +31,8 @@ struct Block {
 
 Image montage(const std::vector<MontageTile>& tiles) {
   std::array<Block, 6> blocks;
-  for (size_t t = 0; t < tiles.size(); ++t) blocks[static_cast<size_t>(classOf(tiles[t].normalRoom))].tiles.push_back(t);
+  for (size_t t = 0; t < tiles.size(); ++t)
+    blocks[static_cast<size_t>(classOf(tiles[t].normalRoom))].tiles.push_back(t);
   for (Block& b : blocks) {
     if (b.tiles.empty()) continue;
     // Tile rows by height along up (top first), columns by position along right, to the cm.
@@ -52,8 +53,10 @@ Image montage(const std::vector<MontageTile>& tiles) {
       const int c = columns[std::lround(glm::dot(tiles[t].centreRoom, first.rightRoom) * 100.0)];
       b.row.push_back(r);
       b.column.push_back(c);
-      b.rowHeight[static_cast<size_t>(r)] = std::max(b.rowHeight[static_cast<size_t>(r)], tiles[t].image->height());
-      b.columnWidth[static_cast<size_t>(c)] = std::max(b.columnWidth[static_cast<size_t>(c)], tiles[t].image->width());
+      b.rowHeight[static_cast<size_t>(r)] =
+          std::max(b.rowHeight[static_cast<size_t>(r)], tiles[t].image->height());
+      b.columnWidth[static_cast<size_t>(c)] =
+          std::max(b.columnWidth[static_cast<size_t>(c)], tiles[t].image->width());
     }
     for (int w : b.columnWidth) b.width += w;
     for (int h : b.rowHeight) b.height += h;
@@ -63,8 +66,10 @@ Image montage(const std::vector<MontageTile>& tiles) {
   std::array<int, 3> gridHeight{};
   for (size_t c = 0; c < 6; ++c) {
     const auto [gx, gy] = kCell[c];
-    gridWidth[static_cast<size_t>(gx)] = std::max(gridWidth[static_cast<size_t>(gx)], blocks[c].width);
-    gridHeight[static_cast<size_t>(gy)] = std::max(gridHeight[static_cast<size_t>(gy)], blocks[c].height);
+    gridWidth[static_cast<size_t>(gx)] =
+        std::max(gridWidth[static_cast<size_t>(gx)], blocks[c].width);
+    gridHeight[static_cast<size_t>(gy)] =
+        std::max(gridHeight[static_cast<size_t>(gy)], blocks[c].height);
   }
   std::array<int, 5> x0{};
   std::array<int, 4> y0{};
@@ -77,14 +82,16 @@ Image montage(const std::vector<MontageTile>& tiles) {
     const auto [gx, gy] = kCell[c];
     // Centred in its grid cell.
     const int bx = x0[static_cast<size_t>(gx)] + (gridWidth[static_cast<size_t>(gx)] - b.width) / 2;
-    const int by = y0[static_cast<size_t>(gy)] + (gridHeight[static_cast<size_t>(gy)] - b.height) / 2;
+    const int by =
+        y0[static_cast<size_t>(gy)] + (gridHeight[static_cast<size_t>(gy)] - b.height) / 2;
     for (size_t k = 0; k < b.tiles.size(); ++k) {
       const Image& image = *tiles[b.tiles[k]].image;
       int tx = bx, ty = by;
       for (int i = 0; i < b.column[k]; ++i) tx += b.columnWidth[static_cast<size_t>(i)];
       for (int i = 0; i < b.row[k]; ++i) ty += b.rowHeight[static_cast<size_t>(i)];
       for (int y = 0; y < image.height() && ty + y < out.height(); ++y)
-        for (int x = 0; x < image.width() && tx + x < out.width(); ++x) out.at(tx + x, ty + y) = image.at(x, y);
+        for (int x = 0; x < image.width() && tx + x < out.width(); ++x)
+          out.at(tx + x, ty + y) = image.at(x, y);
     }
   }
   return out;

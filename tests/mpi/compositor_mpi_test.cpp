@@ -23,9 +23,9 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "net/compositor_client.h"
+#include "net/frame_compare.h"
 #include "net/local_launch.h"
 #include "net/session_token.h"
-#include "net/frame_compare.h"
 #include "test_support.h"
 #include "volume/formats.h"
 #include "volume/transfer_function.h"
@@ -53,9 +53,11 @@ class Session : public testing::Test {
   }
 
   std::unique_ptr<MpiJob> launch(int ranks, const std::vector<int>& ports,
-                                       const std::vector<std::string>& mca = {}) {
+                                 const std::vector<std::string>& mca = {}) {
     std::string endpoints;
-    for (int port : ports) endpoints += (endpoints.empty() ? "" : ",") + std::string("127.0.0.1:") + std::to_string(port);
+    for (int port : ports)
+      endpoints +=
+          (endpoints.empty() ? "" : ",") + std::string("127.0.0.1:") + std::to_string(port);
     std::vector<std::string> mpirun{"-np", std::to_string(ranks)};
     mpirun.insert(mpirun.end(), mca.begin(), mca.end());
     return std::make_unique<MpiJob>(mpirun, SW_COMPOSITOR_PATH,
@@ -75,15 +77,18 @@ class Session : public testing::Test {
                          const std::string& what) {
     swc::FrameBuffers expected;
     serial(camera, expected);
-    ASSERT_TRUE(link.requestFrame({id, swc::viewSpecOf(camera, kSize, kSize), {}})) << link.lastError();
+    ASSERT_TRUE(link.requestFrame({id, swc::viewSpecOf(camera, kSize, kSize), {}}))
+        << link.lastError();
     ReceivedFrame frame;
     ASSERT_EQ(link.receiveFrame(frame, kTimeoutMs), FrameStatus::kOk) << link.lastError();
     ASSERT_TRUE(frame.error.empty()) << frame.error;
     ASSERT_EQ(frame.images.size(), expected.intermediate.size()) << what;
     for (size_t p = 0; p < frame.images.size(); ++p)
       EXPECT_TRUE(sameBits(frame.images[p], expected.intermediate[p])) << what << " part " << p;
-    EXPECT_TRUE(sameBits(swc::warpPlanToScreen(frame.plan, frame.images, kSize, kSize, glm::dvec3(0.0)),
-                         expected.screen)) << what;
+    EXPECT_TRUE(
+        sameBits(swc::warpPlanToScreen(frame.plan, frame.images, kSize, kSize, glm::dvec3(0.0)),
+                 expected.screen))
+        << what;
   }
 
   test::ScratchDir mScratch;
@@ -116,7 +121,8 @@ TEST_P(RankCount, EveryPartitionCodecAndEncoderReproducesTheSerialImage) {
   const VolumeReady ready = link.uploadVolume(mPath, {});
   EXPECT_EQ(ready.dims, mVolume.dims());
   uint64_t id = 0;
-  for (Codec codec : {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window, Codec::kZstdWindow}) {
+  for (Codec codec :
+       {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window, Codec::kZstdWindow}) {
     for (swc::PartitionMode partition : {swc::PartitionMode::kEqual, swc::PartitionMode::kCost}) {
       for (bool onRanks : {false, true}) {
         RenderParameters p;
@@ -125,10 +131,11 @@ TEST_P(RankCount, EveryPartitionCodecAndEncoderReproducesTheSerialImage) {
         p.partition = partition;
         p.encodeOnRanks = onRanks;
         link.setParameters(p);
-        const std::string what = std::string(codecName(codec)) + " " + swc::partitionModeName(partition) +
-                                 (onRanks ? " on ranks" : " on root") + ", " + std::to_string(ranks) + " ranks";
+        const std::string what =
+            std::string(codecName(codec)) + " " + swc::partitionModeName(partition) +
+            (onRanks ? " on ranks" : " on root") + ", " + std::to_string(ranks) + " ranks";
         expectSerialFrame(link, ++id, orbitCamera(30.0), what);
-        expectSerialFrame(link, ++id, orbitCamera(75.0), what);      // cost partition from here
+        expectSerialFrame(link, ++id, orbitCamera(75.0), what);       // cost partition from here
         expectSerialFrame(link, ++id, orbitCamera(20.0, 0.2), what);  // eye inside: split view
       }
     }
@@ -151,7 +158,8 @@ TEST_P(RankCount, EveryPartitionCodecAndEncoderReproducesTheSerialImage) {
   ASSERT_TRUE(link.requestFrame({++id, swc::viewSpecOf(printed, kSize, kSize), {}}));
   ReceivedFrame frame;
   ASSERT_EQ(link.receiveFrame(frame, kTimeoutMs), FrameStatus::kOk) << link.lastError();
-  const Image warped = swc::warpPlanToScreen(frame.plan, frame.images, kSize, kSize, glm::dvec3(0.0));
+  const Image warped =
+      swc::warpPlanToScreen(frame.plan, frame.images, kSize, kSize, glm::dvec3(0.0));
   const std::vector<uint8_t> bytes = test::readBytes(pfm);
   const std::string head = "PF\n96 96\n-1.0\n";
   ASSERT_EQ(bytes.size(), head.size() + 96u * 96u * 12u);
@@ -160,7 +168,12 @@ TEST_P(RankCount, EveryPartitionCodecAndEncoderReproducesTheSerialImage) {
     for (int x = 0; x < kSize; ++x)
       for (int c = 0; c < 3; ++c) {
         float v;
-        std::memcpy(&v, bytes.data() + head.size() + ((static_cast<size_t>(kSize - 1 - y) * kSize + static_cast<size_t>(x)) * 3 + static_cast<size_t>(c)) * 4, 4);
+        std::memcpy(&v,
+                    bytes.data() + head.size() +
+                        ((static_cast<size_t>(kSize - 1 - y) * kSize + static_cast<size_t>(x)) * 3 +
+                         static_cast<size_t>(c)) *
+                            4,
+                    4);
         differing += std::memcmp(&v, &warped.at(x, y)[c], 4) != 0 ? 1 : 0;
       }
   EXPECT_EQ(differing, 0);
@@ -187,9 +200,11 @@ TEST_F(Session, KGroupsServeKClientsAtOnceEachWithItsOwnView) {
     pipes.emplace_back([&, g] {
       ConnectionOptions options;
       options.handshakeTimeoutMs = kTimeoutMs;
-      CompositorConnection link = CompositorConnection::accept(*listeners[static_cast<size_t>(g)], mToken, options);
+      CompositorConnection link =
+          CompositorConnection::accept(*listeners[static_cast<size_t>(g)], mToken, options);
       if (link.group().groupIndex != g) failures[static_cast<size_t>(g)] += "wrong group index; ";
-      if (link.group().groupSize != (g == 0 ? 2 : 1)) failures[static_cast<size_t>(g)] += "wrong group size; ";
+      if (link.group().groupSize != (g == 0 ? 2 : 1))
+        failures[static_cast<size_t>(g)] += "wrong group size; ";
       link.uploadVolume(mPath, {});
       RenderParameters p;
       p.transferFunction = kTf;
@@ -202,7 +217,8 @@ TEST_F(Session, KGroupsServeKClientsAtOnceEachWithItsOwnView) {
         settings.width = settings.height = kSize;
         swc::renderFrame(renderer, camera, settings, expected);
         ReceivedFrame frame;
-        if (!link.requestFrame({static_cast<uint64_t>(f), swc::viewSpecOf(camera, kSize, kSize), {}}) ||
+        if (!link.requestFrame(
+                {static_cast<uint64_t>(f), swc::viewSpecOf(camera, kSize, kSize), {}}) ||
             link.receiveFrame(frame, kTimeoutMs) != FrameStatus::kOk) {
           failures[static_cast<size_t>(g)] += "frame failed: " + link.lastError();
           return;
@@ -239,7 +255,8 @@ TEST_F(Session, WithTcpOnlyTransportThreeRanksStillMatchAndPipeliningKeepsOrder)
   size_t sent = 0, received = 0;
   while (received < cameras.size()) {
     while (sent < cameras.size() && link.outstanding() < 3) {
-      ASSERT_TRUE(link.requestFrame({sent, swc::viewSpecOf(cameras[sent], kSize, kSize), {}})) << link.lastError();
+      ASSERT_TRUE(link.requestFrame({sent, swc::viewSpecOf(cameras[sent], kSize, kSize), {}}))
+          << link.lastError();
       ++sent;
     }
     ReceivedFrame frame;
@@ -248,7 +265,8 @@ TEST_F(Session, WithTcpOnlyTransportThreeRanksStillMatchAndPipeliningKeepsOrder)
     swc::FrameBuffers expected;
     serial(cameras[received], expected);
     for (size_t part = 0; part < frame.images.size(); ++part)
-      EXPECT_TRUE(sameBits(frame.images[part], expected.intermediate[part])) << "frame " << received;
+      EXPECT_TRUE(sameBits(frame.images[part], expected.intermediate[part]))
+          << "frame " << received;
     ++received;
   }
   link.close();

@@ -93,7 +93,8 @@ int run(const Settings& s) {
   swn::EncodedSegment segment;
   swn::CodecScratch encodeScratch, decodeScratch;
   for (int frame = 0; frame < s.frames; ++frame) {
-    const sw::CameraSpec camera = sw::tools::rotationCamera(frame, s.stepDeg, s.distance, s.fovyDeg);
+    const sw::CameraSpec camera =
+        sw::tools::rotationCamera(frame, s.stepDeg, s.distance, s.fovyDeg);
     const sw::Stopwatch renderClock;
     const swc::FrameResult result = swc::renderFrame(renderer, camera, frameSettings, buffers);
     renderMs.push_back(renderClock.elapsedMs());

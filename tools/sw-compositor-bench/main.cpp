@@ -78,8 +78,8 @@ sw::CameraSpec rotationCamera(const Settings& s, int frame) {
 }
 
 struct Series {
-  std::vector<double> compositeMax, compositeMean, imbalance, wait, gather, encode, group,
-      transfer, decode, warp, frame, bytes, intermediate;
+  std::vector<double> compositeMax, compositeMean, imbalance, wait, gather, encode, group, transfer,
+      decode, warp, frame, bytes, intermediate;
   double sumMax = 0.0, sumMean = 0.0;
   int mismatches = 0;
 };
@@ -88,7 +88,8 @@ nlohmann::json summary(const Series& s) {
   return {{"composite_max_ms", median(s.compositeMax)},
           {"composite_mean_ms", median(s.compositeMean)},
           {"imbalance_median", median(s.imbalance)},
-          {"imbalance_max", s.imbalance.empty() ? 0.0 : *std::max_element(s.imbalance.begin(), s.imbalance.end())},
+          {"imbalance_max",
+           s.imbalance.empty() ? 0.0 : *std::max_element(s.imbalance.begin(), s.imbalance.end())},
           {"imbalance_run", s.sumMean > 0.0 ? s.sumMax / s.sumMean : 1.0},
           {"wait_ms", median(s.wait)},
           {"gather_ms", median(s.gather)},
@@ -160,12 +161,13 @@ void record(Group& g, double warpMs) {
 
 // The rotation with one partition mode, frames interleaved across the groups. Frame 0 is a
 // warm-up (the first axis's classification, first touch of the buffers) and not recorded.
-void runRotation(std::vector<Group>& groups, const Settings& s, const sw::volume::Volume* serialVolume,
-                 const std::string& partition) {
+void runRotation(std::vector<Group>& groups, const Settings& s,
+                 const sw::volume::Volume* serialVolume, const std::string& partition) {
   std::unique_ptr<swc::ShearWarpRenderer> serial;
   swc::FrameBuffers serialBuffers;
   if (serialVolume)
-    serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume, sw::volume::TransferFunction::parse(s.tf));
+    serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume,
+                                                      sw::volume::TransferFunction::parse(s.tf));
   sw::Image screen(s.size, s.size);
   const int total = s.frames + 1;
   std::vector<int> sent(groups.size(), 0);
@@ -175,7 +177,9 @@ void runRotation(std::vector<Group>& groups, const Settings& s, const sw::volume
       // Keep `pipeline` requests in flight per group.
       while (sent[gi] < total && g.link->outstanding() < static_cast<size_t>(s.pipeline)) {
         const int f = std::max(0, sent[gi] - 1);
-        if (!g.link->requestFrame({static_cast<uint64_t>(sent[gi]), swc::viewSpecOf(rotationCamera(s, f), s.size, s.size), {}}))
+        if (!g.link->requestFrame({static_cast<uint64_t>(sent[gi]),
+                                   swc::viewSpecOf(rotationCamera(s, f), s.size, s.size),
+                                   {}}))
           sw::fail("frame " + std::to_string(sent[gi]), g.link->lastError());
         ++sent[gi];
       }
@@ -194,23 +198,25 @@ void runRotation(std::vector<Group>& groups, const Settings& s, const sw::volume
         swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
         bool same = serialBuffers.intermediate.size() == g.frame.images.size();
         for (size_t i = 0; same && i < g.frame.images.size(); ++i)
-          same = g.frame.images[i].pixels().size() == serialBuffers.intermediate[i].pixels().size() &&
-                 std::memcmp(g.frame.images[i].pixels().data(), serialBuffers.intermediate[i].pixels().data(),
-                             g.frame.images[i].pixels().size() * sizeof(glm::vec4)) == 0;
+          same =
+              g.frame.images[i].pixels().size() == serialBuffers.intermediate[i].pixels().size() &&
+              std::memcmp(g.frame.images[i].pixels().data(),
+                          serialBuffers.intermediate[i].pixels().data(),
+                          g.frame.images[i].pixels().size() * sizeof(glm::vec4)) == 0;
         if (!same) ++g.series.mismatches;
       }
       if (!s.outDir.empty() && step > 0)
-        sw::writePng(screen, s.outDir + "/r" + std::to_string(g.ranks) + "-" + partition + "-frame" +
-                                 std::to_string(f) + ".png");
+        sw::writePng(screen, s.outDir + "/r" + std::to_string(g.ranks) + "-" + partition +
+                                 "-frame" + std::to_string(f) + ".png");
     }
   }
 }
 
 void printRow(const std::string& label, const Series& s) {
-  std::printf("%-16s %8.2f %8.2f %6.3f %7.2f %7.2f %7.2f %8.2f %7.2f %7.2f %8.2f %9.0f\n", label.c_str(),
-              median(s.compositeMax), median(s.compositeMean), median(s.imbalance), median(s.wait),
-              median(s.gather), median(s.encode), median(s.transfer), median(s.decode),
-              median(s.warp), median(s.frame), median(s.bytes) / 1024.0);
+  std::printf("%-16s %8.2f %8.2f %6.3f %7.2f %7.2f %7.2f %8.2f %7.2f %7.2f %8.2f %9.0f\n",
+              label.c_str(), median(s.compositeMax), median(s.compositeMean), median(s.imbalance),
+              median(s.wait), median(s.gather), median(s.encode), median(s.transfer),
+              median(s.decode), median(s.warp), median(s.frame), median(s.bytes) / 1024.0);
 }
 
 }  // namespace
@@ -222,15 +228,20 @@ int main(int argc, char** argv) {
   app.add_option("--tf", s.tf, "transfer function (default ramp)");
   app.add_option("--ranks", s.ranks, "rank counts to run (default 1,2,3,4)")->delimiter(',');
   app.add_option("--partition", s.partitions, "equal and/or cost (default both)")->delimiter(',');
-  app.add_option("--frames", s.frames, "frames of the rotation (default 90)")->check(CLI::Range(1, 100000));
+  app.add_option("--frames", s.frames, "frames of the rotation (default 90)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--step", s.stepDeg, "degrees between frames (default 2)");
-  app.add_option("--size", s.size, "screen pixels, square (default 512)")->check(CLI::Range(1, 16384));
-  app.add_option("--quality", s.quality, "intermediate pixels per voxel (default 4: ~1024^2 for a 256^3 volume)")
+  app.add_option("--size", s.size, "screen pixels, square (default 512)")
+      ->check(CLI::Range(1, 16384));
+  app.add_option("--quality", s.quality,
+                 "intermediate pixels per voxel (default 4: ~1024^2 for a 256^3 volume)")
       ->check(CLI::Range(0.01, 16.0));
   app.add_option("--codec", s.codec, "raw, rle-image, rle-window, lz4-window, zstd-window");
   app.add_option("--format", s.format, "float32 or float16");
-  app.add_option("--encode", s.encodeOnRanks, "true: each rank encodes its section; false: the root encodes");
-  app.add_option("--pipeline", s.pipeline, "frame requests in flight (default 1)")->check(CLI::Range(1, 8));
+  app.add_option("--encode", s.encodeOnRanks,
+                 "true: each rank encodes its section; false: the root encodes");
+  app.add_option("--pipeline", s.pipeline, "frame requests in flight (default 1)")
+      ->check(CLI::Range(1, 8));
   app.add_option("--mca", s.mca, "extra mpirun MCA pair, e.g. 'btl tcp,self'");
   app.add_option("--listen", s.listenPort,
                  "wait on this port for `mpirun ... sw-compositor --connect` started by hand");
@@ -239,21 +250,27 @@ int main(int argc, char** argv) {
   app.add_flag("--check", s.check, "compare every frame with the single-process renderer");
   app.add_option("--out-dir", s.outDir, "write every warped frame as PNG here");
   app.add_option("--json", s.json, "write the results as JSON");
-  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, "sw-compositor-bench")) return *exit;
+  if (const std::optional<int> exit =
+          sw::tools::parseOrExit(app, argc, argv, "sw-compositor-bench"))
+    return *exit;
   try {
     if (!swn::parseCodec(s.codec)) sw::fail("--codec", "unknown codec '" + s.codec + "'");
-    if (!swn::parsePixelFormat(s.format)) sw::fail("--format", "unknown pixel format '" + s.format + "'");
+    if (!swn::parsePixelFormat(s.format))
+      sw::fail("--format", "unknown pixel format '" + s.format + "'");
     for (const std::string& p : s.partitions)
       if (p != "equal" && p != "cost") sw::fail("--partition", "'" + p + "' is not equal or cost");
     std::optional<sw::volume::Volume> serialVolume;
     if (s.check) serialVolume = sw::volume::loadVolume(s.volume, {});
     const sw::volume::VolumeDescription description = sw::volume::describeVolume(s.volume, {});
-    std::printf("volume %s %s, %d frames of %.1f deg, %dx%d screen, q %.2f, codec %s %s, encode on %s, pipeline %d\n",
-                s.volume.c_str(), sw::volume::dimsText(description.dims).c_str(), s.frames, s.stepDeg,
-                s.size, s.size, s.quality, s.codec.c_str(), s.format.c_str(),
-                s.encodeOnRanks ? "ranks" : "root", s.pipeline);
-    std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition", "comp.max",
-                "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode", "warp", "frame", "KiB");
+    std::printf(
+        "volume %s %s, %d frames of %.1f deg, %dx%d screen, q %.2f, codec %s %s, encode on %s, "
+        "pipeline %d\n",
+        s.volume.c_str(), sw::volume::dimsText(description.dims).c_str(), s.frames, s.stepDeg,
+        s.size, s.size, s.quality, s.codec.c_str(), s.format.c_str(),
+        s.encodeOnRanks ? "ranks" : "root", s.pipeline);
+    std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition",
+                "comp.max", "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode",
+                "warp", "frame", "KiB");
     nlohmann::json results = nlohmann::json::array();
     const sw::net::SessionToken token = swn::SessionToken::generate();
     std::vector<Group> groups;
@@ -261,7 +278,8 @@ int main(int argc, char** argv) {
     std::string tokenFile;
     const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
     for (int ranks : rankCounts) {
-      listeners.push_back(std::make_unique<swn::TcpListener>(std::max(0, s.listenPort), s.listenAddress));
+      listeners.push_back(
+          std::make_unique<swn::TcpListener>(std::max(0, s.listenPort), s.listenAddress));
       Group g;
       g.ranks = ranks;
       if (s.listenPort < 0) {
@@ -275,14 +293,16 @@ int main(int argc, char** argv) {
                                 std::to_string(ranks) + ".log";
         g.job = std::make_unique<swn::MpiJob>(
             mpirun, swn::compositorProgram(),
-            std::vector<std::string>{"--connect", "127.0.0.1:" + std::to_string(listeners.back()->port())},
+            std::vector<std::string>{"--connect",
+                                     "127.0.0.1:" + std::to_string(listeners.back()->port())},
             token.text(), log);
       } else {
         tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
         token.writeFile(tokenFile);
-        std::printf("waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
-                    "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
-                    listeners.back()->port(), tokenFile.c_str(), listeners.back()->port());
+        std::printf(
+            "waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
+            "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
+            listeners.back()->port(), tokenFile.c_str(), listeners.back()->port());
         std::fflush(stdout);
       }
       groups.push_back(std::move(g));
@@ -303,7 +323,8 @@ int main(int argc, char** argv) {
       uploadMs.push_back(uploadClock.elapsedMs());
     }
     for (const std::string& name : s.partitions) {
-      const swc::PartitionMode mode = name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
+      const swc::PartitionMode mode =
+          name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
       for (Group& g : groups) setParameters(g, s, mode);
       runRotation(groups, s, serialVolume ? &*serialVolume : nullptr, name);
       std::optional<double> oneRank;
@@ -311,7 +332,8 @@ int main(int argc, char** argv) {
         const Group& g = groups[gi];
         printRow(std::to_string(g.ranks) + "/" + name, g.series);
         if (s.check)
-          std::printf("%-16s %d of %d frames differ from the single-process image\n", "", g.series.mismatches, s.frames + 1);
+          std::printf("%-16s %d of %d frames differ from the single-process image\n", "",
+                      g.series.mismatches, s.frames + 1);
         nlohmann::json row = summary(g.series);
         row["ranks"] = g.ranks;
         row["partition"] = name;
@@ -322,7 +344,8 @@ int main(int argc, char** argv) {
           // The same over the whole run: total time of the slowest rank, frame by frame.
           double one = 0.0;
           for (const nlohmann::json& r : results)
-            if (r["ranks"] == 1 && r["partition"] == name) one = r["composite_total_ms"].get<double>();
+            if (r["ranks"] == 1 && r["partition"] == name)
+              one = r["composite_total_ms"].get<double>();
           if (g.ranks == 1) one = g.series.sumMax;
           row["composite_speedup_run"] = g.series.sumMax > 0.0 ? one / g.series.sumMax : 0.0;
         }
@@ -332,21 +355,30 @@ int main(int argc, char** argv) {
     }
     for (Group& g : groups) g.link->close();
     for (Group& g : groups)
-      if (g.job && !g.job->wait(30000)) std::fprintf(stderr, "a compositor job did not exit; killed\n");
+      if (g.job && !g.job->wait(30000))
+        std::fprintf(stderr, "a compositor job did not exit; killed\n");
     std::printf("\n");
     for (const nlohmann::json& row : results)
       if (row.contains("composite_speedup"))
-        std::printf("%d ranks %-5s composite speed-up over 1 rank %.2fx median (%.2fx over the run), "
-                    "imbalance median %.3f (run %.3f, worst frame %.3f)\n",
-                    row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
-                    row["composite_speedup"].get<double>(), row["composite_speedup_run"].get<double>(),
-                    row["imbalance_median"].get<double>(), row["imbalance_run"].get<double>(),
-                    row["imbalance_max"].get<double>());
+        std::printf(
+            "%d ranks %-5s composite speed-up over 1 rank %.2fx median (%.2fx over the run), "
+            "imbalance median %.3f (run %.3f, worst frame %.3f)\n",
+            row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
+            row["composite_speedup"].get<double>(), row["composite_speedup_run"].get<double>(),
+            row["imbalance_median"].get<double>(), row["imbalance_run"].get<double>(),
+            row["imbalance_max"].get<double>());
     if (!s.json.empty()) {
-      nlohmann::json out = {{"volume", s.volume}, {"frames", s.frames}, {"size", s.size}, {"quality", s.quality},
-                            {"codec", s.codec}, {"format", s.format}, {"encode_on_ranks", s.encodeOnRanks},
-                            {"pipeline", s.pipeline}, {"results", results}};
-      sw::writeFileAtomically(s.json, [&](std::FILE* f) { std::fputs((out.dump(2) + "\n").c_str(), f); });
+      nlohmann::json out = {{"volume", s.volume},
+                            {"frames", s.frames},
+                            {"size", s.size},
+                            {"quality", s.quality},
+                            {"codec", s.codec},
+                            {"format", s.format},
+                            {"encode_on_ranks", s.encodeOnRanks},
+                            {"pipeline", s.pipeline},
+                            {"results", results}};
+      sw::writeFileAtomically(s.json,
+                              [&](std::FILE* f) { std::fputs((out.dump(2) + "\n").c_str(), f); });
     }
   } catch (const sw::Error& e) {
     std::fprintf(stderr, "sw-compositor-bench: %s\n", e.what());

@@ -8,8 +8,8 @@
 namespace sw::tools {
 
 struct GroupSlot {
-  int group = 0;       // which endpoint this world rank serves
-  int groupSize = 1;   // ranks in that group
+  int group = 0;      // which endpoint this world rank serves
+  int groupSize = 1;  // ranks in that group
   int rankInGroup = 0;
 };
 

@@ -85,10 +85,10 @@ sw::net::TcpSocket openPipe(const Options& options, const sw::net::Endpoint& end
     }
     sw::net::TcpSocket socket =
         sw::net::TcpSocket::connect(endpoint.host, endpoint.port, options.timeoutMs);
-    sw::net::greet(socket,
-                   {token.text(), sw::net::Role::kCompositor, slot.group, groups, slot.groupSize,
-                    hostName()},
-                   options.timeoutMs);
+    sw::net::greet(
+        socket,
+        {token.text(), sw::net::Role::kCompositor, slot.group, groups, slot.groupSize, hostName()},
+        options.timeoutMs);
     return socket;
   } catch (const sw::Error& e) {
     group.abort(std::string("group ") + std::to_string(slot.group) + ": " + e.what());
@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-ms", options.timeoutMs, "handshake and message timeout")
       ->check(CLI::Range(100, 3600000));
   // Parse errors are the same on every rank: each exits without starting MPI.
-  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram)) return *exit;
+  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
+    return *exit;
   if (options.connect.empty() == options.listen.empty()) {
     std::fprintf(stderr, "%s: give exactly one of --connect and --listen (see --help)\n", kProgram);
     return 1;

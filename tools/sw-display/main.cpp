@@ -13,9 +13,9 @@
 // that group, so a failure (Open MPI ends a whole job when one process dies) is contained to
 // the pipes of one group; the shipped configs give every pipe its own group.
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -87,7 +87,6 @@ struct Options {
   std::string stats;
 };
 
-
 std::string frameFolder(int frame) {
   char name[32];
   std::snprintf(name, sizeof name, "f%04d", frame);
@@ -99,7 +98,8 @@ std::string frameFolder(int frame) {
 glm::dvec3 halfDomainOf(const std::string& spec) {
   if (spec.empty()) return glm::dvec3(0.5);
   const sw::volume::VolumeDescription volume = sw::volume::describeVolume(spec, {});
-  const glm::dvec3 extent = glm::dvec3(volume.dims.x, volume.dims.y, volume.dims.z) * volume.spacing;
+  const glm::dvec3 extent =
+      glm::dvec3(volume.dims.x, volume.dims.y, volume.dims.z) * volume.spacing;
   const double longest = std::max({extent.x, extent.y, extent.z});
   return (glm::dvec3(volume.dims.x - 1, volume.dims.y - 1, volume.dims.z - 1) * volume.spacing) /
          (2.0 * longest);
@@ -116,32 +116,37 @@ int runCheck(const sws::DisplayConfig& config, const Options& o) {
   if (o.json) {
     nlohmann::json pipes = nlohmann::json::array();
     for (const sws::PipeCheck& c : checks)
-      pipes.push_back({{"pipe", c.pipe},
-                       {"screen", c.screen},
-                       {"eye_name", sws::eyeName(c.eye)},
-                       {"eye", {c.camera.eye.x, c.camera.eye.y, c.camera.eye.z}},
-                       {"screen_ll", {c.camera.screenLL.x, c.camera.screenLL.y, c.camera.screenLL.z}},
-                       {"screen_lr", {c.camera.screenLR.x, c.camera.screenLR.y, c.camera.screenLR.z}},
-                       {"screen_ul", {c.camera.screenUL.x, c.camera.screenUL.y, c.camera.screenUL.z}},
-                       {"size", {c.width, c.height}},
-                       {"group", c.group},
-                       {"sees_volume", c.seesVolume},
-                       {"file", frameFolder(0) + "/" + c.outputFile},
-                       {"sw_render_view", sws::swRenderViewArguments(c)}});
-    const nlohmann::json out = {{"config", config.sourcePath}, {"frame", 0}, {"groups", config.groupCount},
+      pipes.push_back(
+          {{"pipe", c.pipe},
+           {"screen", c.screen},
+           {"eye_name", sws::eyeName(c.eye)},
+           {"eye", {c.camera.eye.x, c.camera.eye.y, c.camera.eye.z}},
+           {"screen_ll", {c.camera.screenLL.x, c.camera.screenLL.y, c.camera.screenLL.z}},
+           {"screen_lr", {c.camera.screenLR.x, c.camera.screenLR.y, c.camera.screenLR.z}},
+           {"screen_ul", {c.camera.screenUL.x, c.camera.screenUL.y, c.camera.screenUL.z}},
+           {"size", {c.width, c.height}},
+           {"group", c.group},
+           {"sees_volume", c.seesVolume},
+           {"file", frameFolder(0) + "/" + c.outputFile},
+           {"sw_render_view", sws::swRenderViewArguments(c)}});
+    const nlohmann::json out = {{"config", config.sourcePath},
+                                {"frame", 0},
+                                {"groups", config.groupCount},
                                 {"pipes", pipes}};
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
   std::printf("%s: %zu screens, %zu pipes, %d compositor groups, path %s (%lld frames)\n",
-              config.sourcePath.c_str(), config.screens.size(), config.pipes.size(), config.groupCount,
-              sws::pathKindName(config.path.kind()), static_cast<long long>(config.path.frameCount()));
+              config.sourcePath.c_str(), config.screens.size(), config.pipes.size(),
+              config.groupCount, sws::pathKindName(config.path.kind()),
+              static_cast<long long>(config.path.frameCount()));
   for (const sws::PipeCheck& c : checks)
-    std::printf("  %-22s screen %-14s eye %-5s %5dx%-5d group %-2d eye %.3f m from screen, frustum "
-                "l %.1f r %.1f b %.1f t %.1f deg%s\n",
-                c.pipe.c_str(), c.screen.c_str(), sws::eyeName(c.eye), c.width, c.height, c.group,
-                c.eyeDistance, c.anglesDeg.left, c.anglesDeg.right, c.anglesDeg.bottom, c.anglesDeg.top,
-                c.seesVolume ? "" : ", does not see the volume");
+    std::printf(
+        "  %-22s screen %-14s eye %-5s %5dx%-5d group %-2d eye %.3f m from screen, frustum "
+        "l %.1f r %.1f b %.1f t %.1f deg%s\n",
+        c.pipe.c_str(), c.screen.c_str(), sws::eyeName(c.eye), c.width, c.height, c.group,
+        c.eyeDistance, c.anglesDeg.left, c.anglesDeg.right, c.anglesDeg.bottom, c.anglesDeg.top,
+        c.seesVolume ? "" : ", does not see the volume");
   return 0;
 }
 
@@ -152,8 +157,10 @@ sws::HeadPath pathFor(const sws::DisplayConfig& config, const Options& o) {
   if (o.path == "fixed") return sws::HeadPath::fixed(head, config.volume, frames);
   if (o.path == "rotation") return sws::HeadPath::rotation(head, config.volume, frames);
   if (o.path == "orbit") return sws::HeadPath::orbit(head, config.volume, frames);
-  if (o.path == "walk") return sws::HeadPath::walk(head, config.volume, std::max<int64_t>(2, frames));
-  return sws::HeadPath::tracked(sws::loadTrackerCsv(o.path, config.metresPerUnit), config.volume, 60.0,
+  if (o.path == "walk")
+    return sws::HeadPath::walk(head, config.volume, std::max<int64_t>(2, frames));
+  return sws::HeadPath::tracked(sws::loadTrackerCsv(o.path, config.metresPerUnit), config.volume,
+                                60.0,
                                 o.frames > 0 ? std::optional<int64_t>(o.frames) : std::nullopt);
 }
 
@@ -162,15 +169,17 @@ using sw::tools::median;
 int runDisplay(sws::DisplayConfig config, const Options& o) {
   // Everything that can be wrong with the flags is checked before any process starts.
   swn::RenderParameters parameters;
-  parameters.transferFunction = (o.tfFile.empty() ? sw::volume::TransferFunction::parse(o.tf)
-                                                  : sw::volume::TransferFunction::fromFile(o.tfFile))
-                                    .text();
+  parameters.transferFunction =
+      (o.tfFile.empty() ? sw::volume::TransferFunction::parse(o.tf)
+                        : sw::volume::TransferFunction::fromFile(o.tfFile))
+          .text();
   if (!(o.quality > 0.0 && o.quality <= 16.0)) sw::fail("--quality", "must be in (0, 16]");
   parameters.quality = o.quality;
   if (o.interp != "bilinear" && o.interp != "nearest") sw::fail("--interp", "bilinear or nearest");
   parameters.interpolation = o.interp == "nearest" ? sw::compositor::Interpolation::kNearest
                                                    : sw::compositor::Interpolation::kBilinear;
-  if (!(o.earlyTermination > 0.0 && o.earlyTermination <= 1.0)) sw::fail("--early-termination", "must be in (0, 1]");
+  if (!(o.earlyTermination > 0.0 && o.earlyTermination <= 1.0))
+    sw::fail("--early-termination", "must be in (0, 1]");
   parameters.earlyTermination = o.earlyTermination;
   parameters.opacityCorrection = o.opacityCorrection;
   const auto codec = swn::parseCodec(o.codec);
@@ -184,8 +193,9 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
                                                : sw::compositor::PartitionMode::kEqual;
   glm::dvec3 background = sw::parseVec3(o.background, "--background");
   for (int c = 0; c < 3; ++c)
-    if (!(background[c] >= 0.0 && background[c] <= 1.0)) sw::fail("--background", "each channel in [0, 1]");
-  const swp::WarpBackend backend = o.warp == "gl" ? swp::WarpBackend::kGl
+    if (!(background[c] >= 0.0 && background[c] <= 1.0))
+      sw::fail("--background", "each channel in [0, 1]");
+  const swp::WarpBackend backend = o.warp == "gl"    ? swp::WarpBackend::kGl
                                    : o.warp == "cpu" ? swp::WarpBackend::kCpu
                                                      : swp::WarpBackend::kAuto;
   if (o.warp != "gl" && o.warp != "cpu" && o.warp != "auto") sw::fail("--warp", "auto, gl or cpu");
@@ -200,7 +210,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     }
   }
   const sws::HeadPath path = pathFor(config, o);
-  const int frames = o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, path.frameCount()));
+  const int frames =
+      o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, path.frameCount()));
   const sw::volume::VolumeDescription volume = sw::volume::describeVolume(o.volume, {});
   const glm::dvec3 halfDomain = halfDomainOf(o.volume);
   // Only once every input has been checked, so a bad flag or volume leaves no folder behind.
@@ -210,8 +221,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   const swn::SessionToken token = swn::SessionToken::generate();
   std::vector<std::unique_ptr<swn::TcpListener>> listeners;
   for (size_t p = 0; p < config.pipes.size(); ++p)
-    listeners.push_back(std::make_unique<swn::TcpListener>(o.port > 0 ? o.port + static_cast<int>(p) : 0,
-                                                           o.listenAddress));
+    listeners.push_back(std::make_unique<swn::TcpListener>(
+        o.port > 0 ? o.port + static_cast<int>(p) : 0, o.listenAddress));
   std::vector<std::unique_ptr<swn::MpiJob>> jobs;
   std::string tokenFile;
   for (int g = 0; g < config.groupCount; ++g) {
@@ -220,26 +231,28 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     for (size_t p = 0; p < config.pipes.size(); ++p) {
       if (config.pipes[p].group != g) continue;
       const std::string host = o.listenAddress == "0.0.0.0" ? "HOST" : o.listenAddress;
-      endpoints += (endpoints.empty() ? "" : ",") + host + ":" + std::to_string(listeners[p]->port());
+      endpoints +=
+          (endpoints.empty() ? "" : ",") + host + ":" + std::to_string(listeners[p]->port());
       ++pipes;
     }
     const int ranks = pipes * o.ranksPerPipe;
     if (o.launch == "local") {
       const std::string log = (o.out.empty() ? std::string("/tmp") : o.out) + "/compositors-group" +
                               std::to_string(g) + ".log";
-      jobs.push_back(std::make_unique<swn::MpiJob>(std::vector<std::string>{"-np", std::to_string(ranks)},
-                                                   swn::compositorProgram(),
-                                                   std::vector<std::string>{"--connect", endpoints},
-                                                   token.text(), log));
+      jobs.push_back(std::make_unique<swn::MpiJob>(
+          std::vector<std::string>{"-np", std::to_string(ranks)}, swn::compositorProgram(),
+          std::vector<std::string>{"--connect", endpoints}, token.text(), log));
     } else {
       if (tokenFile.empty()) {
         tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
         token.writeFile(tokenFile);
-        std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n", kProgram,
-                    tokenFile.c_str());
+        std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
+                    kProgram, tokenFile.c_str());
       }
-      std::printf("  SW_SESSION_TOKEN_FILE=%s mpirun -np %d -x SW_SESSION_TOKEN_FILE sw-compositor --connect %s\n",
-                  tokenFile.c_str(), ranks, endpoints.c_str());
+      std::printf(
+          "  SW_SESSION_TOKEN_FILE=%s mpirun -np %d -x SW_SESSION_TOKEN_FILE sw-compositor "
+          "--connect %s\n",
+          tokenFile.c_str(), ranks, endpoints.c_str());
     }
   }
   std::fflush(stdout);
@@ -249,8 +262,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   for (size_t p = 0; p < config.pipes.size(); ++p) {
     const sws::Pipe& spec = config.pipes[p];
     pipes.push_back(std::make_unique<swp::DisplayPipe>(
-        spec.name, spec.width, spec.height, swn::CompositorConnection::accept(*listeners[p], token, connection),
-        backend, background));
+        spec.name, spec.width, spec.height,
+        swn::CompositorConnection::accept(*listeners[p], token, connection), backend, background));
   }
   if (!tokenFile.empty()) fs::remove(tokenFile);
   // Uploads in parallel: each group loads the file from this machine's disk, streamed.
@@ -276,12 +289,12 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   std::vector<swp::DisplayPipe*> raw;
   for (auto& p : pipes) raw.push_back(p.get());
   swp::FrameSync sync(raw, o.syncTimeoutMs, std::max(o.syncTimeoutMs, 30000));
-  std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s, uploaded in %.0f ms\n", kProgram,
-              pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.c_str(),
+  std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s, uploaded in %.0f ms\n",
+              kProgram, pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.c_str(),
               sw::volume::dimsText(volume.dims).c_str(), uploadMs);
   for (size_t p = 0; p < pipes.size(); ++p)
-    std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(), pipes[p]->height(),
-                pipes[p]->warpDescription().c_str());
+    std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(),
+                pipes[p]->height(), pipes[p]->warpDescription().c_str());
 
   nlohmann::json frameStats = nlohmann::json::array();
   std::vector<double> frameMs, skewMs, compositeMs, decodeMs, warpMs, roundTripMs;
@@ -319,26 +332,42 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
         ++requestedPipes;
       }
       culledPipes += r.status == swp::PipeStatus::kCulled ? 1 : 0;
-      stalePipes += (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost) ? 1 : 0;
-      if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost || !r.note.empty())
-        std::fprintf(stderr, "%s: frame %d: pipe %s %s: %s\n", kProgram, f, pipes[p]->name().c_str(),
-                     swp::pipeStatusName(r.status), r.note.c_str());
-      pipeStats.push_back({{"pipe", pipes[p]->name()}, {"status", swp::pipeStatusName(r.status)},
-                           {"image_frame", r.imageFrame}, {"done_ms", r.doneMs},
-                           {"round_trip_ms", t.roundTripMs}, {"group_ms", t.groupMs},
-                           {"composite_ms", t.compositeMs}, {"encode_ms", t.encodeMs},
-                           {"decode_ms", t.decodeMs}, {"upload_ms", t.uploadMs}, {"draw_ms", t.drawMs},
-                           {"readback_ms", t.readbackMs}, {"warp_ms", t.warpMs}, {"reply_bytes", t.replyBytes},
-                           {"plan_rows", t.planRows}, {"composited_rows", t.compositedRows},
+      stalePipes +=
+          (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost) ? 1 : 0;
+      if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost ||
+          !r.note.empty())
+        std::fprintf(stderr, "%s: frame %d: pipe %s %s: %s\n", kProgram, f,
+                     pipes[p]->name().c_str(), swp::pipeStatusName(r.status), r.note.c_str());
+      pipeStats.push_back({{"pipe", pipes[p]->name()},
+                           {"status", swp::pipeStatusName(r.status)},
+                           {"image_frame", r.imageFrame},
+                           {"done_ms", r.doneMs},
+                           {"round_trip_ms", t.roundTripMs},
+                           {"group_ms", t.groupMs},
+                           {"composite_ms", t.compositeMs},
+                           {"encode_ms", t.encodeMs},
+                           {"decode_ms", t.decodeMs},
+                           {"upload_ms", t.uploadMs},
+                           {"draw_ms", t.drawMs},
+                           {"readback_ms", t.readbackMs},
+                           {"warp_ms", t.warpMs},
+                           {"reply_bytes", t.replyBytes},
+                           {"plan_rows", t.planRows},
+                           {"composited_rows", t.compositedRows},
                            {"note", r.note}});
     }
     compositeMs.push_back(frameComposite);
     decodeMs.push_back(frameDecode);
     warpMs.push_back(frameWarp);
     roundTripMs.push_back(frameRoundTrip);
-    frameStats.push_back({{"frame", f}, {"frame_ms", report.frameMs}, {"skew_ms", report.skewMs},
-                          {"fresh", report.fresh}, {"culled", report.culled}, {"stale", report.stale},
-                          {"lost", report.lost}, {"pipes", pipeStats}});
+    frameStats.push_back({{"frame", f},
+                          {"frame_ms", report.frameMs},
+                          {"skew_ms", report.skewMs},
+                          {"fresh", report.fresh},
+                          {"culled", report.culled},
+                          {"stale", report.stale},
+                          {"lost", report.lost},
+                          {"pipes", pipeStats}});
     if (!o.out.empty()) {
       const std::string folder = o.out + "/" + frameFolder(f);
       fs::create_directories(folder);
@@ -351,36 +380,56 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
       }
       for (size_t e = 0; e < 3; ++e)
         if (!byEye[e].empty())
-          sw::writePng(swp::montage(byEye[e]), folder + "/montage-" +
-                                                    std::string(sws::eyeName(static_cast<sws::Eye>(e))) + ".png");
+          sw::writePng(
+              swp::montage(byEye[e]),
+              folder + "/montage-" + std::string(sws::eyeName(static_cast<sws::Eye>(e))) + ".png");
     }
   }
   const double runMs = runClock.elapsedMs();
-  const double savedRows = planRows > 0 ? 1.0 - static_cast<double>(compositedRows) / static_cast<double>(planRows) : 0.0;
+  const double savedRows =
+      planRows > 0 ? 1.0 - static_cast<double>(compositedRows) / static_cast<double>(planRows)
+                   : 0.0;
   const int64_t pipeFrames = static_cast<int64_t>(frames) * static_cast<int64_t>(pipes.size());
-  std::printf("%d frames in %.0f ms: %.1f synced frames/s (median frame %.1f ms: %.1f/s); per frame, slowest pipe: "
-              "round trip %.1f ms (composite %.1f), decode %.1f, warp %.1f; skew %.1f ms\n",
-              frames, runMs, 1000.0 * frames / runMs, median(frameMs), 1000.0 / std::max(1e-9, median(frameMs)),
-              median(roundTripMs), median(compositeMs), median(decodeMs), median(warpMs), median(skewMs));
-  std::printf("work saved: %lld of %lld pipe-frames culled (%.0f%%); screen windows composited %lld of %lld "
-              "intermediate rows (%.0f%% saved); %lld pipe-frames stale or lost%s\n",
-              static_cast<long long>(culledPipes), static_cast<long long>(pipeFrames),
-              100.0 * static_cast<double>(culledPipes) / static_cast<double>(std::max<int64_t>(1, pipeFrames)),
-              static_cast<long long>(compositedRows), static_cast<long long>(planRows), 100.0 * savedRows,
-              static_cast<long long>(stalePipes), o.out.empty() ? "" : " (PNG writing included in frame times)");
+  std::printf(
+      "%d frames in %.0f ms: %.1f synced frames/s (median frame %.1f ms: %.1f/s); per frame, "
+      "slowest pipe: "
+      "round trip %.1f ms (composite %.1f), decode %.1f, warp %.1f; skew %.1f ms\n",
+      frames, runMs, 1000.0 * frames / runMs, median(frameMs),
+      1000.0 / std::max(1e-9, median(frameMs)), median(roundTripMs), median(compositeMs),
+      median(decodeMs), median(warpMs), median(skewMs));
+  std::printf(
+      "work saved: %lld of %lld pipe-frames culled (%.0f%%); screen windows composited %lld of "
+      "%lld "
+      "intermediate rows (%.0f%% saved); %lld pipe-frames stale or lost%s\n",
+      static_cast<long long>(culledPipes), static_cast<long long>(pipeFrames),
+      100.0 * static_cast<double>(culledPipes) /
+          static_cast<double>(std::max<int64_t>(1, pipeFrames)),
+      static_cast<long long>(compositedRows), static_cast<long long>(planRows), 100.0 * savedRows,
+      static_cast<long long>(stalePipes),
+      o.out.empty() ? "" : " (PNG writing included in frame times)");
   if (!o.stats.empty()) {
-    const nlohmann::json out = {{"config", config.sourcePath}, {"volume", o.volume}, {"frames", frames},
-                                {"ranks_per_pipe", o.ranksPerPipe}, {"run_ms", runMs},
-                                {"synced_fps", 1000.0 * frames / runMs}, {"median_frame_ms", median(frameMs)},
-                                {"median_skew_ms", median(skewMs)}, {"culled_pipe_frames", culledPipes},
-                                {"pipe_frames", pipeFrames}, {"plan_rows", planRows},
-                                {"composited_rows", compositedRows}, {"stale_pipe_frames", stalePipes},
-                                {"upload_ms", uploadMs}, {"per_frame", frameStats}};
-    sw::writeFileAtomically(o.stats, [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
+    const nlohmann::json out = {{"config", config.sourcePath},
+                                {"volume", o.volume},
+                                {"frames", frames},
+                                {"ranks_per_pipe", o.ranksPerPipe},
+                                {"run_ms", runMs},
+                                {"synced_fps", 1000.0 * frames / runMs},
+                                {"median_frame_ms", median(frameMs)},
+                                {"median_skew_ms", median(skewMs)},
+                                {"culled_pipe_frames", culledPipes},
+                                {"pipe_frames", pipeFrames},
+                                {"plan_rows", planRows},
+                                {"composited_rows", compositedRows},
+                                {"stale_pipe_frames", stalePipes},
+                                {"upload_ms", uploadMs},
+                                {"per_frame", frameStats}};
+    sw::writeFileAtomically(
+        o.stats, [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
   }
   for (auto& p : pipes) p->link().close();
   for (auto& job : jobs)
-    if (!job->wait(30000)) std::fprintf(stderr, "%s: a compositor job did not exit; killed it\n", kProgram);
+    if (!job->wait(30000))
+      std::fprintf(stderr, "%s: a compositor job did not exit; killed it\n", kProgram);
   return stalePipes > 0 ? 3 : 0;
 }
 
@@ -389,21 +438,27 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"sw-display: a CAVE, powerwall or stereo desktop from its configuration"};
   Options o;
-  app.add_option("--config", o.config, "display configuration (TOML, see config/README.md)")->required();
+  app.add_option("--config", o.config, "display configuration (TOML, see config/README.md)")
+      ->required();
   app.add_flag("--check", o.check, "validate the file and print the expanded pipes");
-  app.add_flag("--json", o.json, "with --check: each pipe's eye and screen in the world frame, as JSON");
+  app.add_flag("--json", o.json,
+               "with --check: each pipe's eye and screen in the world frame, as JSON");
   app.add_option("--volume", o.volume, "volume file or synthetic:NAME[:NXxNYxNZ]");
-  app.add_option("--frames", o.frames, "frames to show (default: the path's length)")->check(CLI::Range(1, 1000000));
-  app.add_option("--path", o.path, "fixed, rotation, orbit, walk, or a tracker CSV (time,x,y,z,qw,qx,qy,qz)");
+  app.add_option("--frames", o.frames, "frames to show (default: the path's length)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--path", o.path,
+                 "fixed, rotation, orbit, walk, or a tracker CSV (time,x,y,z,qw,qx,qy,qz)");
   app.add_option("--ranks-per-pipe", o.ranksPerPipe, "compositor ranks of each pipe (default 1)");
   app.add_option("--pipe-size", o.pipeSize, "WxH: override every pipe's output size");
   app.add_option("--out", o.out, "write each frame's pipe images and montages under this folder");
-  app.add_option("--launch", o.launch, "local: start the compositors on this machine through mpirun");
+  app.add_option("--launch", o.launch,
+                 "local: start the compositors on this machine through mpirun");
   app.add_option("--tf", o.tf, "transfer function (ramp or v:r:g:b:a,...)");
   app.add_option("--tf-file", o.tfFile, "transfer function file");
   app.add_option("--quality", o.quality, "intermediate pixels per voxel (default 1)");
   app.add_option("--interp", o.interp, "bilinear or nearest");
-  app.add_option("--early-termination", o.earlyTermination, "opacity at which a ray stops (default 0.99)");
+  app.add_option("--early-termination", o.earlyTermination,
+                 "opacity at which a ray stops (default 0.99)");
   app.add_option("--opacity-correction", o.opacityCorrection, "true or false (default true)");
   app.add_option("--background", o.background, "R,G,B in [0, 1]");
   app.add_option("--codec", o.codec, "raw, rle-image, rle-window, lz4-window, zstd-window");
@@ -415,14 +470,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65000));
   app.add_option("--sync-timeout-ms", o.syncTimeoutMs, "swap-barrier timeout (default 2000)")
       ->check(CLI::Range(1, 600000));
-  app.add_option("--connect-timeout-ms", o.connectTimeoutMs, "wait for local compositors (default 60000)")
+  app.add_option("--connect-timeout-ms", o.connectTimeoutMs,
+                 "wait for local compositors (default 60000)")
       ->check(CLI::Range(100, 3600000));
   app.add_option("--stats", o.stats, "per-frame, per-pipe timings as JSON");
-  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram)) return *exit;
+  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
+    return *exit;
   try {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
     if (o.check) return runCheck(config, o);
-    if (o.volume.empty()) sw::fail("--volume", "required unless --check (a file or synthetic:engine)");
+    if (o.volume.empty())
+      sw::fail("--volume", "required unless --check (a file or synthetic:engine)");
     return runDisplay(std::move(config), o);
   } catch (const sw::Error& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());

@@ -59,7 +59,8 @@ TEST_P(SessionMatrix, EveryCodecAndPartitionReproducesTheSerialImage) {
   EXPECT_EQ(ready.dims, serial.volume.dims());
   EXPECT_EQ(ready.note, serial.volume.info.note);
   uint64_t id = 0;
-  for (Codec codec : {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window, Codec::kZstdWindow}) {
+  for (Codec codec :
+       {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window, Codec::kZstdWindow}) {
     for (swc::PartitionMode partition : {swc::PartitionMode::kEqual, swc::PartitionMode::kCost}) {
       for (bool onRanks : {false, true}) {
         link.setParameters(parametersFor(codec, partition, onRanks));
@@ -84,13 +85,15 @@ TEST_P(SessionMatrix, EveryCodecAndPartitionReproducesTheSerialImage) {
             EXPECT_TRUE(sameBits(frame.images[p], serial.buffers.intermediate[p]))
                 << codecName(codec) << " " << swc::partitionModeName(partition) << " ranks "
                 << ranks << " on ranks " << onRanks << " frame " << f << " part " << p;
-          const Image warped = swc::warpPlanToScreen(frame.plan, frame.images, size, size, glm::dvec3(0.0));
+          const Image warped =
+              swc::warpPlanToScreen(frame.plan, frame.images, size, size, glm::dvec3(0.0));
           EXPECT_TRUE(sameBits(warped, serial.buffers.screen));
           ASSERT_EQ(frame.reports.size(), static_cast<size_t>(ranks));
           int64_t rows = 0;
           for (const swc::RankReport& r : frame.reports) rows += r.rows;
           int64_t expectedRows = 0;
-          for (const swc::Factorization& part : expected.plan.parts) expectedRows += part.imageHeight;
+          for (const swc::Factorization& part : expected.plan.parts)
+            expectedRows += part.imageHeight;
           EXPECT_EQ(rows, expectedRows);
         }
       }
@@ -107,10 +110,11 @@ INSTANTIATE_TEST_SUITE_P(Ranks, SessionMatrix, testing::Values(1, 2, 3, 4));
 TEST(Session, StreamedConversionsArriveAsLoadingWouldMakeThem) {
   test::ScratchDir scratch;
   const std::string path = scratch.file("values.nrrd");
-  std::string bytes = "NRRD0004\ntype: double\ndimension: 3\nsizes: 8 7 6\nencoding: raw\nendian: little\n\n";
+  std::string bytes =
+      "NRRD0004\ntype: double\ndimension: 3\nsizes: 8 7 6\nencoding: raw\nendian: little\n\n";
   for (int i = 0; i < 8 * 7 * 6; ++i) {
     double v = std::sin(i * 0.37) * 100.0;
-    if (i == 5) v = 1e300;       // beyond float32: +Inf
+    if (i == 5) v = 1e300;  // beyond float32: +Inf
     if (i == 77) v = std::nan("");
     bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
@@ -135,7 +139,8 @@ TEST(Session, StreamedConversionsArriveAsLoadingWouldMakeThem) {
   ReceivedFrame frame;
   ASSERT_EQ(link.receiveFrame(frame, 20000), FrameStatus::kOk) << link.lastError();
   ASSERT_EQ(frame.images.size(), buffers.intermediate.size());
-  for (size_t i = 0; i < frame.images.size(); ++i) EXPECT_TRUE(sameBits(frame.images[i], buffers.intermediate[i]));
+  for (size_t i = 0; i < frame.images.size(); ++i)
+    EXPECT_TRUE(sameBits(frame.images[i], buffers.intermediate[i]));
 }
 
 }  // namespace

@@ -23,15 +23,18 @@ inline CameraSpec orbitCamera(double degrees, double distance = 2.8) {
   return camera;
 }
 
-inline bool sameBits(const compositor::IntermediateImage& a, const compositor::IntermediateImage& b) {
+inline bool sameBits(const compositor::IntermediateImage& a,
+                     const compositor::IntermediateImage& b) {
   return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
+         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) ==
+             0;
 }
 
 inline bool sameBits(const Image& a, const Image& b) {
   if (a.width() != b.width() || a.height() != b.height()) return false;
   for (int y = 0; y < a.height(); ++y)
-    if (std::memcmp(&a.at(0, y), &b.at(0, y), sizeof(glm::vec4) * static_cast<size_t>(a.width())) != 0)
+    if (std::memcmp(&a.at(0, y), &b.at(0, y), sizeof(glm::vec4) * static_cast<size_t>(a.width())) !=
+        0)
       return false;
   return true;
 }

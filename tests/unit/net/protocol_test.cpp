@@ -50,7 +50,8 @@ TEST(Protocol, HelloRoundTripAndTruncations) {
   expectTruncationsRefused(bytes, decodeHello);
   Hello bad = hello;
   bad.groupIndex = 3;  // index must be below the count
-  EXPECT_NE(messageOf([&] { decodeHello(encodeHello(bad)); }).find("group index"), std::string::npos);
+  EXPECT_NE(messageOf([&] { decodeHello(encodeHello(bad)); }).find("group index"),
+            std::string::npos);
 }
 
 TEST(Protocol, ParametersRoundTripAndRanges) {
@@ -82,7 +83,8 @@ TEST(Protocol, ParametersRoundTripAndRanges) {
     RenderParameters bad = p;
     bad.quality = q;
     EXPECT_NE(messageOf([&] { decodeParameters(encodeParameters(bad)); }).find("quality"),
-              std::string::npos) << q;
+              std::string::npos)
+        << q;
   }
   RenderParameters badDepth = p;
   badDepth.pipelineDepth = 9;
@@ -112,12 +114,15 @@ TEST(Protocol, FrameRequestRoundTripAndBadViews) {
 
   FrameRequest nonFinite = request;
   nonFinite.view.clipFromRelative[1][2] = NAN;
-  EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(nonFinite)); }).find("clip from relative"),
+  EXPECT_NE(messageOf([&] {
+              decodeFrameRequest(encodeFrameRequest(nonFinite));
+            }).find("clip from relative"),
             std::string::npos);
   FrameRequest outside = request;
   outside.screenWindow = swc::PixelWindow{0, 0, 641, 10};
-  EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(outside)); }).find("screen window"),
-            std::string::npos);
+  EXPECT_NE(
+      messageOf([&] { decodeFrameRequest(encodeFrameRequest(outside)); }).find("screen window"),
+      std::string::npos);
   FrameRequest huge = request;
   huge.view.width = kMaxImageExtent + 1;
   EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(huge)); }).find("width"),
@@ -192,7 +197,8 @@ TEST(Protocol, FrameReplyRoundTripAndBounds) {
   ASSERT_EQ(back.reports.size(), 1u);
   EXPECT_EQ(back.reports[0].compositeMs, 1.5);
   EXPECT_EQ(back.groupMs, 3.0);
-  expectTruncationsRefused(bytes, [](const std::vector<uint8_t>& b) { return decodeFrameReply(b); });
+  expectTruncationsRefused(bytes,
+                           [](const std::vector<uint8_t>& b) { return decodeFrameReply(b); });
 
   FrameReply outside = reply;
   outside.parts[0].segments[0].window = {0, 0, 4, 2};  // starts outside the region
@@ -200,13 +206,15 @@ TEST(Protocol, FrameReplyRoundTripAndBounds) {
             std::string::npos);
   FrameReply tooManyBytes = reply;
   tooManyBytes.parts[0].segments[0].bytes.resize(8 * 16 + 1);  // a raw 4x2 window holds 128
-  EXPECT_NE(messageOf([&] { decodeFrameReply(encodeFrameReply(tooManyBytes)); }).find("segment bytes"),
-            std::string::npos);
+  EXPECT_NE(
+      messageOf([&] { decodeFrameReply(encodeFrameReply(tooManyBytes)); }).find("segment bytes"),
+      std::string::npos);
   FrameReply hugeImage = reply;
   hugeImage.plan.parts[0].imageWidth = kMaxImageExtent;
   hugeImage.plan.parts[0].imageHeight = kMaxImageExtent;
-  EXPECT_NE(messageOf([&] { decodeFrameReply(encodeFrameReply(hugeImage)); }).find("over the limit"),
-            std::string::npos);
+  EXPECT_NE(
+      messageOf([&] { decodeFrameReply(encodeFrameReply(hugeImage)); }).find("over the limit"),
+      std::string::npos);
   FrameReply error;
   error.frameId = 4;
   error.error = "view matrix is not finite";

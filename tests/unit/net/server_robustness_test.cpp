@@ -23,15 +23,18 @@ void expectRefused(int ranks, const std::vector<uint8_t>& bytes, const std::stri
   std::FILE* log = std::tmpfile();
   test::LocalSession session(ranks, test::LocalSession::Client::kRawSocket, log);
   TcpSocket& socket = session.raw();
-  for (const auto& [type, payload] : before) ASSERT_EQ(sendMessage(socket, type, payload, 5000), IoStatus::kOk);
+  for (const auto& [type, payload] : before)
+    ASSERT_EQ(sendMessage(socket, type, payload, 5000), IoStatus::kOk);
   ASSERT_EQ(socket.sendAll(bytes.data(), bytes.size(), 5000), IoStatus::kOk);
   Message reply;
   ReceiveResult r = receiveMessage(socket, reply, 10000, 10000);
   // A volume upload before the bad message is answered first.
-  if (r.ok() && reply.type == MessageType::kVolumeReady) r = receiveMessage(socket, reply, 10000, 10000);
+  if (r.ok() && reply.type == MessageType::kVolumeReady)
+    r = receiveMessage(socket, reply, 10000, 10000);
   ASSERT_TRUE(r.ok()) << r.reason;
   ASSERT_EQ(reply.type, MessageType::kError);
-  EXPECT_NE(decodeError(reply.payload).find(reason), std::string::npos) << decodeError(reply.payload);
+  EXPECT_NE(decodeError(reply.payload).find(reason), std::string::npos)
+      << decodeError(reply.payload);
   Message after;
   EXPECT_EQ(receiveMessage(socket, after, 10000, 10000).status, ReceiveStatus::kClosed);
   for (int s : session.finish()) EXPECT_EQ(s, 1);
@@ -55,8 +58,13 @@ std::vector<uint8_t> framed(MessageType type, const std::vector<uint8_t>& payloa
 }
 
 const std::vector<std::pair<MessageType, std::vector<uint8_t>>> kUpload = {
-    {MessageType::kVolumeBegin,
-     encodeVolumeBegin({true, "synthetic:sphere:16x16x16", volume::SampleType::kUint8, {16, 16, 16}, glm::dvec3(1.0), {}, 0})},
+    {MessageType::kVolumeBegin, encodeVolumeBegin({true,
+                                                   "synthetic:sphere:16x16x16",
+                                                   volume::SampleType::kUint8,
+                                                   {16, 16, 16},
+                                                   glm::dvec3(1.0),
+                                                   {},
+                                                   0})},
     {MessageType::kVolumeEnd, encodeVolumeEnd({0, 0})}};
 
 TEST(ServerRobustness, BadMagicVersionTypeAndLength) {
@@ -65,7 +73,9 @@ TEST(ServerRobustness, BadMagicVersionTypeAndLength) {
     expectRefused(ranks, header(kMagic, kProtocolVersion + 1, 9, 0), "protocol version");
     expectRefused(ranks, header(kMagic, kProtocolVersion, 999, 0), "unknown message type");
     // Announces 2 GiB: refused from the header alone, nothing allocated.
-    expectRefused(ranks, header(kMagic, kProtocolVersion, static_cast<uint16_t>(MessageType::kParameters), 0x80000000u),
+    expectRefused(ranks,
+                  header(kMagic, kProtocolVersion, static_cast<uint16_t>(MessageType::kParameters),
+                         0x80000000u),
                   "over its limit");
   }
 }
@@ -80,14 +90,17 @@ TEST(ServerRobustness, OutOfOrderMessages) {
   FrameRequest request;
   request.view = compositor::viewSpecOf(CameraSpec{}, 32, 32);
   expectRefused(2, framed(MessageType::kFrameRequest, encodeFrameRequest(request)), "no volume");
-  expectRefused(2, framed(MessageType::kVolumeChunk, encodeVolumeChunkHeader(0)), "no file volume upload");
+  expectRefused(2, framed(MessageType::kVolumeChunk, encodeVolumeChunkHeader(0)),
+                "no file volume upload");
   expectRefused(2, framed(MessageType::kVolumeEnd, encodeVolumeEnd({0, 0})), "no volume upload");
-  expectRefused(2, framed(MessageType::kHello, encodeHello({"x", Role::kDisplay, 0, 1, 1, ""})), "unexpected hello");
+  expectRefused(2, framed(MessageType::kHello, encodeHello({"x", Role::kDisplay, 0, 1, 1, ""})),
+                "unexpected hello");
   expectRefused(2, framed(MessageType::kFrameReply, {}), "unexpected frame reply");
 }
 
 TEST(ServerRobustness, BadVolumeUploads) {
-  VolumeBegin begin{false, "test.raw", volume::SampleType::kUint8, {4, 4, 4}, glm::dvec3(1.0), {}, 64};
+  VolumeBegin begin{false, "test.raw", volume::SampleType::kUint8, {4, 4, 4}, glm::dvec3(1.0),
+                    {},    64};
   const std::vector<std::pair<MessageType, std::vector<uint8_t>>> started = {
       {MessageType::kVolumeBegin, encodeVolumeBegin(begin)}};
   std::vector<uint8_t> skip = encodeVolumeChunkHeader(8);  // offset must be 0
@@ -96,19 +109,23 @@ TEST(ServerRobustness, BadVolumeUploads) {
   std::vector<uint8_t> tooMuch = encodeVolumeChunkHeader(0);
   tooMuch.resize(tooMuch.size() + 65);
   expectRefused(2, framed(MessageType::kVolumeChunk, tooMuch), "beyond the volume", started);
-  expectRefused(2, framed(MessageType::kVolumeEnd, encodeVolumeEnd({64, 0})), "received 0 of 64", started);
+  expectRefused(2, framed(MessageType::kVolumeEnd, encodeVolumeEnd({64, 0})), "received 0 of 64",
+                started);
   VolumeBegin huge = begin;
   huge.dims = {1 << 20, 1 << 20, 1 << 10};
   huge.byteSize = uint64_t{1} << 50;
   expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(huge)), "memory");
-  VolumeBegin notSynthetic{true, "/etc/passwd", volume::SampleType::kUint8, {1, 1, 1}, glm::dvec3(1.0), {}, 0};
-  expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(notSynthetic)), "not a synthetic");
+  VolumeBegin notSynthetic{
+      true, "/etc/passwd", volume::SampleType::kUint8, {1, 1, 1}, glm::dvec3(1.0), {}, 0};
+  expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(notSynthetic)),
+                "not a synthetic");
 }
 
 TEST(ServerRobustness, BadParametersAfterAVolume) {
   RenderParameters badTf;
   badTf.transferFunction = "0:0:0";
-  expectRefused(2, framed(MessageType::kParameters, encodeParameters(badTf)), "transfer function", kUpload);
+  expectRefused(2, framed(MessageType::kParameters, encodeParameters(badTf)), "transfer function",
+                kUpload);
   std::vector<uint8_t> trailing = encodeParameters({});
   trailing.push_back(1);
   expectRefused(2, framed(MessageType::kParameters, trailing), "unexpected bytes", kUpload);
