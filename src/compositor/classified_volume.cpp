@@ -4,26 +4,38 @@
 #include <cmath>
 #include <limits>
 
+#include "core/check.h"
+
 namespace sw::compositor {
 
-uint16_t tfIndex(double v) {
-  if (std::isnan(v)) return kNanIndex;
-  return static_cast<uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * (kTableSize - 1)));
+int tableSizeFor(volume::SampleType type) {
+  return type == volume::SampleType::kUint8 ? 255 * kByteSubsteps + 1 : kFullTableSize;
 }
 
-TfTable::TfTable(const volume::TransferFunction& tf)
-    : entries(kTableSize + 1), opaquePrefix(kTableSize + 2) {
-  for (int i = 0; i < kTableSize; ++i) {
-    const glm::dvec4 c = tf.evaluate(static_cast<double>(i) / (kTableSize - 1));
-    entries[i] = {static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b),
-                  c.a >= 1.0 ? -std::numeric_limits<float>::infinity()
-                             : static_cast<float>(std::log1p(-c.a))};
-    opaquePrefix[i + 1] = opaquePrefix[i] + (c.a > 0.0 ? 1u : 0u);
+uint16_t TfTable::indexOf(double v) const {
+  if (std::isnan(v)) return nanIndex();
+  return static_cast<uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * (size - 1)));
+}
+
+TfTable::TfTable(const volume::TransferFunction& tf, int tableSize)
+    : entries(static_cast<size_t>(tableSize) + 1),
+      opaquePrefix(static_cast<size_t>(tableSize) + 2),
+      size(tableSize) {
+  SW_CHECK(tableSize >= 2 && tableSize <= kFullTableSize);
+  for (int i = 0; i < size; ++i) {
+    const glm::dvec4 c = tf.evaluate(static_cast<double>(i) / (size - 1));
+    entries[static_cast<size_t>(i)] = {static_cast<float>(c.r), static_cast<float>(c.g),
+                                       static_cast<float>(c.b),
+                                       c.a >= 1.0 ? -std::numeric_limits<float>::infinity()
+                                                  : static_cast<float>(std::log1p(-c.a))};
+    grey = grey && c.r == c.g && c.r == c.b;
+    opaquePrefix[static_cast<size_t>(i) + 1] =
+        opaquePrefix[static_cast<size_t>(i)] + (c.a > 0.0 ? 1u : 0u);
   }
   // The NaN entry is transparent, so anyVisible() over a range reaching it says "yes" only
   // through real entries; cells touching NaN are excluded separately.
-  entries[kNanIndex] = {0.0f, 0.0f, 0.0f, 0.0f};
-  opaquePrefix[kTableSize + 1] = opaquePrefix[kTableSize];
+  entries[static_cast<size_t>(size)] = {0.0f, 0.0f, 0.0f, 0.0f};
+  opaquePrefix[static_cast<size_t>(size) + 1] = opaquePrefix[static_cast<size_t>(size)];
 }
 
 namespace {
@@ -31,7 +43,8 @@ namespace {
 // Table index of every stored value: integer samples map through a table built once (256 or
 // 65536 entries), float samples through the volume's min/max normalisation.
 template <class T>
-void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out) {
+void permute(const volume::Volume& volume, const TfTable& table, int axis,
+             std::vector<uint16_t>& out) {
   const T* data = volume.samples<T>();
   const volume::Dims& d = volume.dims();
   const int ai = (axis + 1) % 3, aj = (axis + 2) % 3;
@@ -42,7 +55,7 @@ void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out)
     const size_t values = size_t{1} << (8 * sizeof(T));
     map.resize(values);
     for (size_t x = 0; x < values; ++x)
-      map[x] = tfIndex(static_cast<double>(x) / static_cast<double>(values - 1));
+      map[x] = table.indexOf(static_cast<double>(x) / static_cast<double>(values - 1));
   }
   out.resize(static_cast<size_t>(ni * nj * nk));
   size_t o = 0;
@@ -52,7 +65,7 @@ void permute(const volume::Volume& volume, int axis, std::vector<uint16_t>& out)
       for (int64_t i = 0; i < ni; ++i) {
         const int64_t linear = rowStart + i * stride[ai];
         if constexpr (std::is_same_v<T, float>) {
-          out[o++] = tfIndex(volume.normalized(linear));
+          out[o++] = table.indexOf(volume.normalized(linear));
         } else {
           out[o++] = map[data[linear]];
         }
@@ -71,13 +84,13 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
   mNk = d[axis];
   switch (volume.type()) {
     case volume::SampleType::kUint8:
-      permute<uint8_t>(volume, axis, mSamples);
+      permute<uint8_t>(volume, table, axis, mSamples);
       break;
     case volume::SampleType::kUint16:
-      permute<uint16_t>(volume, axis, mSamples);
+      permute<uint16_t>(volume, table, axis, mSamples);
       break;
     case volume::SampleType::kFloat32:
-      permute<float>(volume, axis, mSamples);
+      permute<float>(volume, table, axis, mSamples);
       break;
   }
   // Cells: [i, i+1] x [j, j+1]; a one-sample axis has one degenerate cell along it.
@@ -93,7 +106,8 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
       uint32_t begin = 0;
       for (int64_t i = 0; i < cellsI; ++i) {
         const uint16_t a = r[i], b = r[i + di], c = r[i + dj], e = r[i + di + dj];
-        const bool nan = a == kNanIndex || b == kNanIndex || c == kNanIndex || e == kNanIndex;
+        const uint16_t nanIndex = table.nanIndex();
+        const bool nan = a == nanIndex || b == nanIndex || c == nanIndex || e == nanIndex;
         const bool visible =
             !nan && table.anyVisible(std::min({a, b, c, e}), std::max({a, b, c, e}));
         if (visible && !open) {

@@ -1,10 +1,10 @@
 #pragma once
 // One principal axis's view of a volume for shear-warp compositing (Lacroute & Levoy 1994,
 // section 4): the samples copied in permuted order (slice k, row j, i fastest) as 16-bit
-// transfer-function indices, and for every cell row (voxel rows j and j + 1 of slice k) the
-// runs of cells that can contribute. A cell is skipped when the transfer function is fully
-// transparent over the whole range of its four corner values: bilinear interpolation inside
-// the cell never leaves that range, so skipping it changes nothing (post-classification is
+// transfer-function table indices (TfTable::indexOf), and for every cell row (voxel rows j and j +
+// 1 of slice k) the runs of cells that can contribute. A cell is skipped when the transfer function
+// is fully transparent over the whole range of its four corner values: bilinear interpolation
+// inside the cell never leaves that range, so skipping it changes nothing (post-classification is
 // kept exact). Cells touching a NaN voxel are skipped too: a sample touching NaN is
 // transparent (docs/contract-conventions.md).
 //
@@ -19,10 +19,17 @@
 
 namespace sw::compositor {
 
-// Transfer-function table shared by every axis: 65536 entries over v in [0, 1], so every
-// uint16 value has its own entry; NaN samples get the extra index kNanIndex.
-inline constexpr uint16_t kNanIndex = 65535;
-inline constexpr int kTableSize = 65535;  // entries 0 .. 65534 cover v = 0 .. 1
+// Transfer-function table shared by every axis: `size` entries over v in [0, 1] (entry i is
+// v = i / (size - 1)) and one more, the transparent NaN entry, at index size. The resolution
+// follows the data (docs/performance.md, "tables sized to the data"): a uint16 or float
+// volume gets 65535 entries, so every uint16 value has its own; a uint8 volume gets
+// 255 * 16 + 1 = 4081, so every stored value is an exact entry (16 x) and an interpolated
+// value is rounded to 1/16 of a data step: |dv| <= 1 / (2 * 4080) = 1.2e-4, which moves a
+// sample's colour and opacity by at most that times the TF's slope. The 4081 entries (64 KiB)
+// stay in the second-level cache where 65535 (1 MiB) missed it on every sample.
+inline constexpr int kFullTableSize = 65535;
+inline constexpr int kByteSubsteps = 16;
+int tableSizeFor(volume::SampleType type);
 
 struct TfEntry {
   float red, green, blue;  // not premultiplied
@@ -33,7 +40,12 @@ struct TfTable {
   // One 16-byte entry per index, so a classification touches one cache line.
   std::vector<TfEntry> entries;
   std::vector<uint32_t> opaquePrefix;  // count of entries with a > 0 among [0, i)
-  explicit TfTable(const volume::TransferFunction& tf);
+  int size = 0;                        // entries over v in [0, 1]
+  bool grey = true;                    // red == green == blue in every entry
+  TfTable(const volume::TransferFunction& tf, int size);
+  uint16_t nanIndex() const { return static_cast<uint16_t>(size); }
+  // Index of a normalised value v in [0, 1] (NaN -> nanIndex()).
+  uint16_t indexOf(double v) const;
   bool anyVisible(uint16_t lo, uint16_t hi) const {
     return opaquePrefix[hi + 1u] > opaquePrefix[lo];
   }
@@ -76,8 +88,5 @@ class ClassifiedVolume {
   int64_t mVisibleCells = 0;
   int64_t mTotalCells = 0;
 };
-
-// TF index of a normalised value v in [0, 1] (NaN -> kNanIndex).
-uint16_t tfIndex(double v);
 
 }  // namespace sw::compositor

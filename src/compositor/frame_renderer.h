@@ -4,14 +4,17 @@
 // axis (timed as setup, apart from the frame), compositing of every part's rows on a pool of
 // threads, and the CPU warp. Buffers persist across frames so a frame loop allocates nothing.
 
+#include <memory>
 #include <vector>
 
 #include "compositor/intermediate_image.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_factorization.h"
 #include "compositor/view_spec.h"
 #include "core/camera_spec.h"
 #include "core/image.h"
+#include "core/thread_pool.h"
 
 namespace sw::compositor {
 
@@ -23,15 +26,19 @@ struct FrameSettings {
   int threads = 1;  // 0: all cores
 };
 
+// What a frame loop keeps from frame to frame: the images and the worker threads, so that
+// a frame allocates nothing and starts no thread.
 struct FrameBuffers {
   std::vector<IntermediateImage> intermediate;  // one per plan part
   Image screen;
+  std::shared_ptr<ThreadPool> pool;  // made (and resized) by renderFrame
 };
 
 struct FrameResult {
   ViewPlan plan;
   CompositeStats stats;
   double planMs = 0.0, setupMs = 0.0, compositeMs = 0.0, warpMs = 0.0;
+  int64_t warpedPixels = 0;  // screen pixels the warp sampled for (see warpPlanToScreen)
 };
 
 // Renders into buffers.screen (resized to width x height). Throws sw::Error for a bad camera

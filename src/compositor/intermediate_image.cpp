@@ -13,6 +13,18 @@ void IntermediateImage::resize(int width, int height) {
   mPixels.assign(static_cast<size_t>(width) * static_cast<size_t>(height), glm::vec4(0.0f));
 }
 
+void IntermediateImage::reshape(int width, int height) {
+  SW_CHECK(width >= 0 && height >= 0);
+  mWidth = width;
+  mHeight = height;
+  mPixels.resize(static_cast<size_t>(width) * static_cast<size_t>(height));
+}
+
+void IntermediateImage::clearRows(int first, int last) {
+  SW_CHECK(first >= 0 && first <= last && last <= mHeight);
+  std::fill(row(first), row(first) + static_cast<size_t>(last - first) * mWidth, glm::vec4(0.0f));
+}
+
 PixelWindow IntermediateImage::touchedWindow() const {
   PixelWindow w{mWidth, mHeight, 0, 0};
   for (int y = 0; y < mHeight; ++y) {

@@ -19,7 +19,13 @@ class IntermediateImage {
  public:
   IntermediateImage() = default;
   IntermediateImage(int width, int height) { resize(width, height); }
+  // Sets the size and clears every pixel.
   void resize(int width, int height);
+  // Sets the size keeping the storage, without clearing (the caller clears the rows it
+  // composites with clearRows, on the thread that then composites them, so the clearing is
+  // spread over the threads and leaves the rows in that thread's cache).
+  void reshape(int width, int height);
+  void clearRows(int first, int last);
 
   int width() const { return mWidth; }
   int height() const { return mHeight; }

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "compositor/opacity_math.h"
+#include "compositor/opacity_tables.h"
+#include "compositor/span_kernel.h"
 #include "core/check.h"
 
 namespace sw::compositor {
@@ -24,25 +26,89 @@ int64_t ceilToInt(double x) {
   return t + (static_cast<double>(t) < x ? 1 : 0);
 }
 
+// Per-pixel state of one compositeRows call (see there).
+struct RowScratch {
+  std::vector<int32_t> rayBin;
+  std::vector<float> rayDelta, rayExponent;
+  std::vector<int> nextOpen;
+  std::vector<double> columnTerm;
+  void reserve(size_t pixels, size_t links, size_t columns) {
+    if (rayBin.size() < pixels) {
+      rayBin.resize(pixels);
+      rayDelta.resize(pixels);
+      rayExponent.resize(pixels);
+    }
+    if (nextOpen.size() < links) nextOpen.resize(links);
+    if (columnTerm.size() < columns) columnTerm.resize(columns);
+  }
+};
+
 }  // namespace
 
 ShearWarpRenderer::ShearWarpRenderer(const volume::Volume& volume,
                                      const volume::TransferFunction& tf)
-    : mVolume(volume), mTable(std::make_unique<TfTable>(tf)) {}
+    : mVolume(volume),
+      mTable(std::make_unique<TfTable>(tf, tableSizeFor(volume.type()))),
+      mOpacity(std::make_unique<OpacityTables>()) {}
 
 void ShearWarpRenderer::setTransferFunction(const volume::TransferFunction& tf) {
-  mTable = std::make_unique<TfTable>(tf);
+  mTable = std::make_unique<TfTable>(tf, tableSizeFor(mVolume.type()));
+  mOpacity->clear();
   for (auto& axis : mAxes) axis.reset();
+}
+
+RayLengthTerms::RayLengthTerms(const Factorization& f, const glm::dvec3& spacing)
+    : mF(f),
+      mSi(spacing[(f.principalAxis + 1) % 3]),
+      mSj(spacing[(f.principalAxis + 2) % 3]),
+      mSk(spacing[f.principalAxis]),
+      mMinSpacing(std::min({spacing.x, spacing.y, spacing.z})) {}
+
+double RayLengthTerms::column(double u) const {
+  const double di = ((u - mF.offsetU) * mF.shearW / mF.quality - mF.shearI) * mSi;
+  return di * di;
+}
+
+double RayLengthTerms::row(double v) const {
+  const double dj = ((v - mF.offsetV) * mF.shearW / mF.quality - mF.shearJ) * mSj;
+  return dj * dj;
+}
+
+float RayLengthTerms::exponent(double columnTerm, double rowTerm) const {
+  return static_cast<float>(std::sqrt(columnTerm + rowTerm + mSk * mSk) / mMinSpacing);
+}
+
+float rayLengthExponent(const Factorization& f, const glm::dvec3& spacing, double u, double v) {
+  const RayLengthTerms terms(f, spacing);
+  return terms.exponent(terms.column(u), terms.row(v));
 }
 
 const ClassifiedVolume& ShearWarpRenderer::prepare(const Factorization& f) {
   auto& slot = mAxes[static_cast<size_t>(f.principalAxis)];
   if (!slot) slot = std::make_unique<ClassifiedVolume>(mVolume, *mTable, f.principalAxis);
+  // The ray lengths of f's pixel centres: the step (di, dj) is affine in u alone and v
+  // alone, so its length is largest at a corner and smallest where each component is
+  // nearest zero within the image. e = 1 is what rays have without opacity correction.
+  if (f.imageWidth > 0 && f.imageHeight > 0) {
+    const glm::dvec3& s = mVolume.spacing();
+    const double uLow = 0.5, uHigh = f.imageWidth - 0.5, vLow = 0.5, vHigh = f.imageHeight - 0.5;
+    float eMax = 0.0f;
+    for (const double u : {uLow, uHigh})
+      for (const double v : {vLow, vHigh}) eMax = std::max(eMax, rayLengthExponent(f, s, u, v));
+    double uNearest = uLow, vNearest = vLow;
+    if (f.shearW != 0.0) {
+      uNearest = std::clamp(f.offsetU + f.shearI * f.quality / f.shearW, uLow, uHigh);
+      vNearest = std::clamp(f.offsetV + f.shearJ * f.quality / f.shearW, vLow, vHigh);
+    }
+    const float eMin = rayLengthExponent(f, s, uNearest, vNearest);
+    mOpacity->build(*mTable, 1.0f, 1.0f);
+    mOpacity->build(*mTable, eMin, eMax);
+  }
   return *slot;
 }
 
 size_t ShearWarpRenderer::classifiedMemoryBytes() const {
-  size_t bytes = 0;
+  size_t bytes = mOpacity->memoryBytes();
   for (const auto& axis : mAxes)
     if (axis) bytes += axis->memoryBytes();
   return bytes;
@@ -70,36 +136,56 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
     if (stats) stats->add(local);
     return;
   }
-  // Opacity correction: the ray's world distance between slices over d0 = min(s) / m.
   const glm::dvec3& s = mVolume.spacing();
-  const int c = f.principalAxis;
-  const double si = s[(c + 1) % 3], sj = s[(c + 2) % 3], sk = s[c];
-  const double minSpacing = std::min({s.x, s.y, s.z});
   const int width = f.imageWidth;
   const int rows = last - first;
   const size_t stride = static_cast<size_t>(width) + 1;
-  // Per pixel of the range: the opacity-correction exponent (constant along a ray) and the
-  // opaque-pixel run links (Lacroute): nextOpen leads, through path-compressed links, to the
-  // first pixel at or after x that is not yet opaque, so finished pixels cost nothing in
-  // later slices; entry `width` of each row is its sentinel.
-  std::vector<float> exponent(static_cast<size_t>(rows) * static_cast<size_t>(width));
-  std::vector<int> nextOpen(static_cast<size_t>(rows) * stride);
+  // Per pixel of the range: its ray's opacity correction (constant along a ray: the ray's
+  // world distance between slices over d0 = min(s) / m, its bin table and offset from the
+  // bin's centre, opacity_tables.h) and the opaque-pixel run links (Lacroute): nextOpen
+  // leads, through path-compressed links, to the first pixel at or after x that is not yet
+  // opaque, so finished pixels cost nothing in later slices; entry `width` of each row is
+  // its sentinel.
+  // Scratch kept per thread across calls: every element is written below before it is read,
+  // so growing the vectors is the only cost (no allocation or zeroing per call).
+  thread_local RowScratch scratch;
+  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(width);
+  scratch.reserve(pixels, static_cast<size_t>(rows) * stride, static_cast<size_t>(width));
+  int32_t* rayBin = scratch.rayBin.data();    // offset of the ray's bin table, -1: exponential
+  float* rayDelta = scratch.rayDelta.data();  // e / c_b - 1
+  float* rayExponent = scratch.rayExponent.data();
+  int* nextOpen = scratch.nextOpen.data();
+  // The ray step's i component depends on u alone and its j component on v alone, so the
+  // squared terms are tabulated per column and per row; the sum and the rounding are those
+  // of rayLengthExponent, term for term, so both give the same float.
+  const RayLengthTerms terms(f, s);
+  double* columnTerm = scratch.columnTerm.data();
+  for (int x = 0; x < width; ++x) columnTerm[x] = terms.column(x + 0.5);
+  int lastBin = -1;
+  int32_t lastOffset = -1;
   for (int r = 0; r < rows; ++r) {
-    const double v = first + r + 0.5;
+    const double rowTerm = terms.row(first + r + 0.5);
     for (int x = 0; x <= width; ++x)
       nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
     for (int x = 0; x < width; ++x) {
-      float e = 1.0f;
-      if (options.opacityCorrection) {
-        const glm::dvec2 step = f.rayStepPerSlice(x + 0.5, v);
-        const double di = step.x * si, dj = step.y * sj;
-        e = static_cast<float>(std::sqrt(di * di + dj * dj + sk * sk) / minSpacing);
+      const float e = options.opacityCorrection ? terms.exponent(columnTerm[x], rowTerm) : 1.0f;
+      const int b = OpacityTables::binOf(e);
+      if (b != lastBin) {
+        lastBin = b;
+        lastOffset = mOpacity->offsetOf(b);
       }
-      exponent[static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x)] = e;
+      const size_t at =
+          static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x);
+      rayBin[at] = lastOffset;
+      rayDelta[at] = e / OpacityTables::centreOf(b) - 1.0f;
+      rayExponent[at] = e;
     }
   }
   const float threshold = options.earlyTermination;
   const bool bilinear = options.interpolation == Interpolation::kBilinear;
+  int64_t runsRead = 0;
+  const bool simd = options.simd && bilinear && spanKernelAvailable();
+  const bool grey = table.grey;
   const double q = f.quality;
 
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
@@ -113,6 +199,9 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
     // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
     const float sliceWeight =
         static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
+    // Interior slices weigh exactly 1: their opacity comes from the bin tables.
+    const bool unitWeight = sliceWeight == 1.0f;
+    const bool useSpans = simd && unitWeight;
     const double a = q / w;
     const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
     const double inverseScale = w / q;                     // voxels per pixel: 1 / a
@@ -144,10 +233,27 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
           continue;
         }
       }
+      ++local.sliceRows;
       glm::vec4* out = image.row(first + r);
-      int* links = nextOpen.data() + static_cast<size_t>(r) * stride;
-      const float* rowExponent =
-          exponent.data() + static_cast<size_t>(r) * static_cast<size_t>(width);
+      int* links = nextOpen + static_cast<size_t>(r) * stride;
+      const size_t rowAt = static_cast<size_t>(r) * static_cast<size_t>(width);
+      const float* rowExponent = rayExponent + rowAt;
+      SpanRow span{reinterpret_cast<float*>(out),
+                   links,
+                   rayBin + rowAt,
+                   rayDelta + rowAt,
+                   row0,
+                   row1,
+                   fy,
+                   uOrigin,
+                   inverseScale,
+                   0.0,
+                   0.0,
+                   ni - 2,
+                   table.entries.data(),
+                   mOpacity->entries(),
+                   threshold,
+                   grey};
       const auto findOpen = [links](int x) {
         int root = x;
         while (links[root] != root) root = links[root];
@@ -159,8 +265,9 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         return root;
       };
       int64_t visited = 0;
-      for (const CellRun* run = classified->runsBegin(kOriginal, j0);
-           run != classified->runsEnd(kOriginal, j0); ++run) {
+      const CellRun* runsEnd = classified->runsEnd(kOriginal, j0);
+      runsRead += runsEnd - classified->runsBegin(kOriginal, j0);
+      for (const CellRun* run = classified->runsBegin(kOriginal, j0); run != runsEnd; ++run) {
         const double iBegin = std::max<double>(run->begin, iLow);
         const double iEnd = std::min<double>(run->end, iHigh);
         if (iBegin > iEnd) continue;
@@ -169,8 +276,22 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         const int x1 =
             static_cast<int>(std::min<int64_t>(width - 1, floorToInt(a * iEnd + uOrigin - 0.5)));
         if (x0 > x1) continue;
+        ++local.runsVisited;
+        local.pixelsVisited += x1 - x0 + 1;
         int processed = 0;
+        span.iBegin = run->begin;
+        span.iEnd = run->end;
         for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
+          if (useSpans && x + 7 < width) {
+            const int taken = compositeSpan8(span, x, x1);
+            if (taken >= 0) {
+              processed += taken;
+              local.samples += taken;
+              local.spanSamples += taken;
+              x += 7;
+              continue;
+            }
+          }
           ++processed;
           glm::vec4& pixel = out[x];
           const double iFloat =
@@ -195,7 +316,11 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
           const TfEntry& entry = table.entries[index];
           const float logT = entry.logTransparency;
           if (logT == 0.0f) continue;
-          const float alpha = opacityFromLogTransparency(rowExponent[x] * sliceWeight * logT);
+          const int32_t bin = span.rayBin[x];
+          const float alpha =
+              unitWeight && bin >= 0
+                  ? 1.0f - transparencyFromBin(span.bins[bin + index], span.rayDelta[x])
+                  : opacityFromLogTransparency(rowExponent[x] * sliceWeight * logT);
           const float weight = (1.0f - pixel.a) * alpha;
           pixel.r += weight * entry.red;
           pixel.g += weight * entry.green;
@@ -209,145 +334,12 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
       local.skippedByRle += std::max<int64_t>(0, footprint - visited);
     }
   }
+  // What the loop loaded from the classified volume: each slice row's two run offsets, its
+  // run records, and per sample the corner values it interpolates.
+  local.bytesRead = local.sliceRows * 2 * static_cast<int64_t>(sizeof(uint64_t)) +
+                    runsRead * static_cast<int64_t>(sizeof(CellRun)) +
+                    local.samples * (bilinear ? 4 : 1) * static_cast<int64_t>(sizeof(uint16_t));
   if (stats) stats->add(local);
-}
-
-namespace {
-
-// Bilinear sample of the intermediate image at continuous position (u, v), pixel centres at
-// +0.5, zero outside. Positions a whole pixel outside return early.
-glm::vec4 sampleIntermediate(const IntermediateImage& image, double u, double v) {
-  const double gx = u - 0.5, gy = v - 0.5;
-  const int w = image.width(), h = image.height();
-  if (!(gx > -1.0 && gy > -1.0 && gx < w && gy < h)) return glm::vec4(0.0f);
-  // gx, gy > -1 here, so truncating gx + 1 floors without a libm call (x86-64's baseline
-  // has no rounding instruction).
-  const int x0 = static_cast<int>(gx + 1.0) - 1, y0 = static_cast<int>(gy + 1.0) - 1;
-  const float tx = static_cast<float>(gx - x0), ty = static_cast<float>(gy - y0);
-  glm::vec4 c00(0.0f), c10(0.0f), c01(0.0f), c11(0.0f);
-  if (x0 >= 0 && y0 >= 0 && x0 + 1 < w && y0 + 1 < h) {
-    const glm::vec4* r0 = image.row(y0) + x0;
-    const glm::vec4* r1 = image.row(y0 + 1) + x0;
-    c00 = r0[0];
-    c10 = r0[1];
-    c01 = r1[0];
-    c11 = r1[1];
-  } else {
-    const auto texel = [&](int x, int y) {
-      return (x < 0 || y < 0 || x >= w || y >= h) ? glm::vec4(0.0f) : image.at(x, y);
-    };
-    c00 = texel(x0, y0);
-    c10 = texel(x0 + 1, y0);
-    c01 = texel(x0, y0 + 1);
-    c11 = texel(x0 + 1, y0 + 1);
-  }
-  const glm::vec4 top = c00 + tx * (c10 - c00);
-  const glm::vec4 bottom = c01 + tx * (c11 - c01);
-  return top + ty * (bottom - top);
-}
-
-// Warps every pixel of `out` whose part (by choosePart) has an image; the homogeneous
-// intermediate position advances by one column of the inverse warp per pixel.
-// Screen pixels [x0, x1) x [y0, y1) that can see an intermediate image: its four corners
-// warped to the screen (the warp is projective, so the image of the rectangle is the convex
-// quadrilateral of the corners), or the whole screen if a corner maps behind the eye.
-PixelWindow screenBounds(const Factorization& f, const IntermediateImage& image, int width,
-                         int height) {
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-  for (int corner = 0; corner < 4; ++corner) {
-    const double u = (corner & 1) ? image.width() : 0.0, v = (corner & 2) ? image.height() : 0.0;
-    const glm::dvec3 h = f.screenFromIntermediate * glm::dvec3(u, v, 1.0);
-    if (!(h.z > 0.0)) return {0, 0, width, height};
-    x0 = std::min(x0, h.x / h.z);
-    x1 = std::max(x1, h.x / h.z);
-    y0 = std::min(y0, h.y / h.z);
-    y1 = std::max(y1, h.y / h.z);
-  }
-  const auto clampTo = [](double value, int limit) {
-    return static_cast<int>(std::clamp(value, 0.0, static_cast<double>(limit)));
-  };
-  // One pixel of slack on each side covers the bilinear filter's reach.
-  return {clampTo(std::floor(x0) - 1.0, width), clampTo(std::floor(y0) - 1.0, height),
-          clampTo(std::ceil(x1) + 1.0, width), clampTo(std::ceil(y1) + 1.0, height)};
-}
-
-// Warps every pixel of `out`: pixels outside the union of the parts' screen bounds are
-// background; inside, each pixel samples the part choosePart names (-1: none).
-template <class ChoosePart>
-void warpRows(const std::vector<glm::dmat3>& intermediateFromScreen,
-              const std::vector<const IntermediateImage*>& images, const PixelWindow& bounds,
-              Image& out, const glm::vec3& background, ChoosePart choosePart) {
-  const glm::vec4 empty(background, 0.0f);
-  for (int py = 0; py < out.height(); ++py) {
-    glm::vec4* row = &out.at(0, py);
-    if (py < bounds.y0 || py >= bounds.y1) {
-      std::fill(row, row + out.width(), empty);
-      continue;
-    }
-    std::fill(row, row + bounds.x0, empty);
-    std::fill(row + bounds.x1, row + out.width(), empty);
-    for (int px = bounds.x0; px < bounds.x1; ++px) {
-      const int part = choosePart(px, py);
-      if (part < 0) {
-        row[px] = empty;
-        continue;
-      }
-      const glm::dmat3& m = intermediateFromScreen[static_cast<size_t>(part)];
-      const glm::dvec3 h = m[0] * (px + 0.5) + m[1] * (py + 0.5) + m[2];
-      if (!(h.z > 0.0)) {
-        row[px] = empty;
-        continue;
-      }
-      const double inverseW = 1.0 / h.z;
-      const glm::vec4 sample =
-          sampleIntermediate(*images[static_cast<size_t>(part)], h.x * inverseW, h.y * inverseW);
-      row[px] = sample.a > 0.0f
-                    ? glm::vec4(glm::vec3(sample) + (1.0f - sample.a) * background, sample.a)
-                    : empty;
-    }
-  }
-}
-
-}  // namespace
-
-Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
-                   const glm::dvec3& background) {
-  Image out(width, height);
-  warpRows({glm::inverse(f.screenFromIntermediate)}, {&image},
-           screenBounds(f, image, width, height), out, glm::vec3(background),
-           [](int, int) { return 0; });
-  return out;
-}
-
-Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                       int width, int height, const glm::dvec3& background) {
-  Image out(width, height);
-  warpPlanToScreen(plan, images, background, out);
-  return out;
-}
-
-void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                      const glm::dvec3& background, Image& out) {
-  SW_CHECK_EQ(images.size(), plan.parts.size());
-  const int width = out.width(), height = out.height();
-  std::vector<glm::dmat3> intermediateFromScreen;
-  std::vector<const IntermediateImage*> pointers;
-  PixelWindow bounds{width, height, 0, 0};
-  for (size_t p = 0; p < plan.parts.size(); ++p) {
-    intermediateFromScreen.push_back(glm::inverse(plan.parts[p].screenFromIntermediate));
-    pointers.push_back(&images[p]);
-    const PixelWindow b = screenBounds(plan.parts[p], images[p], width, height);
-    bounds = {std::min(bounds.x0, b.x0), std::min(bounds.y0, b.y0), std::max(bounds.x1, b.x1),
-              std::max(bounds.y1, b.y1)};
-  }
-  if (bounds.empty()) bounds = {0, 0, 0, 0};
-  if (plan.parts.size() == 1) {
-    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background),
-             [](int, int) { return 0; });
-  } else {
-    warpRows(intermediateFromScreen, pointers, bounds, out, glm::vec3(background),
-             [&](int px, int py) { return plan.partForScreen(px + 0.5, py + 0.5, width, height); });
-  }
 }
 
 }  // namespace sw::compositor

@@ -21,6 +21,7 @@
 
 #include "compositor/classified_volume.h"
 #include "compositor/intermediate_image.h"
+#include "compositor/opacity_tables.h"
 #include "compositor/view_factorization.h"
 #include "core/image.h"
 #include "volume/transfer_function.h"
@@ -36,21 +37,54 @@ struct CompositeOptions {
   // can lose at most 0.01 of its final value.
   float earlyTermination = 0.99f;
   bool opacityCorrection = true;
+  // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
+  // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
+  bool simd = true;
   // Index-space half-space n . X + d >= 0 outside which nothing is composited (near plane;
   // see camera_matrices.h compositeHalfSpace). Unset: no such limit.
   std::optional<glm::dvec4> halfSpace;
 };
 
+// What one compositing pass did, for --stats and the cost model of docs/performance.md.
+// A "pixel-slice" is one intermediate pixel meeting one slice.
 struct CompositeStats {
   int64_t samples = 0;        // samples classified and composited
+  int64_t spanSamples = 0;    // of which by the eight-pixel SIMD kernel (span_kernel.h)
   int64_t skippedByRle = 0;   // footprint pixels of transparent cells, never visited
-  int64_t skippedOpaque = 0;  // samples skipped because their pixel was already opaque
+  int64_t skippedOpaque = 0;  // pixel-slices inside runs skipped because already opaque
+  int64_t pixelsVisited = 0;  // pixel-slices inside non-transparent cell runs
+  int64_t runsVisited = 0;    // cell runs that reached at least one pixel of the range
+  int64_t sliceRows = 0;      // (slice, intermediate row) pairs that met the volume
+  int64_t bytesRead = 0;      // classified samples and run records read
   void add(const CompositeStats& o) {
     samples += o.samples;
+    spanSamples += o.spanSamples;
     skippedByRle += o.skippedByRle;
     skippedOpaque += o.skippedOpaque;
+    pixelsVisited += o.pixelsVisited;
+    runsVisited += o.runsVisited;
+    sliceRows += o.sliceRows;
+    bytesRead += o.bytesRead;
   }
 };
+
+// A ray's slice-to-slice world length over d0 = min(spacing) / m (the opacity-correction
+// exponent, CONTRACT.md) at intermediate position (u, v) of f: sqrt(di^2 + dj^2 + sk^2) / d0
+// for the ray's step (di, dj, 1) per slice (Factorization::rayStepPerSlice) in physical
+// units. di depends on u alone and dj on v alone, so a loop over pixels tabulates the two
+// squared terms.
+class RayLengthTerms {
+ public:
+  RayLengthTerms(const Factorization& f, const glm::dvec3& spacing);
+  double column(double u) const;  // di^2
+  double row(double v) const;     // dj^2
+  float exponent(double columnTerm, double rowTerm) const;
+
+ private:
+  const Factorization& mF;
+  double mSi, mSj, mSk, mMinSpacing;
+};
+float rayLengthExponent(const Factorization& f, const glm::dvec3& spacing, double u, double v);
 
 class ShearWarpRenderer {
  public:
@@ -60,8 +94,8 @@ class ShearWarpRenderer {
   // Rebuilds the table; classified axes are rebuilt lazily on next use.
   void setTransferFunction(const volume::TransferFunction& tf);
 
-  // Builds (once) the classified volume for the factorization's axis. Not thread-safe
-  // against itself; call before compositeRows.
+  // Builds (once) the classified volume for the factorization's axis and the opacity
+  // tables for its ray lengths. Not thread-safe against itself; call before compositeRows.
   const ClassifiedVolume& prepare(const Factorization& f);
 
   // Composites intermediate rows [first, last) into `image` (sized f.imageWidth x
@@ -76,19 +110,8 @@ class ShearWarpRenderer {
  private:
   const volume::Volume& mVolume;
   std::unique_ptr<TfTable> mTable;
+  std::unique_ptr<OpacityTables> mOpacity;  // bins for the ray lengths views needed so far
   std::array<std::unique_ptr<ClassifiedVolume>, 3> mAxes;
 };
-
-// Inverse-mapping CPU warp: every screen pixel centre is mapped back through
-// f.screenFromIntermediate and the intermediate image sampled bilinearly at that point
-// (zero outside); the result is composited over `background`.
-Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
-                   const glm::dvec3& background);
-// The same for a split view: each screen pixel samples the part its ray belongs to.
-Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                       int width, int height, const glm::dvec3& background);
-// Into an existing image (every pixel is written), so a frame loop allocates nothing.
-void warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                      const glm::dvec3& background, Image& out);
 
 }  // namespace sw::compositor

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "compositor/shear_warp_renderer.h"
+#include "compositor/screen_warp.h"
 #include "core/error.h"
 #include "core/stopwatch.h"
 #include "pipes/egl_context.h"

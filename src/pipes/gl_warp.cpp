@@ -26,8 +26,8 @@ void main() {
 }
 )";
 
-// The CPU warp's arithmetic (shear_warp_renderer.cpp sampleIntermediate and warpRows,
-// view_factorization.cpp partForScreen), per fragment, in float.
+// The CPU warp's arithmetic (compositor/screen_warp.h: centre sampling, zero-outside bilinear,
+// compositing over the background; view_factorization.cpp partForScreen), per fragment, in float.
 constexpr const char* kFragmentShader = R"(#version 300 es
 precision highp float;
 precision highp int;

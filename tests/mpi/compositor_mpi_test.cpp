@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "compositor/frame_renderer.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "core/error.h"
 #include "core/image_io.h"

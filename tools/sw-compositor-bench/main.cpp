@@ -30,6 +30,7 @@
 #include "bench_support.h"
 #include "cli_support.h"
 #include "compositor/frame_renderer.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "core/atomic_file.h"
 #include "core/error.h"

@@ -13,6 +13,7 @@
 
 #include "compositor/camera_matrices.h"
 #include "compositor/intermediate_image.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_factorization.h"
 #include "core/camera_spec.h"

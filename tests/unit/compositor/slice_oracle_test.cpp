@@ -19,7 +19,8 @@
 // opacity correction, slice weights, clipping or compositing.
 //
 // Table resolution. ClassifiedVolume stores every voxel as its 16-bit transfer-function index
-// round(v * 65534) (tfIndex(), a 65535-entry table over v in [0, 1]) and interpolates those
+// round(v * (N - 1)) (TfTable::indexOf, an N-entry table over v in [0, 1]; N = 65535, or
+// 4081 = 255 * 16 + 1 for uint8 volumes, classified_volume.h) and interpolates those
 // indices, rounding the result to an entry. The oracle quantises the same way, voxels first,
 // because a TF evaluated at the unquantised v differs from the table by up to half an entry,
 // 7.6e-6 times the TF's slope, per sample, and even interpolating unquantised v and rounding
@@ -55,9 +56,11 @@ namespace {
 using volume::TransferFunction;
 using volume::Volume;
 
-// Entries of the renderer's table over v in [0, 1] (kTableSize, documented in
+// Entries of the renderer's table over v in [0, 1] (tableSizeFor, documented in
 // classified_volume.h); restated here so that the oracle's quantisation is its own.
-constexpr double kTableEntries = 65535.0;
+double tableEntries(const Volume& v) {
+  return v.type() == volume::SampleType::kUint8 ? 4081.0 : 65535.0;
+}
 
 // Float32 interpolation of indices below 65536 rounds each of its ~8 operations by at most
 // 2^-9 and fx, fy's own rounding adds < 0.002 each: worst case ~0.03 entries. 0.05 covers it.
@@ -109,7 +112,7 @@ std::vector<double> quantisedVoxels(const Volume& v) {
   std::vector<double> out(static_cast<size_t>(v.voxelCount()));
   for (int64_t n = 0; n < v.voxelCount(); ++n)
     out[static_cast<size_t>(n)] =
-        std::round(std::clamp(v.normalized(n), 0.0, 1.0) * (kTableEntries - 1.0));
+        std::round(std::clamp(v.normalized(n), 0.0, 1.0) * (tableEntries(v) - 1.0));
   return out;
 }
 
@@ -186,8 +189,8 @@ struct Classified {
   glm::dvec3 colour;
 };
 
-Classified classify(const TransferFunction& tf, double entry, double exponent) {
-  const glm::dvec4 c = tf.evaluate(entry / (kTableEntries - 1.0));
+Classified classify(const TransferFunction& tf, double entry, double entries, double exponent) {
+  const glm::dvec4 c = tf.evaluate(entry / (entries - 1.0));
   const double alpha = c.a >= 1.0 ? 1.0 : -std::expm1(exponent * std::log1p(-c.a));
   return {c.a > 0.0 ? alpha : 0.0, glm::dvec3(c)};
 }
@@ -195,6 +198,7 @@ Classified classify(const TransferFunction& tf, double entry, double exponent) {
 OracleImage sliceOracle(const Volume& vol, const TransferFunction& tf, const CameraSpec& camera,
                         const Factorization& f, Interpolation interpolation) {
   const Sampler sampler(vol);
+  const double entries = tableEntries(vol);
   const WorldFrame frame(vol);
   const glm::dvec3 s = vol.spacing();
   const double d0 = std::min({s.x, s.y, s.z}) * vol.worldScale();  // min(s) / m
@@ -282,11 +286,11 @@ OracleImage sliceOracle(const Volume& vol, const TransferFunction& tf, const Cam
         const std::vector<double> candidates = interpolation == Interpolation::kBilinear
                                                    ? sampler.bilinearEntries(index)
                                                    : sampler.nearestEntries(index);
-        const Classified here = classify(tf, candidates[0], spacing * weight);
+        const Classified here = classify(tf, candidates[0], entries, spacing * weight);
         if (candidates.size() > 1) ++out.ambiguous;
         double worst = 0.0;
         for (size_t n = 1; n < candidates.size(); ++n) {
-          const Classified alt = classify(tf, candidates[n], spacing * weight);
+          const Classified alt = classify(tf, candidates[n], entries, spacing * weight);
           const glm::dvec3 dc = glm::abs(alt.colour - here.colour);
           worst = std::max(worst,
                            2.0 * std::abs(alt.alpha - here.alpha) + std::max({dc.x, dc.y, dc.z}));

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "compositor/frame_renderer.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "frame_compare.h"
 #include "local_session.h"

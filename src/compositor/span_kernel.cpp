@@ -1,0 +1,129 @@
+#include "compositor/span_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace sw::compositor {
+
+#if defined(__x86_64__)
+
+bool spanKernelAvailable() {
+  static const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return available;
+}
+
+// Lane k of every vector holds pixel x + kLane[k]: the order the 4x8 transpose of eight RGBA
+// pixels produces, so the pixels need no further shuffling.
+__attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x, int last) {
+  const __m256i laneOrder = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  // Lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
+  const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(x), laneOrder);
+  const __m256i links = _mm256_permutevar8x32_epi32(
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.links + x)), laneOrder);
+  const __m256i active = _mm256_and_si256(_mm256_cmpeq_epi32(links, pixel),
+                                          _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), pixel));
+  const unsigned activeBits =
+      static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(active)));
+  if (activeBits == 0) return 0;
+  const __m256i rayBins = _mm256_permutevar8x32_epi32(
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.rayBin + x)), laneOrder);
+  // An active ray without a bin table takes the exponential: leave these pixels to the
+  // scalar loop. Inactive lanes read bin 0 so that every gather stays inside the tables.
+  const __m256i missing =
+      _mm256_and_si256(active, _mm256_cmpgt_epi32(_mm256_setzero_si256(), rayBins));
+  if (_mm256_movemask_ps(_mm256_castsi256_ps(missing)) != 0) return -1;
+  const __m256i binsInOrder = _mm256_and_si256(rayBins, active);
+  const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
+
+  // Positions: the first pixel's i in double, split into a whole voxel ib and a fraction;
+  // the lanes step from the fraction in float, so no large number meets float rounding.
+  const double first = std::clamp((x + 0.5 - row.uOrigin) * row.inverseScale, row.iBegin, row.iEnd);
+  const double whole = std::floor(first);
+  const int64_t ib = static_cast<int64_t>(whole);
+  const __m256 lane = _mm256_cvtepi32_ps(laneOrder);
+  __m256 local = _mm256_fmadd_ps(lane, _mm256_set1_ps(static_cast<float>(row.inverseScale)),
+                                 _mm256_set1_ps(static_cast<float>(first - whole)));
+  local = _mm256_max_ps(local, _mm256_set1_ps(static_cast<float>(row.iBegin - whole)));
+  local = _mm256_min_ps(local, _mm256_set1_ps(static_cast<float>(row.iEnd - whole)));
+  __m256i i0 = _mm256_cvttps_epi32(local);  // local >= 0: truncation floors
+  i0 = _mm256_min_epi32(i0, _mm256_set1_epi32(static_cast<int32_t>(row.iLast - ib)));
+  const __m256 fx = _mm256_sub_ps(local, _mm256_cvtepi32_ps(i0));
+
+  // Corners: one 32-bit gather reads a sample and its right neighbour.
+  const int* base0 = reinterpret_cast<const int*>(row.row0 + ib);
+  const int* base1 = reinterpret_cast<const int*>(row.row1 + ib);
+  const __m256i pair0 = _mm256_i32gather_epi32(base0, i0, 2);
+  const __m256i pair1 = _mm256_i32gather_epi32(base1, i0, 2);
+  const __m256i low = _mm256_set1_epi32(0xFFFF);
+  const __m256 a0 = _mm256_cvtepi32_ps(_mm256_and_si256(pair0, low));
+  const __m256 b0 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair0, 16));
+  const __m256 a1 = _mm256_cvtepi32_ps(_mm256_and_si256(pair1, low));
+  const __m256 b1 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair1, 16));
+  const __m256 top = _mm256_fmadd_ps(fx, _mm256_sub_ps(b0, a0), a0);
+  const __m256 bottom = _mm256_fmadd_ps(fx, _mm256_sub_ps(b1, a1), a1);
+  const __m256 value = _mm256_fmadd_ps(_mm256_set1_ps(row.fy), _mm256_sub_ps(bottom, top), top);
+  const __m256i index = _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
+
+  // Classification and opacity correction.
+  const float* colours = reinterpret_cast<const float*>(row.colours);
+  const __m256i colourAt = _mm256_slli_epi32(index, 2);
+  const __m256 red = _mm256_i32gather_ps(colours, colourAt, 4);
+  const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
+  const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
+  const float* bins = reinterpret_cast<const float*>(row.bins);
+  const __m256i binAt = _mm256_slli_epi32(_mm256_add_epi32(binsInOrder, index), 1);
+  const __m256 t0 = _mm256_i32gather_ps(bins, binAt, 4);
+  const __m256 l0 = _mm256_i32gather_ps(bins + 1, binAt, 4);
+  const __m256 xs = _mm256_mul_ps(delta, l0);
+  __m256 p = _mm256_fmadd_ps(xs, _mm256_set1_ps(1.0f / 6.0f), _mm256_set1_ps(0.5f));
+  p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
+  p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 alpha = _mm256_sub_ps(one, _mm256_mul_ps(t0, p));
+
+  // Eight RGBA pixels to four 8-lane channels (lane order kLane), composite, and back.
+  float* px = row.pixels + 4 * static_cast<int64_t>(x);
+  const __m256 p01 = _mm256_loadu_ps(px), p23 = _mm256_loadu_ps(px + 8);
+  const __m256 p45 = _mm256_loadu_ps(px + 16), p67 = _mm256_loadu_ps(px + 24);
+  const __m256 u0 = _mm256_unpacklo_ps(p01, p23), u1 = _mm256_unpackhi_ps(p01, p23);
+  const __m256 u2 = _mm256_unpacklo_ps(p45, p67), u3 = _mm256_unpackhi_ps(p45, p67);
+  __m256 r = _mm256_shuffle_ps(u0, u2, 0x44), g = _mm256_shuffle_ps(u0, u2, 0xEE);
+  __m256 b = _mm256_shuffle_ps(u1, u3, 0x44), a = _mm256_shuffle_ps(u1, u3, 0xEE);
+  // Inactive lanes get weight 0, which leaves their pixel's four floats exactly as they are.
+  const __m256 weight =
+      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
+  r = _mm256_fmadd_ps(weight, red, r);
+  g = _mm256_fmadd_ps(weight, green, g);
+  b = _mm256_fmadd_ps(weight, blue, b);
+  a = _mm256_add_ps(a, weight);
+  const __m256 v0 = _mm256_unpacklo_ps(r, g), v1 = _mm256_unpackhi_ps(r, g);
+  const __m256 v2 = _mm256_unpacklo_ps(b, a), v3 = _mm256_unpackhi_ps(b, a);
+  _mm256_storeu_ps(px, _mm256_shuffle_ps(v0, v2, 0x44));
+  _mm256_storeu_ps(px + 8, _mm256_shuffle_ps(v0, v2, 0xEE));
+  _mm256_storeu_ps(px + 16, _mm256_shuffle_ps(v1, v3, 0x44));
+  _mm256_storeu_ps(px + 24, _mm256_shuffle_ps(v1, v3, 0xEE));
+
+  // Early termination: finished pixels link to their right neighbour.
+  unsigned finished = activeBits & static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(
+                                       a, _mm256_set1_ps(row.threshold), _CMP_GE_OQ)));
+  static constexpr int kLane[8] = {0, 2, 4, 6, 1, 3, 5, 7};
+  while (finished != 0) {
+    const int k = __builtin_ctz(finished);
+    finished &= finished - 1;
+    row.links[x + kLane[k]] = x + kLane[k] + 1;
+  }
+  return __builtin_popcount(activeBits);
+}
+
+#else
+
+bool spanKernelAvailable() { return false; }
+int compositeSpan8(const SpanRow&, int, int) { return -1; }
+
+#endif
+
+}  // namespace sw::compositor

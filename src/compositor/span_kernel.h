@@ -1,0 +1,53 @@
+#pragma once
+// The SIMD kernel of compositeRows (docs/performance.md): eight neighbouring intermediate
+// pixels of one slice row composited at once with AVX2 and FMA, chosen at run time where the
+// CPU has them (the build targets baseline x86-64, so the kernel is compiled for AVX2 on its
+// own, function by function). It does exactly what the scalar loop of
+// shear_warp_renderer.cpp does for each of the eight pixels (the scalar loop is its oracle):
+// the in-slice bilinear interpolation of the 16-bit table indices, the transfer function,
+// the binned opacity correction of opacity_tables.h and front-to-back compositing, with
+// pixels that reach the early-termination threshold linked out of later slices. It differs
+// only in rounding: sample positions are stepped in float from the span's first pixel
+// (the scalar loop computes each in double) and products are fused, so an interpolated
+// index can round to the neighbouring entry where the value lies within ~1e-4 of a
+// half-integer; span_kernel_test bounds the resulting image difference.
+//
+// The kernel takes the open (not yet opaque) pixels among x .. x + 7 that lie inside the cell
+// run, when every such pixel's ray has a built opacity bin and the slice weighs 1; other lanes
+// are left exactly as they are. Which pixels it takes depends only on the row's own state, so
+// any partition of the rows still gives a bit-identical image on a given machine.
+
+#include <cstdint>
+
+#include "compositor/classified_volume.h"
+#include "compositor/opacity_tables.h"
+
+namespace sw::compositor {
+
+struct SpanRow {
+  float* pixels;          // the intermediate row, RGBA
+  int* links;             // the row's opaque-pixel links
+  const int32_t* rayBin;  // per pixel: offset of its ray's bin in the flat bin table, or -1
+  const float* rayDelta;  // per pixel: e / c_b - 1
+  const uint16_t* row0;   // voxel rows j0 and j0 + 1 of the slice
+  const uint16_t* row1;
+  float fy;
+  double uOrigin, inverseScale;  // i = (x + 0.5 - uOrigin) * inverseScale
+  double iBegin, iEnd;           // the run's clamp range of i
+  int64_t iLast;                 // ni - 2: the last i0 with a right neighbour
+  const TfEntry* colours;
+  const OpacityEntry* bins;
+  float threshold;
+  bool grey;  // r == g == b in every table entry: one colour gather instead of three
+};
+
+// Whether this CPU runs the kernel (AVX2 and FMA); false on every other architecture.
+bool spanKernelAvailable();
+
+// Composites the open pixels among x .. min(x + 7, last) and returns how many (0: none was
+// open), or returns -1 and changes nothing when one of them needs the exponential (its ray
+// has no bin). The caller guarantees x + 7 < the row's width, so that the eight pixels and
+// links read and written belong to this row.
+int compositeSpan8(const SpanRow& row, int x, int last);
+
+}  // namespace sw::compositor

@@ -1,0 +1,132 @@
+// The eight-pixel SIMD kernel (span_kernel.h) against its oracle, the scalar loop of
+// compositeRows (options.simd = false), on the same views: the intermediate images may differ
+// only by the kernel's rounding (float sample positions, fused products), a few float ulps
+// per sample, unless an interpolated index lands on the other side of a rounding threshold.
+// Such a flip moves that one sample by one table entry times the TF's slope, and everything
+// behind it by as much again; allowing four flips on one ray, a pixel may move by up to
+// 4 slope / (entries - 1) (ramp, uint8: 1e-3; the coloured TF below: 3.3e-3), and that is the
+// bound on the largest difference. Flips are rare, so the second bound is on how many pixels
+// differ by more than a few ulps (2e-6): at most 1 %. A wrong lane order, a lost lane, a
+// wrong weight or a missed link each move most pixels by far more (tried: swapping two lanes
+// fails both bounds). Measured: max 1.2e-7 .. 8.6e-5, pixels over 2e-6 printed. The kernel
+// must also have done most of the work (it is not silently skipped), and the image must not
+// depend on the row partition with the kernel on (distributed equals serial).
+
+#include "compositor/span_kernel.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "shear_warp_test_support.h"
+#include "volume/load_options.h"
+#include "volume/synthetic.h"
+#include "volume/transfer_function.h"
+
+namespace sw::compositor {
+namespace {
+
+struct Case {
+  std::string name;
+  std::string volume;
+  CameraSpec camera;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  CameraSpec c;
+  c.eye = {0.4, 0.3, 2.6};
+  out.push_back({"engine perspective", "engine:128x128x55", c});
+  out.push_back({"marschner-lobb perspective", "marschner-lobb", c});
+  CameraSpec ortho = c;
+  ortho.projection = Projection::kParallel;
+  ortho.orthoHeight = 1.3;
+  out.push_back({"engine parallel", "engine:128x128x55", ortho});
+  CameraSpec wide;
+  wide.eye = {0.05, 0.02, 0.62};
+  wide.fovyDeg = 120.0;
+  out.push_back({"sphere eye at a face, 120 degrees", "sphere", wide});
+  return out;
+}
+
+double maxDifference(const IntermediateImage& a, const IntermediateImage& b) {
+  double worst = 0.0;
+  for (size_t i = 0; i < a.pixels().size(); ++i)
+    for (int c = 0; c < 4; ++c)
+      worst = std::max(worst, static_cast<double>(std::abs(a.pixels()[i][c] - b.pixels()[i][c])));
+  return worst;
+}
+
+int64_t pixelsDifferingBy(const IntermediateImage& a, const IntermediateImage& b, double by) {
+  int64_t count = 0;
+  for (size_t i = 0; i < a.pixels().size(); ++i) {
+    bool differs = false;
+    for (int c = 0; c < 4; ++c)
+      differs = differs || static_cast<double>(std::abs(a.pixels()[i][c] - b.pixels()[i][c])) > by;
+    count += differs;
+  }
+  return count;
+}
+
+// The steepest slope (per unit v) of any channel of the coloured TF below: red 0 -> 1 over
+// v in [0, 0.3].
+constexpr double kColouredSlope = 1.0 / 0.3;
+
+TEST(SpanKernel, MatchesTheScalarLoop) {
+  if (!spanKernelAvailable()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: the kernel never runs";
+  const volume::TransferFunction tf = volume::TransferFunction::parse("ramp");
+  const volume::TransferFunction coloured =
+      volume::TransferFunction::parse("0:0:0:0:0,0.3:1:0.2:0:0.05,0.7:0.1:0.8:1:0.4,1:1:1:1:0.9");
+  for (const Case& c : cases()) {
+    const volume::Volume volume = volume::makeSynthetic(c.volume, {});
+    for (const volume::TransferFunction* t : {&tf, &coloured}) {
+      test::ShearWarpSettings scalar, simd;
+      scalar.options.simd = false;
+      const test::ShearWarpResult a = test::renderShearWarp(volume, *t, c.camera, 96, 96, scalar);
+      const test::ShearWarpResult b = test::renderShearWarp(volume, *t, c.camera, 96, 96, simd);
+      ASSERT_EQ(a.intermediates.size(), b.intermediates.size());
+      double worst = 0.0;
+      int64_t over = 0, pixels = 0;
+      for (size_t p = 0; p < a.intermediates.size(); ++p) {
+        worst = std::max(worst, maxDifference(a.intermediates[p], b.intermediates[p]));
+        over += pixelsDifferingBy(a.intermediates[p], b.intermediates[p], 2e-6);
+        pixels += static_cast<int64_t>(a.intermediates[p].pixels().size());
+      }
+      const double share =
+          static_cast<double>(b.stats.spanSamples) / static_cast<double>(b.stats.samples);
+      const double entries = volume.type() == volume::SampleType::kUint8 ? 4081.0 : 65535.0;
+      const double bound = 4.0 * (t == &tf ? 1.0 : kColouredSlope) / (entries - 1.0);
+      std::printf(
+          "%-36s %s: max |simd - scalar| %.2e (bound %.1e), %lld of %lld pixels over 2e-6, "
+          "kernel took %.0f %% of %lld samples\n",
+          c.name.c_str(), t == &tf ? "grey" : "coloured", worst, bound,
+          static_cast<long long>(over), static_cast<long long>(pixels), 100.0 * share,
+          static_cast<long long>(b.stats.samples));
+      EXPECT_LE(worst, bound) << c.name;
+      EXPECT_LE(static_cast<double>(over), 0.01 * static_cast<double>(pixels)) << c.name;
+      EXPECT_EQ(a.stats.spanSamples, 0) << c.name;
+      EXPECT_GT(share, 0.3) << c.name;  // the kernel really ran
+      EXPECT_EQ(a.stats.samples, b.stats.samples) << c.name;
+    }
+  }
+}
+
+TEST(SpanKernel, PartitionsStayBitIdentical) {
+  const volume::TransferFunction tf = volume::TransferFunction::parse("ramp");
+  const volume::Volume volume = volume::makeSynthetic("engine:128x128x55", {});
+  CameraSpec c;
+  c.eye = {0.4, 0.3, 2.6};
+  const test::ShearWarpResult whole = test::renderShearWarp(volume, tf, c, 96, 96);
+  for (const int rows : {1, 3, 16}) {
+    test::ShearWarpSettings blocks;
+    blocks.rowsPerCall = rows;
+    const test::ShearWarpResult split = test::renderShearWarp(volume, tf, c, 96, 96, blocks);
+    EXPECT_EQ(maxDifference(whole.intermediate(), split.intermediate()), 0.0) << rows;
+    EXPECT_EQ(whole.stats.spanSamples, split.stats.spanSamples) << rows;
+  }
+}
+
+}  // namespace
+}  // namespace sw::compositor
