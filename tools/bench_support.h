@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "core/camera_spec.h"
@@ -28,6 +29,25 @@ inline CameraSpec rotationCamera(int frame, double stepDeg, double distance, dou
   camera.eye = {distance * std::sin(a), 0.0, distance * std::cos(a)};
   camera.fovyDeg = fovyDeg;
   return camera;
+}
+
+// numerator / denominator, or nullopt when the denominator is not a positive finite number
+// (a statistic nobody has filled in yet reads 0; a ratio over it means nothing). Reported as
+// JSON null, never as infinity.
+inline std::optional<double> ratioOrNull(double numerator, double denominator) {
+  if (!(denominator > 0.0) || !std::isfinite(denominator) || !std::isfinite(numerator))
+    return std::nullopt;
+  return numerator / denominator;
+}
+
+// The median of the values that exist; nullopt when none does.
+inline std::optional<double> medianOfDefined(const std::vector<std::optional<double>>& values) {
+  std::vector<double> defined;
+  for (const std::optional<double>& v : values) {
+    if (v) defined.push_back(*v);
+  }
+  if (defined.empty()) return std::nullopt;
+  return median(std::move(defined));
 }
 
 }  // namespace sw::tools

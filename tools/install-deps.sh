@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages shearwall needs to build, test and compare, and nothing
 # else; packages already present are not touched, so a second run is instant and offline.
+# --peers also installs the optional benchmark peers that nothing builds against: VTK's
+# Python bindings and the X server they need (sw-bench --vtk; without them the VTK column is
+# skipped with a line saying why).
 set -euo pipefail
 
 packages=(
@@ -16,6 +19,13 @@ packages=(
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz
 )
+
+if [ "${1:-}" = "--peers" ]; then
+  packages+=(python3-vtk9 xvfb)
+elif [ $# -gt 0 ]; then
+  echo "usage: $0 [--peers]" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

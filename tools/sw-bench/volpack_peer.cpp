@@ -22,13 +22,6 @@ namespace {
 constexpr int kFieldMax = 255;
 constexpr int kTableEntries = kFieldMax + 1;
 
-bool isGrey(const volume::TransferFunction& tf) {
-  for (const volume::TfPoint& p : tf.points()) {
-    if (p.r != p.g || p.g != p.b) return false;
-  }
-  return true;
-}
-
 // glm is column-major (m[column][row]); vpMatrix4 is row-major (m[row][column]), both acting
 // on column vectors.
 void toVolPack(const glm::dmat4& m, vpMatrix4 out) {
@@ -38,6 +31,13 @@ void toVolPack(const glm::dmat4& m, vpMatrix4 out) {
 }
 
 }  // namespace
+
+bool isGreyTransferFunction(const volume::TransferFunction& tf) {
+  for (const volume::TfPoint& p : tf.points()) {
+    if (p.r != p.g || p.g != p.b) return false;
+  }
+  return true;
+}
 
 VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFunction& tf,
                          const VolPackOptions& options)
@@ -69,7 +69,7 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
   if (!(options.orthoHeight > 0.0 && std::isfinite(options.orthoHeight))) {
     fail("VolPackPeer", "ortho height must be a positive number of world units");
   }
-  if (options.grey && !isGrey(tf)) {
+  if (options.grey && !isGreyTransferFunction(tf)) {
     fail("VolPackPeer",
          "the grey (one-channel) path needs a grey TF (r == g == b at every "
          "point); drop the grey option for " +

@@ -75,6 +75,10 @@ struct VolPackFrame {
   int intermediateHeight = 0;
 };
 
+// True when r == g == b at every control point, so that VolPack's one-channel (luminance)
+// path draws the same picture as its RGB path.
+bool isGreyTransferFunction(const volume::TransferFunction& tf);
+
 class VolPackPeer {
  public:
   // Builds the voxel array and tables and classifies once. Throws sw::Error for a volume

@@ -1,0 +1,172 @@
+// printSummary: see bench_summary.h.
+
+#include "sw-bench/bench_summary.h"
+
+#include <string>
+
+namespace sw::bench {
+namespace {
+
+// A number with `decimals` digits after the point, or "-" when absent or null.
+std::string number(const nlohmann::json& value, int decimals) {
+  if (!value.is_number()) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value.get<double>());
+  return text;
+}
+
+std::string at(const nlohmann::json& j, const char* key, int decimals) {
+  return j.contains(key) ? number(j[key], decimals) : "-";
+}
+
+void stageRow(std::FILE* out, const char* name, const nlohmann::json& m) {
+  std::fprintf(out, "  %-24s %8s %10s %8s %9s\n", name, at(m, "plan", 2).c_str(),
+               at(m, "composite", 2).c_str(), at(m, "warp", 2).c_str(), at(m, "frame", 2).c_str());
+}
+
+void peerRow(std::FILE* out, const char* name, const nlohmann::json& value, const char* note) {
+  std::fprintf(out, "  %-24s %8s %10s %8s %9s  %s\n", name, "", "", "", number(value, 2).c_str(),
+               note);
+}
+
+void ratioRow(std::FILE* out, const nlohmann::json& r, const char* key, const char* label) {
+  std::fprintf(out, "  %-52s %7s\n", label, at(r, key, 2).c_str());
+}
+
+void costRow(std::FILE* out, const nlohmann::json& r, const char* key, const char* label,
+             int decimals) {
+  std::fprintf(out, "  %-34s %14s %14s\n", label,
+               at(r["perspective_cost_model"], key, decimals).c_str(),
+               at(r["parallel_cost_model"], key, decimals).c_str());
+}
+
+std::string text(const nlohmann::json& r, const char* key) {
+  return r.contains(key) && r[key].is_string() ? r[key].get<std::string>() : "";
+}
+
+}  // namespace
+
+void printSummary(const nlohmann::json& r, std::FILE* out) {
+  const auto& dims = r["dims"];
+  std::fprintf(out, "sw-bench: %s (%dx%dx%d), tf %s (%s), %dx%d, %d frames %s deg apart\n",
+               text(r, "volume").c_str(), dims[0].get<int>(), dims[1].get<int>(),
+               dims[2].get<int>(), text(r, "transfer_function").c_str(),
+               r["transfer_function_grey"].get<bool>() ? "grey" : "coloured",
+               r["size"][0].get<int>(), r["size"][1].get<int>(), r["frames"].get<int>(),
+               number(r["step_deg"], 1).c_str());
+  std::fprintf(out,
+               "  eye %s volume lengths away, fovy %s deg, parallel view %s high, q %s, "
+               "early termination %s\n",
+               number(r["eye_distance"], 2).c_str(), number(r["fovy_deg"], 1).c_str(),
+               number(r["ortho_height"], 2).c_str(), number(r["quality"], 2).c_str(),
+               number(r["early_termination"], 3).c_str());
+  const nlohmann::json& vtk = r["vtk"];
+  const bool vtkRan = vtk["ran"].get<bool>();
+  std::fprintf(out, "threads: shear-warp %d (--threads %d%s), VolPack 1 (single-threaded)",
+               r["threads_used"].get<int>(), r["threads"].get<int>(),
+               r["threads"].get<int>() == 0 ? " = all cores" : "");
+  if (vtkRan) std::fprintf(out, ", VTK %d", vtk["threads_used"].get<int>());
+  // The renderers that ran, in the order each frame visits them.
+  const char* names[][2] = {{"shearwarp_perspective", "shear-warp perspective"},
+                            {"shearwarp_parallel", "shear-warp parallel"},
+                            {"volpack_luminance", "VolPack luminance"},
+                            {"volpack_rgb", "VolPack RGB"},
+                            {"vtk", "VTK"}};
+  std::string order;
+  for (const auto& column : r["frame_order"]) {
+    for (const auto& [key, name] : names) {
+      if (column == key) order += (order.empty() ? "" : ", ") + std::string(name);
+    }
+  }
+  std::fprintf(out, "\nframe order: %s, interleaved per frame\n", order.c_str());
+  std::fprintf(out, "\nmedian ms per frame         %8s %10s %8s %9s\n", "plan", "composite", "warp",
+               "frame");
+  stageRow(out, "shear-warp perspective", r["perspective_median_ms"]);
+  stageRow(out, "shear-warp parallel", r["parallel_median_ms"]);
+  const std::string lumSkipped = text(r, "volpack_luminance_skipped");
+  const std::string rgbSkipped = text(r, "volpack_rgb_skipped");
+  peerRow(out, "VolPack luminance", r["volpack_luminance_median_ms"],
+          lumSkipped.empty() ? "(parallel)" : ("skipped: " + lumSkipped).c_str());
+  peerRow(out, "VolPack RGB", r["volpack_rgb_median_ms"],
+          rgbSkipped.empty() ? "(parallel)" : ("skipped: " + rgbSkipped).c_str());
+  if (vtkRan) {
+    peerRow(out, "VTK fixed-point", vtk["median_ms"], "(perspective, Render() call)");
+  } else {
+    peerRow(out, "VTK fixed-point", nullptr, ("skipped: " + text(vtk, "skipped")).c_str());
+  }
+  std::fprintf(out,
+               "  (frame = median of whole frames, plan + composite + warp of one frame; "
+               "VolPack and VTK: their whole render)\n");
+
+  std::fprintf(out, "\nratios (medians, same run)\n");
+  ratioRow(out, r, "ratio_perspective_frame_to_volpack_luminance",
+           "perspective frame / VolPack luminance");
+  ratioRow(out, r, "ratio_parallel_frame_to_volpack_luminance",
+           "parallel frame / VolPack luminance");
+  ratioRow(out, r, "ratio_perspective_frame_to_volpack_rgb", "perspective frame / VolPack RGB");
+  ratioRow(out, r, "ratio_parallel_frame_to_volpack_rgb", "parallel frame / VolPack RGB");
+  ratioRow(out, r, "ratio_perspective_composite_to_volpack_luminance",
+           "perspective composite / VolPack luminance");
+  ratioRow(out, r, "ratio_parallel_composite_to_volpack_luminance",
+           "parallel composite / VolPack luminance");
+  ratioRow(out, r, "ratio_perspective_composite_to_volpack_rgb",
+           "perspective composite / VolPack RGB");
+  ratioRow(out, r, "ratio_parallel_composite_to_volpack_rgb", "parallel composite / VolPack RGB");
+  ratioRow(out, r, "ratio_vtk_to_perspective_frame", "VTK / shear-warp perspective frame");
+
+  std::fprintf(out, "\ncost model (median per frame)      %14s %14s\n", "perspective", "parallel");
+  costRow(out, r, "composite_ns_per_sample", "composite ns / sample", 2);
+  costRow(out, r, "composite_ns_per_pixel_slice", "composite ns / pixel-slice visited", 2);
+  costRow(out, r, "warp_ns_per_output_pixel", "warp ns / output pixel", 2);
+  costRow(out, r, "samples_composited", "samples composited", 0);
+  costRow(out, r, "pixel_slices_visited", "pixel-slices visited", 0);
+  costRow(out, r, "runs_visited", "runs visited", 0);
+  costRow(out, r, "slice_rows", "slice rows", 0);
+  costRow(out, r, "classified_bytes_read", "classified bytes read", 0);
+  costRow(out, r, "samples_skipped_opaque", "skipped opaque", 0);
+  costRow(out, r, "samples_skipped_rle", "skipped by RLE", 0);
+  costRow(out, r, "warped_pixels", "warped pixels", 0);
+
+  std::fprintf(out,
+               "\nsetup ms: classify perspective axes %s, parallel axes %s, VolPack "
+               "luminance %s, RGB %s\n",
+               number(r["setup_ms"]["classify_perspective_axes"], 1).c_str(),
+               number(r["setup_ms"]["classify_parallel_axes"], 1).c_str(),
+               number(r["setup_ms"]["volpack_luminance_classify"], 1).c_str(),
+               number(r["setup_ms"]["volpack_rgb_classify"], 1).c_str());
+  if (r.contains("psnr_shearwarp_vs_reference")) {
+    const auto& p = r["psnr_shearwarp_vs_reference"];
+    std::fprintf(out,
+                 "accuracy vs reference (%d frames, PSNR dB median/min): shear-warp "
+                 "perspective %s/%s",
+                 r["reference_frames"].get<int>(), number(p["median"], 1).c_str(),
+                 number(p["min"], 1).c_str());
+    for (const auto& [key, name] :
+         {std::pair{"psnr_volpack_luminance_parallel_vs_reference", "VolPack luminance"},
+          std::pair{"psnr_volpack_parallel_vs_reference", "VolPack RGB"}}) {
+      const auto& v = r[key];
+      if (v.is_object())
+        std::fprintf(out, ", %s %s/%s", name, number(v["median"], 1).c_str(),
+                     number(v["min"], 1).c_str());
+    }
+    std::fprintf(out, "\n");
+  }
+  if (vtkRan) {
+    std::fprintf(out,
+                 "vtk: VTK %s %s, %d of %d frames, warm-up %s ms, step %s voxel (%s world), "
+                 "opacity unit distance %s world; frame 0 PSNR %s dB vs reference, %s dB vs "
+                 "shear-warp\n",
+                 text(vtk, "vtk_version").c_str(), text(vtk, "mapper").c_str(),
+                 vtk["frames_rendered"].get<int>(), r["frames"].get<int>(),
+                 number(vtk["warmup_ms"], 1).c_str(),
+                 number(vtk["sample_distance_voxels"], 2).c_str(),
+                 number(vtk["sample_distance_world"], 5).c_str(),
+                 number(vtk["opacity_unit_distance_world"], 5).c_str(),
+                 number(vtk["psnr_frame0_vs_reference"], 1).c_str(),
+                 number(vtk["psnr_frame0_vs_shearwarp_perspective"], 1).c_str());
+    if (vtk.contains("failure"))
+      std::fprintf(out, "vtk peer stopped: %s\n", text(vtk, "failure").c_str());
+  }
+}
+
+}  // namespace sw::bench
