@@ -57,7 +57,9 @@ void permute(const volume::Volume& volume, const TfTable& table, int axis,
     for (size_t x = 0; x < values; ++x)
       map[x] = table.indexOf(static_cast<double>(x) / static_cast<double>(values - 1));
   }
-  out.resize(static_cast<size_t>(ni * nj * nk));
+  // kRowReadPadding zeros after the last sample: the SIMD kernel loads 16 samples at a time
+  // from wherever a run starts (span_kernel.h).
+  out.assign(static_cast<size_t>(ni * nj * nk) + kRowReadPadding, 0);
   size_t o = 0;
   for (int64_t k = 0; k < nk; ++k) {
     for (int64_t j = 0; j < nj; ++j) {

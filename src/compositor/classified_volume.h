@@ -51,6 +51,10 @@ struct TfTable {
   }
 };
 
+// Samples readable past the last one (zeros), so that a 16-sample vector load from any sample
+// stays inside the allocation.
+inline constexpr size_t kRowReadPadding = 16;
+
 struct CellRun {
   uint32_t begin, end;  // cells [begin, end) of the row are not transparent
 };

@@ -16,6 +16,20 @@ bool spanKernelAvailable() {
   return available;
 }
 
+// The samples at i0 and next (both below 16) of the 16 from `samples`: left and right.
+__attribute__((target("avx2,fma"))) inline void pickCorners(const uint16_t* samples, __m256i i0,
+                                                            __m256i next, __m256i upper0,
+                                                            __m256i upper1, __m256& left,
+                                                            __m256& right) {
+  const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(samples));
+  const __m256i low8 = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(words));
+  const __m256i high8 = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(words, 1));
+  left = _mm256_cvtepi32_ps(_mm256_blendv_epi8(_mm256_permutevar8x32_epi32(low8, i0),
+                                               _mm256_permutevar8x32_epi32(high8, i0), upper0));
+  right = _mm256_cvtepi32_ps(_mm256_blendv_epi8(_mm256_permutevar8x32_epi32(low8, next),
+                                                _mm256_permutevar8x32_epi32(high8, next), upper1));
+}
+
 // Lane k of every vector holds pixel x + kLane[k]: the order the 4x8 transpose of eight RGBA
 // pixels produces, so the pixels need no further shuffling.
 __attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x, int last) {
@@ -53,16 +67,29 @@ __attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x
   i0 = _mm256_min_epi32(i0, _mm256_set1_epi32(static_cast<int32_t>(row.iLast - ib)));
   const __m256 fx = _mm256_sub_ps(local, _mm256_cvtepi32_ps(i0));
 
-  // Corners: one 32-bit gather reads a sample and its right neighbour.
-  const int* base0 = reinterpret_cast<const int*>(row.row0 + ib);
-  const int* base1 = reinterpret_cast<const int*>(row.row1 + ib);
-  const __m256i pair0 = _mm256_i32gather_epi32(base0, i0, 2);
-  const __m256i pair1 = _mm256_i32gather_epi32(base1, i0, 2);
-  const __m256i low = _mm256_set1_epi32(0xFFFF);
-  const __m256 a0 = _mm256_cvtepi32_ps(_mm256_and_si256(pair0, low));
-  const __m256 b0 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair0, 16));
-  const __m256 a1 = _mm256_cvtepi32_ps(_mm256_and_si256(pair1, low));
-  const __m256 b1 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair1, 16));
+  // Corners. Eight neighbouring pixels span at most 7 / q voxels, so their samples usually
+  // lie among the 16 from ib on: one load per voxel row and register permutes. Otherwise
+  // (strong minification) one 32-bit gather per row reads each sample with its right
+  // neighbour.
+  __m256 a0, b0, a1, b1;
+  const double lastLocal = std::min(first - whole + 7.0 * row.inverseScale, row.iEnd - whole);
+  if (lastLocal < 14.0) {
+    const __m256i next = _mm256_add_epi32(i0, _mm256_set1_epi32(1));
+    const __m256i upper0 = _mm256_cmpgt_epi32(i0, _mm256_set1_epi32(7));
+    const __m256i upper1 = _mm256_cmpgt_epi32(next, _mm256_set1_epi32(7));
+    pickCorners(row.row0 + ib, i0, next, upper0, upper1, a0, b0);
+    pickCorners(row.row1 + ib, i0, next, upper0, upper1, a1, b1);
+  } else {
+    const int* base0 = reinterpret_cast<const int*>(row.row0 + ib);
+    const int* base1 = reinterpret_cast<const int*>(row.row1 + ib);
+    const __m256i pair0 = _mm256_i32gather_epi32(base0, i0, 2);
+    const __m256i pair1 = _mm256_i32gather_epi32(base1, i0, 2);
+    const __m256i low = _mm256_set1_epi32(0xFFFF);
+    a0 = _mm256_cvtepi32_ps(_mm256_and_si256(pair0, low));
+    b0 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair0, 16));
+    a1 = _mm256_cvtepi32_ps(_mm256_and_si256(pair1, low));
+    b1 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair1, 16));
+  }
   const __m256 top = _mm256_fmadd_ps(fx, _mm256_sub_ps(b0, a0), a0);
   const __m256 bottom = _mm256_fmadd_ps(fx, _mm256_sub_ps(b1, a1), a1);
   const __m256 value = _mm256_fmadd_ps(_mm256_set1_ps(row.fy), _mm256_sub_ps(bottom, top), top);
@@ -74,10 +101,17 @@ __attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x
   const __m256 red = _mm256_i32gather_ps(colours, colourAt, 4);
   const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
   const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
-  const float* bins = reinterpret_cast<const float*>(row.bins);
-  const __m256i binAt = _mm256_slli_epi32(_mm256_add_epi32(binsInOrder, index), 1);
-  const __m256 t0 = _mm256_i32gather_ps(bins, binAt, 4);
-  const __m256 l0 = _mm256_i32gather_ps(bins + 1, binAt, 4);
+  // Each bin entry (T0, L0) is one 64-bit gather; the two gathers take lanes (0, 1, 4, 5)
+  // and (2, 3, 6, 7) so that de-interleaving leaves T0 and L0 in lane order.
+  const long long* bins = reinterpret_cast<const long long*>(row.bins);
+  const __m256i binAt = _mm256_permutevar8x32_epi32(_mm256_add_epi32(binsInOrder, index),
+                                                    _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+  const __m256 pairsA =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(bins, _mm256_castsi256_si128(binAt), 8));
+  const __m256 pairsB =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(bins, _mm256_extracti128_si256(binAt, 1), 8));
+  const __m256 t0 = _mm256_shuffle_ps(pairsA, pairsB, 0x88);
+  const __m256 l0 = _mm256_shuffle_ps(pairsA, pairsB, 0xDD);
   const __m256 xs = _mm256_mul_ps(delta, l0);
   __m256 p = _mm256_fmadd_ps(xs, _mm256_set1_ps(1.0f / 6.0f), _mm256_set1_ps(0.5f));
   p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));

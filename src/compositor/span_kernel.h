@@ -6,7 +6,11 @@
 // shear_warp_renderer.cpp does for each of the eight pixels (the scalar loop is its oracle):
 // the in-slice bilinear interpolation of the 16-bit table indices, the transfer function,
 // the binned opacity correction of opacity_tables.h and front-to-back compositing, with
-// pixels that reach the early-termination threshold linked out of later slices. It differs
+// pixels that reach the early-termination threshold linked out of later slices. Gathers are
+// slow on the CPUs measured (perf put half the kernel's time behind the corner gathers), so
+// the corner samples come from one 16-sample load per voxel row and register permutes
+// whenever the eight pixels span fewer than 14 voxels (q >~ 0.5), and each bin entry
+// (T0, L0) is one 64-bit gather. It differs
 // only in rounding: sample positions are stepped in float from the span's first pixel
 // (the scalar loop computes each in double) and products are fused, so an interpolated
 // index can round to the neighbouring entry where the value lies within ~1e-4 of a

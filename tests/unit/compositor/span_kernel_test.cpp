@@ -32,6 +32,7 @@ struct Case {
   std::string name;
   std::string volume;
   CameraSpec camera;
+  double quality = 1.0;  // below 0.5, eight pixels span more than 14 voxels: the gather path
 };
 
 std::vector<Case> cases() {
@@ -40,6 +41,7 @@ std::vector<Case> cases() {
   c.eye = {0.4, 0.3, 2.6};
   out.push_back({"engine perspective", "engine:128x128x55", c});
   out.push_back({"marschner-lobb perspective", "marschner-lobb", c});
+  out.push_back({"engine perspective q = 0.4 (gathers)", "engine:128x128x55", c, 0.4});
   CameraSpec ortho = c;
   ortho.projection = Projection::kParallel;
   ortho.orthoHeight = 1.3;
@@ -84,6 +86,7 @@ TEST(SpanKernel, MatchesTheScalarLoop) {
     for (const volume::TransferFunction* t : {&tf, &coloured}) {
       test::ShearWarpSettings scalar, simd;
       scalar.options.simd = false;
+      scalar.quality = simd.quality = c.quality;
       const test::ShearWarpResult a = test::renderShearWarp(volume, *t, c.camera, 96, 96, scalar);
       const test::ShearWarpResult b = test::renderShearWarp(volume, *t, c.camera, 96, 96, simd);
       ASSERT_EQ(a.intermediates.size(), b.intermediates.size());
