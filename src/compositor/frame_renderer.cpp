@@ -7,6 +7,14 @@
 
 namespace sw::compositor {
 
+namespace {
+// Row blocks per thread and part. Rows differ in cost (the volume's silhouette), and
+// blocks are handed out in order, so more blocks even out the threads' shares: sw-bench
+// --threads 2 measured 2, 4, 8 and 16 twice each, and 8 gave the shortest frames (by 4-6 %
+// against 2; 16 lost again to the per-block set-up).
+constexpr int kTasksPerThread = 8;
+}  // namespace
+
 FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
                         const FrameSettings& settings, FrameBuffers& buffers) {
   return renderFrame(renderer, viewSpecOf(camera, settings.width, settings.height), settings,
@@ -30,7 +38,7 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
   const std::vector<Factorization>& parts = result.plan.parts;
   buffers.intermediate.resize(parts.size());
   clock.restart();
-  // Tasks are blocks of rows of any part, about four per thread and part, so the slices
+  // Tasks are blocks of rows of any part, kTasksPerThread per thread and part, so the slices
   // stream through memory once per block; each worker keeps its own statistics and clears
   // the rows it composites.
   const int threads = settings.threads > 0 ? settings.threads : ThreadPool::hardwareThreads();
@@ -45,7 +53,7 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
     buffers.intermediate[p].reshape(parts[p].imageWidth, parts[p].imageHeight);
     const int height = parts[p].imageHeight;
     const int rowsPerTask =
-        threads == 1 ? std::max(1, height) : std::max(8, height / (4 * threads));
+        threads == 1 ? std::max(1, height) : std::max(8, height / (kTasksPerThread * threads));
     for (int first = 0; first < height; first += rowsPerTask)
       tasks.push_back({p, first, std::min(first + rowsPerTask, height)});
   }

@@ -254,16 +254,7 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
                    mOpacity->entries(),
                    threshold,
                    grey};
-      const auto findOpen = [links](int x) {
-        int root = x;
-        while (links[root] != root) root = links[root];
-        while (links[x] != root) {
-          const int next = links[x];
-          links[x] = root;
-          x = next;
-        }
-        return root;
-      };
+      const auto findOpen = [links](int x) { return firstOpenAtOrAfter(links, x); };
       int64_t visited = 0;
       const CellRun* runsEnd = classified->runsEnd(kOriginal, j0);
       runsRead += runsEnd - classified->runsBegin(kOriginal, j0);
@@ -282,15 +273,13 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         span.iBegin = run->begin;
         span.iEnd = run->end;
         for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
-          if (useSpans && x + 7 < width) {
-            const int taken = compositeSpan8(span, x, x1);
-            if (taken >= 0) {
-              processed += taken;
-              local.samples += taken;
-              local.spanSamples += taken;
-              x += 7;
-              continue;
-            }
+          if (useSpans) {
+            int64_t taken = 0;
+            x = compositeSpans(span, x, x1, width, taken);
+            processed += static_cast<int>(taken);
+            local.samples += taken;
+            local.spanSamples += taken;
+            if (x > x1) break;
           }
           ++processed;
           glm::vec4& pixel = out[x];

@@ -32,7 +32,8 @@ __attribute__((target("avx2,fma"))) inline void pickCorners(const uint16_t* samp
 
 // Lane k of every vector holds pixel x + kLane[k]: the order the 4x8 transpose of eight RGBA
 // pixels produces, so the pixels need no further shuffling.
-__attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x, int last) {
+__attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
+                                                                             int x, int last) {
   const __m256i laneOrder = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   // Lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
   const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(x), laneOrder);
@@ -153,10 +154,21 @@ __attribute__((target("avx2,fma"))) int compositeSpan8(const SpanRow& row, int x
   return __builtin_popcount(activeBits);
 }
 
+__attribute__((target("avx2,fma"))) int compositeSpans(const SpanRow& row, int x, int last,
+                                                       int width, int64_t& taken) {
+  while (x <= last && x + 7 < width) {
+    const int count = compositeChunk(row, x, last);
+    if (count < 0) return x;
+    taken += count;
+    x = firstOpenAtOrAfter(row.links, x + 8);
+  }
+  return x;
+}
+
 #else
 
 bool spanKernelAvailable() { return false; }
-int compositeSpan8(const SpanRow&, int, int) { return -1; }
+int compositeSpans(const SpanRow&, int x, int, int, int64_t&) { return x; }
 
 #endif
 

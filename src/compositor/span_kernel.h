@@ -25,6 +25,7 @@
 
 #include "compositor/classified_volume.h"
 #include "compositor/opacity_tables.h"
+#include "compositor/pixel_links.h"
 
 namespace sw::compositor {
 
@@ -48,10 +49,11 @@ struct SpanRow {
 // Whether this CPU runs the kernel (AVX2 and FMA); false on every other architecture.
 bool spanKernelAvailable();
 
-// Composites the open pixels among x .. min(x + 7, last) and returns how many (0: none was
-// open), or returns -1 and changes nothing when one of them needs the exponential (its ray
-// has no bin). The caller guarantees x + 7 < the row's width, so that the eight pixels and
-// links read and written belong to this row.
-int compositeSpan8(const SpanRow& row, int x, int last);
+// Composites the open pixels of x .. last, eight pixels at a time, and adds how many to
+// `taken`. Returns where it stopped: past `last` when it did them all, else an open pixel
+// the scalar loop must take (its ray has no opacity bin, or fewer than eight pixels are left
+// before the row's end `width`, so that every pixel and link read or written belongs to
+// this row). x must be open.
+int compositeSpans(const SpanRow& row, int x, int last, int width, int64_t& taken);
 
 }  // namespace sw::compositor
