@@ -199,6 +199,10 @@ class VtkScene:
         self.set_frame(frame)
         start = time.perf_counter()
         self.window.Render()
+        # Until the GL work (Mesa's llvmpipe threads drawing the image into the window) is
+        # done: left running, it overlapped the next renderer's frame and slowed shear-warp
+        # at two threads by half (measured), and the image is not shown before it ends.
+        self.window.WaitForCompletion()
         return (time.perf_counter() - start) * 1000.0
 
     def capture(self, frame, path):
