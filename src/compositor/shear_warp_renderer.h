@@ -105,6 +105,11 @@ class ShearWarpRenderer {
 
   size_t classifiedMemoryBytes() const;
   int builtAxes() const;
+  // Colour channels classification gathers per sample: 1 when the transfer function is grey
+  // (r == g == b everywhere: the kernel reads one channel), 3 otherwise.
+  int classifiedColourChannels() const { return mTable->grey ? 1 : 3; }
+  // Entries of the transfer-function table (sized to the volume's sample type).
+  int tableEntries() const { return mTable->size; }
   const volume::Volume& volume() const { return mVolume; }
 
  private:

@@ -63,6 +63,28 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
   EXPECT_TRUE(stats.contains("samples_skipped_opaque"));
   EXPECT_GT(stats["times_ms"]["setup"].get<double>(), 0.0);
   EXPECT_GT(stats["classified_memory_bytes"].get<int64_t>(), 0);
+  // The cost model's counters (docs/performance.md): every sample is a visited pixel-slice,
+  // and the default ramp TF is grey, so classification reads one colour channel; the table
+  // is sized to the sample type (classified_volume.h).
+  EXPECT_GE(stats["pixel_slices_visited"].get<int64_t>(),
+            stats["samples_composited"].get<int64_t>());
+  EXPECT_GT(stats["runs_visited"].get<int64_t>(), 0);
+  EXPECT_GT(stats["slice_rows"].get<int64_t>(), 0);
+  EXPECT_GT(stats["classified_bytes_read"].get<int64_t>(), 0);
+  EXPECT_GT(stats["warped_pixels"].get<int64_t>(), 0);
+  EXPECT_LE(stats["samples_by_simd_kernel"].get<int64_t>(),
+            stats["samples_composited"].get<int64_t>());
+  EXPECT_EQ(stats["classified_colour_channels"], 1);
+  EXPECT_EQ(stats["transfer_function_table_entries"],
+            stats["volume"]["type"] == "uint8" ? 4081 : 65535);
+  const auto coloured =
+      test::runCommand(kRender +
+                       " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
+                       " --tf 0:0:0:0:0,1:1:0.5:0:1 --out " +
+                       dir.file("c.png") + " --stats " + dir.file("c.json"));
+  ASSERT_EQ(coloured.status, 0) << coloured.output;
+  EXPECT_EQ(
+      nlohmann::json::parse(test::readBytes(dir.file("c.json")))["classified_colour_channels"], 3);
   // From inside the volume the view splits into pyramids, one axis each.
   const auto inside = test::runCommand(kRender +
                                        " --volume synthetic:sphere:20x20x20 --size 40x30"
