@@ -30,10 +30,10 @@ void ThreadPool::stopWorkers() {
   mWorkers.clear();
 }
 
-// Takes tasks until none are left. Tasks are handed out under the mutex: a task is a block
-// of rows (tens of microseconds at least), so one lock per task costs nothing measurable.
-void ThreadPool::drain(int worker) {
-  std::unique_lock lock(mMutex);
+// Takes tasks until none are left; `lock` holds mMutex on entry and on return. Tasks are
+// handed out under the mutex: a task is a block of rows (tens of microseconds at least), so
+// one lock per task costs nothing measurable.
+void ThreadPool::drain(std::unique_lock<std::mutex>& lock, int worker) {
   while (mNext < mTasks) {
     const size_t task = mNext++;
     lock.unlock();
@@ -57,8 +57,8 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int wor
     ++mGeneration;
   }
   mWake.notify_all();
-  drain(0);
   std::unique_lock lock(mMutex);
+  drain(lock, 0);
   --mBusy;
   // Every task has been handed out; wait for the workers still finishing theirs. A worker
   // that wakes after this point sees mNext == mTasks and does nothing.
@@ -76,12 +76,7 @@ void ThreadPool::workerLoop(int worker) {
     seen = mGeneration;
     if (mNext >= mTasks) continue;  // this run is already fully handed out
     ++mBusy;
-    while (mNext < mTasks) {
-      const size_t task = mNext++;
-      lock.unlock();
-      (*mFn)(task, worker);
-      lock.lock();
-    }
+    drain(lock, worker);
     if (--mBusy == 0) mDone.notify_all();
   }
 }

@@ -39,7 +39,7 @@ class ThreadPool {
 
  private:
   void workerLoop(int worker);
-  void drain(int worker);
+  void drain(std::unique_lock<std::mutex>& lock, int worker);
   void stopWorkers();
 
   std::vector<std::thread> mWorkers;
