@@ -111,10 +111,7 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
   clock.restart();
   for (const RowRun& run : mine) {
     IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-    std::fill(image.row(run.first),
-              image.row(run.first) +
-                  static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width()),
-              glm::vec4(0.0f));
+    image.clearRows(run.first, run.last);
     for (int first = run.first; first < run.last; first += blockRows) {
       const int last = std::min(run.last, first + blockRows);
       const Stopwatch block;
