@@ -15,14 +15,6 @@
 namespace sw {
 namespace {
 
-CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center = glm::dvec3(0.0), double fovy = 30.0) {
-  CameraSpec c;
-  c.eye = eye;
-  c.center = center;
-  c.fovyDeg = fovy;
-  return c;
-}
-
 TEST(RealDataViews, Ch2FromEveryKindOfView) {
   ASSERT_TRUE(std::filesystem::exists(SW_CH2_NII))
       << SW_CH2_NII << " is missing: apt-get install mricron-data (tools/install-deps.sh)";
@@ -31,7 +23,7 @@ TEST(RealDataViews, Ch2FromEveryKindOfView) {
   const volume::Volume volume = volume::loadVolume(SW_CH2_NII, load);
   const auto tf =
       volume::TransferFunction::parse("0:0:0:0:0,0.2:0:0:0:0,0.5:1:0.8:0.6:0.1,1:1:1:1:0.6");
-  CameraSpec parallel = lookAt({-2.0, 0.5, 1.0});
+  CameraSpec parallel = test::perspectiveCamera({-2.0, 0.5, 1.0});
   parallel.projection = Projection::kParallel;
   parallel.orthoHeight = 1.3;
   CameraSpec offAxis;
@@ -45,13 +37,13 @@ TEST(RealDataViews, Ch2FromEveryKindOfView) {
     CameraSpec camera;
     double minPsnr;
   } cases[] = {
-      {"front", lookAt({0, 0, 2.8}), 44.4},
-      {"oblique", lookAt({1.5, 1.0, 2.0}), 43.2},
+      {"front", test::perspectiveCamera({0, 0, 2.8}), 44.4},
+      {"oblique", test::perspectiveCamera({1.5, 1.0, 2.0}), 43.2},
       {"parallel", parallel, 40.8},
-      {"diagonal", lookAt({1.7, 1.7, 1.7}), 42.9},
-      {"face", lookAt({0.05, 0.02, 0.43}, {0, 0, -1}, 100.0), 41.1},
-      {"inside", lookAt({0.1, 0.05, 0.1}, {0.6, 0.3, -0.6}, 120.0), 48.4},
-      {"fov150", lookAt({0.3, 0.2, 0.9}, {0, 0, 0}, 150.0), 57.2},
+      {"diagonal", test::perspectiveCamera({1.7, 1.7, 1.7}), 42.9},
+      {"face", test::perspectiveCamera({0.05, 0.02, 0.43}, {0, 0, -1}, 100.0), 41.1},
+      {"inside", test::perspectiveCamera({0.1, 0.05, 0.1}, {0.6, 0.3, -0.6}, 120.0), 48.4},
+      {"fov150", test::perspectiveCamera({0.3, 0.2, 0.9}, {0, 0, 0}, 150.0), 57.2},
       {"off-axis", offAxis, 42.7},
   };
   for (const auto& c : cases) {

@@ -159,14 +159,6 @@ struct View {
   int width = 160, height = 120;
 };
 
-CameraSpec perspective(glm::dvec3 eye, glm::dvec3 center = glm::dvec3(0.0), double fovy = 30.0) {
-  CameraSpec c;
-  c.eye = eye;
-  c.center = center;
-  c.fovyDeg = fovy;
-  return c;
-}
-
 // Every kind of view the warp serves. The volume is centred at the origin with its longest
 // edge 1 (CONTRACT.md): a voxel of 64x48x28 is 1/64, and the domain (the box of voxel
 // centres) ends at z = 13.5 / 64 (faceZ).
@@ -175,43 +167,45 @@ std::vector<View> views() {
   const double voxel = 1.0 / 64.0;
   const double faceZ = 0.5 * (28 - 1) * voxel;
   std::vector<View> v;
-  v.push_back({"perspective", box, glm::dvec3(1.0), perspective({0.0, 0.0, 2.8})});
-  v.push_back({"oblique", box, glm::dvec3(1.0), perspective({1.5, 1.0, 2.0})});
-  CameraSpec parallel = perspective({-2.0, 0.5, 1.0});
+  v.push_back({"perspective", box, glm::dvec3(1.0), test::perspectiveCamera({0.0, 0.0, 2.8})});
+  v.push_back({"oblique", box, glm::dvec3(1.0), test::perspectiveCamera({1.5, 1.0, 2.0})});
+  CameraSpec parallel = test::perspectiveCamera({-2.0, 0.5, 1.0});
   parallel.projection = Projection::kParallel;
   parallel.orthoHeight = 1.2;
   v.push_back({"parallel", box, glm::dvec3(1.0), parallel});
-  CameraSpec offAxis = perspective({0.2, 0.1, 1.6});
+  CameraSpec offAxis = test::perspectiveCamera({0.2, 0.1, 1.6});
   offAxis.projection = Projection::kOffAxis;
   offAxis.screenLL = {-0.6, -0.45, 0.6};
   offAxis.screenLR = {0.5, -0.45, 0.6};
   offAxis.screenUL = {-0.6, 0.4, 0.6};
   v.push_back({"off-axis", box, glm::dvec3(1.0), offAxis});
-  v.push_back({"anisotropic", {48, 40, 16}, {0.7, 0.7, 2.5}, perspective({0.9, 0.6, 1.7})});
+  v.push_back(
+      {"anisotropic", {48, 40, 16}, {0.7, 0.7, 2.5}, test::perspectiveCamera({0.9, 0.6, 1.7})});
   v.push_back({"anisotropic inside",
                {48, 40, 16},
                {0.7, 0.7, 2.5},
-               perspective({0.05, 0.03, 0.02}, {0.6, 0.2, -1.0}, 110.0)});
-  v.push_back({"eye 1e-3 voxels from a face", box, glm::dvec3(1.0),
-               perspective({0.05, 0.03, faceZ + 1e-3 * voxel}, {0.05, 0.03, -1.0}, 100.0)});
+               test::perspectiveCamera({0.05, 0.03, 0.02}, {0.6, 0.2, -1.0}, 110.0)});
+  v.push_back(
+      {"eye 1e-3 voxels from a face", box, glm::dvec3(1.0),
+       test::perspectiveCamera({0.05, 0.03, faceZ + 1e-3 * voxel}, {0.05, 0.03, -1.0}, 100.0)});
   v.push_back({"eye near a corner", box, glm::dvec3(1.0),
-               perspective({0.45, 0.3, 0.25}, {-0.3, -0.2, -0.2}, 90.0)});
+               test::perspectiveCamera({0.45, 0.3, 0.25}, {-0.3, -0.2, -0.2}, 90.0)});
   v.push_back({"inside, fov 120", box, glm::dvec3(1.0),
-               perspective({0.1, 0.05, 0.1}, {1.0, 0.3, -1.0}, 120.0)});
+               test::perspectiveCamera({0.1, 0.05, 0.1}, {1.0, 0.3, -1.0}, 120.0)});
   v.push_back({"inside, fov 150", box, glm::dvec3(1.0),
-               perspective({0.02, -0.03, 0.05}, {0.3, 0.2, -1.0}, 150.0)});
+               test::perspectiveCamera({0.02, -0.03, 0.05}, {0.3, 0.2, -1.0}, 150.0)});
   v.push_back({"fov 150 from outside", box, glm::dvec3(1.0),
-               perspective({0.1, 0.05, 0.6}, glm::dvec3(0.0), 150.0)});
+               test::perspectiveCamera({0.1, 0.05, 0.6}, glm::dvec3(0.0), 150.0)});
   // The eye at the centre of a cube looking along an axis: the pyramid boundaries are the
   // screen's diagonals, through pixel centres, where partForScreen decides ties by rounding.
   v.push_back({"centre of a cube",
                {32, 32, 32},
                glm::dvec3(1.0),
-               perspective({0.0, 0.0, 0.0}, {0.0, 0.0, -1.0}, 90.0),
+               test::perspectiveCamera({0.0, 0.0, 0.0}, {0.0, 0.0, -1.0}, 90.0),
                128,
                128});
   v.push_back({"512x512 split", box, glm::dvec3(1.0),
-               perspective({0.1, 0.05, 0.3}, glm::dvec3(0.0), 60.0), 512, 512});
+               test::perspectiveCamera({0.1, 0.05, 0.3}, glm::dvec3(0.0), 60.0), 512, 512});
   // Random eyes around and inside the volume, random directions and fields of view.
   Hash hash{12345u};
   for (int i = 0; i < 24; ++i) {
@@ -224,8 +218,8 @@ std::vector<View> views() {
         0.5 * eye;
     const double fovy = 20.0 + 130.0 * hash.next();
     const glm::dvec3 spacing = i % 3 == 0 ? glm::dvec3(1.0, 0.8, 2.0) : glm::dvec3(1.0);
-    v.push_back(
-        {"random " + std::to_string(i), box, spacing, perspective(eye, center, fovy), 96, 72});
+    v.push_back({"random " + std::to_string(i), box, spacing,
+                 test::perspectiveCamera(eye, center, fovy), 96, 72});
   }
   return v;
 }

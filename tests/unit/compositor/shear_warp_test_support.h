@@ -55,6 +55,16 @@ struct ShearWarpResult {
   }
 };
 
+// A perspective camera at `eye` looking at `center`, CONTRACT.md's defaults otherwise.
+inline CameraSpec perspectiveCamera(glm::dvec3 eye, glm::dvec3 center = glm::dvec3(0.0),
+                                    double fovyDeg = 30.0) {
+  CameraSpec c;
+  c.eye = eye;
+  c.center = center;
+  c.fovyDeg = fovyDeg;
+  return c;
+}
+
 struct ViewSetup {
   compositor::ViewInput view;
   glm::dmat4 relativeFromIndex;
