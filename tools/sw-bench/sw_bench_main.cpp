@@ -14,8 +14,6 @@
 // A benchmark, not a test: it checks nothing and never fails on a number; a peer that is
 // missing or fails is reported and skipped.
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -35,6 +33,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/parse.h"
+#include "core/progress.h"
 #include "core/stopwatch.h"
 #include "reference/image_metrics.h"
 #include "reference/ray_caster.h"
@@ -143,22 +142,6 @@ VtkColumn makeVtk(const Settings& s, const sw::volume::Volume& volume,
   if (!column.peer) std::fprintf(stderr, "vtk peer skipped: %s\n", column.skipped.c_str());
   return column;
 }
-
-// Progress only on a terminal, so logs and captured output carry no carriage returns.
-class FrameProgress {
- public:
-  explicit FrameProgress(int frames) : mFrames(frames), mActive(::isatty(::fileno(stderr)) != 0) {}
-  void frameDone(int frame) const {
-    if (mActive) std::fprintf(stderr, "\rframe %d/%d", frame + 1, mFrames);
-  }
-  void finish() const {
-    if (mActive) std::fprintf(stderr, "\n");
-  }
-
- private:
-  int mFrames;
-  bool mActive;
-};
 
 nlohmann::json psnrJson(const std::vector<double>& values) {
   if (values.empty()) return nullptr;
@@ -403,10 +386,12 @@ int run(const Settings& s) {
     std::fprintf(stderr, "volpack RGB skipped: %s\n", b.rgb.skipped.c_str());
   b.vtk = makeVtk(s, volume, tf);
 
-  const FrameProgress progress(s.frames);
+  // On a terminal only (core/progress.h), so logs and captured output carry no carriage
+  // returns.
+  sw::Progress progress("sw-bench frames", static_cast<uint64_t>(s.frames), stderr, 0);
   for (int frame = 0; frame < s.frames; ++frame) {
     renderFrameEverywhere(b, frame);
-    progress.frameDone(frame);
+    progress.update(static_cast<uint64_t>(frame) + 1);
   }
   progress.finish();
   if (b.vtk.peer) checkVtkPicture(b);
