@@ -69,10 +69,9 @@ struct CompositeStats {
 };
 
 // A ray's slice-to-slice world length over d0 = min(spacing) / m (the opacity-correction
-// exponent, CONTRACT.md) at intermediate position (u, v) of f: sqrt(di^2 + dj^2 + sk^2) / d0
-// for the ray's step (di, dj, 1) per slice (Factorization::rayStepPerSlice) in physical
-// units. di depends on u alone and dj on v alone, so a loop over pixels tabulates the two
-// squared terms.
+// exponent, docs/performance.md) at intermediate position (u, v) of f: sqrt(di^2 + dj^2 + sk^2) /
+// d0 for the ray's step (di, dj, 1) per slice (Factorization::rayStepPerSlice) in physical units.
+// di depends on u alone and dj on v alone, so a loop over pixels tabulates the two squared terms.
 class RayLengthTerms {
  public:
   RayLengthTerms(const Factorization& f, const glm::dvec3& spacing);

@@ -160,7 +160,7 @@ struct View {
 };
 
 // Every kind of view the warp serves. The volume is centred at the origin with its longest
-// edge 1 (CONTRACT.md): a voxel of 64x48x28 is 1/64, and the domain (the box of voxel
+// edge 1 (docs/performance.md): a voxel of 64x48x28 is 1/64, and the domain (the box of voxel
 // centres) ends at z = 13.5 / 64 (faceZ).
 std::vector<View> views() {
   const volume::Dims box{64, 48, 28};

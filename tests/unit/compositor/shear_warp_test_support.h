@@ -55,7 +55,7 @@ struct ShearWarpResult {
   }
 };
 
-// A perspective camera at `eye` looking at `center`, CONTRACT.md's defaults otherwise.
+// A perspective camera at `eye` looking at `center`, core/camera_spec.h's defaults otherwise.
 inline CameraSpec perspectiveCamera(glm::dvec3 eye, glm::dvec3 center = glm::dvec3(0.0),
                                     double fovyDeg = 30.0) {
   CameraSpec c;
