@@ -59,7 +59,7 @@ struct PartWarp {
 [[gnu::noinline]] void edgeTexels(const IntermediateImage& image, int x0, int y0, glm::vec4* edge) {
   const int w = image.width(), h = image.height();
   const auto texel = [&](int x, int y) {
-    return (x < 0 || y < 0 || x >= w || y >= h) ? glm::vec4(0.0f) : image.at(x, y);
+    return (x < 0 || y < 0 || x >= w || y >= h) ? glm::vec4(0.0f) : image.rgba(x, y);
   };
   edge[0] = texel(x0, y0);
   edge[1] = texel(x0 + 1, y0);

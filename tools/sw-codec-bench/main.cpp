@@ -130,16 +130,16 @@ int run(const Settings& s) {
           decodeMs += clock.elapsedMs();
         }
         if (v.format == swn::PixelFormat::kFloat32) {
-          if (std::memcmp(decoded.pixels().data(), image.pixels().data(),
-                          image.pixels().size() * sizeof(glm::vec4)) != 0)
+          if (decoded.samples().size() != image.samples().size() ||
+              std::memcmp(decoded.samples().data(), image.samples().data(),
+                          image.samples().size() * sizeof(float)) != 0)
             sw::fail(swn::codecName(v.codec), "float32 did not decode bit for bit in frame " +
                                                   std::to_string(frame) + " (a codec bug)");
         } else {
-          for (size_t i = 0; i < image.pixels().size(); ++i)
-            for (int c = 0; c < 4; ++c)
-              v.maxAbsError = std::max(
-                  v.maxAbsError,
-                  std::fabs(static_cast<double>(decoded.pixels()[i][c] - image.pixels()[i][c])));
+          for (size_t i = 0; i < image.samples().size(); ++i)
+            v.maxAbsError = std::max(
+                v.maxAbsError,
+                std::fabs(static_cast<double>(decoded.samples()[i] - image.samples()[i])));
         }
       }
       v.bytes.push_back(bytes);

@@ -63,8 +63,9 @@ std::vector<Range> partition(int n, int height, std::mt19937& random) {
 }
 
 bool identical(const IntermediateImage& a, const IntermediateImage& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) ==
+  return a.width() == b.width() && a.height() == b.height() && a.layout() == b.layout() &&
+         a.tint() == b.tint() &&
+         std::memcmp(a.samples().data(), b.samples().data(), a.samples().size() * sizeof(float)) ==
              0;
 }
 

@@ -53,7 +53,7 @@ glm::dvec4 oracleSample(const IntermediateImage& image, double u, double v) {
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
   const double tx = gx - fx, ty = gy - fy;
   const auto texel = [&](int x, int y) {
-    return (x < 0 || y < 0 || x >= w || y >= h) ? glm::dvec4(0.0) : glm::dvec4(image.at(x, y));
+    return (x < 0 || y < 0 || x >= w || y >= h) ? glm::dvec4(0.0) : glm::dvec4(image.rgba(x, y));
   };
   const glm::dvec4 top = texel(x0, y0) * (1.0 - tx) + texel(x0 + 1, y0) * tx;
   const glm::dvec4 bottom = texel(x0, y0 + 1) * (1.0 - tx) + texel(x0 + 1, y0 + 1) * tx;
@@ -126,8 +126,10 @@ std::vector<IntermediateImage> patternedImages(const ViewPlan& plan, uint32_t se
 double maxTexel(const std::vector<IntermediateImage>& images) {
   double largest = 0.0;
   for (const IntermediateImage& image : images)
-    for (const glm::vec4& p : image.pixels())
-      for (int c = 0; c < 4; ++c) largest = std::max(largest, static_cast<double>(p[c]));
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x)
+        for (int c = 0; c < 4; ++c)
+          largest = std::max(largest, static_cast<double>(image.rgba(x, y)[c]));
   return largest;
 }
 

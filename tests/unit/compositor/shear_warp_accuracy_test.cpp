@@ -321,10 +321,13 @@ TEST(ShearWarpAccuracy, OpaqueTransferFunction) {
       const test::ShearWarpResult sw = test::renderShearWarp(v, tf, views[n].camera, kSize, kSize);
       int64_t partial = 0, nonFinite = 0, opaque = 0;
       for (const IntermediateImage& image : sw.intermediates) {
-        for (const glm::vec4& p : image.pixels()) {
-          nonFinite += !isFinite(p);
-          partial += p.a != 0.0f && p.a != 1.0f;
-          opaque += p.a == 1.0f;
+        for (int y = 0; y < image.height(); ++y) {
+          for (int x = 0; x < image.width(); ++x) {
+            const glm::vec4 p = image.rgba(x, y);
+            nonFinite += !isFinite(p);
+            partial += p.a != 0.0f && p.a != 1.0f;
+            opaque += p.a == 1.0f;
+          }
         }
       }
       for (const glm::vec4& p : sw.image.pixels()) nonFinite += !isFinite(p);
@@ -561,12 +564,10 @@ TEST(ShearWarpAccuracy, EarlyTermination) {
       const test::ShearWarpResult& r = results[n];
       const double allowed = 1.0 - static_cast<double>(thresholds[n]) + 1e-6;
       double maxIntermediate = 0.0, maxScreen = 0.0;
-      const auto& a = r.intermediate().pixels();
-      const auto& b = off.intermediate().pixels();
+      const auto& a = r.intermediate().samples();
+      const auto& b = off.intermediate().samples();
       for (size_t p = 0; p < a.size(); ++p)
-        for (int c = 0; c < 4; ++c)
-          maxIntermediate =
-              std::max(maxIntermediate, static_cast<double>(std::abs(a[p][c] - b[p][c])));
+        maxIntermediate = std::max(maxIntermediate, static_cast<double>(std::abs(a[p] - b[p])));
       for (size_t p = 0; p < r.image.pixels().size(); ++p)
         for (int c = 0; c < 4; ++c)
           maxScreen = std::max(maxScreen, static_cast<double>(std::abs(r.image.pixels()[p][c] -

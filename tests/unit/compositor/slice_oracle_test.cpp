@@ -323,7 +323,7 @@ Comparison compare(const IntermediateImage& image, const OracleImage& oracle) {
       const size_t p =
           static_cast<size_t>(y) * static_cast<size_t>(oracle.width) + static_cast<size_t>(x);
       const glm::dvec4 want = oracle.pixels[p];
-      const glm::dvec4 got(image.at(x, y));
+      const glm::dvec4 got(image.rgba(x, y));
       if (want.a > 0.0 || got.a > 0.0) ++r.drawnPixels;
       for (int ch = 0; ch < 4; ++ch) {
         const double d = std::abs(got[ch] - want[ch]);

@@ -55,18 +55,18 @@ std::vector<Case> cases() {
 
 double maxDifference(const IntermediateImage& a, const IntermediateImage& b) {
   double worst = 0.0;
-  for (size_t i = 0; i < a.pixels().size(); ++i)
-    for (int c = 0; c < 4; ++c)
-      worst = std::max(worst, static_cast<double>(std::abs(a.pixels()[i][c] - b.pixels()[i][c])));
+  for (size_t i = 0; i < a.samples().size(); ++i)
+    worst = std::max(worst, static_cast<double>(std::abs(a.samples()[i] - b.samples()[i])));
   return worst;
 }
 
 int64_t pixelsDifferingBy(const IntermediateImage& a, const IntermediateImage& b, double by) {
   int64_t count = 0;
-  for (size_t i = 0; i < a.pixels().size(); ++i) {
+  const size_t channels = static_cast<size_t>(a.channels());
+  for (size_t i = 0; i < a.samples().size(); i += channels) {
     bool differs = false;
-    for (int c = 0; c < 4; ++c)
-      differs = differs || static_cast<double>(std::abs(a.pixels()[i][c] - b.pixels()[i][c])) > by;
+    for (size_t c = 0; c < channels; ++c)
+      differs = differs || static_cast<double>(std::abs(a.samples()[i + c] - b.samples()[i + c])) > by;
     count += differs;
   }
   return count;
@@ -95,7 +95,7 @@ TEST(SpanKernel, MatchesTheScalarLoop) {
       for (size_t p = 0; p < a.intermediates.size(); ++p) {
         worst = std::max(worst, maxDifference(a.intermediates[p], b.intermediates[p]));
         over += pixelsDifferingBy(a.intermediates[p], b.intermediates[p], 2e-6);
-        pixels += static_cast<int64_t>(a.intermediates[p].pixels().size());
+        pixels += static_cast<int64_t>(a.intermediates[p].samples().size() / a.intermediates[p].channels());
       }
       const double share =
           static_cast<double>(b.stats.spanSamples) / static_cast<double>(b.stats.samples);

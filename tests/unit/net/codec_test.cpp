@@ -83,7 +83,7 @@ PixelWindow bruteTouchedWindow(const IntermediateImage& image, const PixelWindow
   bool any = false;
   for (int y = region.y0; y < region.y1; ++y)
     for (int x = region.x0; x < region.x1; ++x)
-      if (!isZero(image.at(x, y))) {
+      if (!isZero(image.rgba(x, y))) {
         any = true;
         w = {std::min(w.x0, x), std::min(w.y0, y), std::max(w.x1, x + 1), std::max(w.y1, y + 1)};
       }
@@ -119,13 +119,13 @@ EncodedSegment roundTrip(const IntermediateImage& source, const PixelWindow& reg
   for (int y = 0; y < source.height(); ++y)
     for (int x = 0; x < source.width(); ++x) {
       const bool inside = !w.empty() && x >= w.x0 && x < w.x1 && y >= w.y0 && y < w.y1;
-      const glm::vec4 want = inside ? expectedPixel(source.at(x, y), format) : glm::vec4(kSentinel);
-      if (!sameBits(decoded.at(x, y), want) && ++bad <= 5)
+      const glm::vec4 want = inside ? expectedPixel(source.rgba(x, y), format) : glm::vec4(kSentinel);
+      if (!sameBits(decoded.rgba(x, y), want) && ++bad <= 5)
         ADD_FAILURE() << "pixel (" << x << ", " << y << ") " << (inside ? "inside" : "outside")
-                      << " the window: " << text(decoded.at(x, y)) << ", want " << text(want);
+                      << " the window: " << text(decoded.rgba(x, y)) << ", want " << text(want);
       // The window codecs may leave out only pixels that are zero.
       const bool inRegion = x >= region.x0 && x < region.x1 && y >= region.y0 && y < region.y1;
-      if (inRegion && !inside && !isZero(source.at(x, y)) && ++bad <= 5)
+      if (inRegion && !inside && !isZero(source.rgba(x, y)) && ++bad <= 5)
         ADD_FAILURE() << "non-zero pixel (" << x << ", " << y << ") left out of the window";
     }
   EXPECT_EQ(bad, 0);
@@ -295,8 +295,8 @@ TEST(Codec, SectionsDecodeIntoOneImage) {
         decodeSegment(encodeRegion(image, region, codec, PixelFormat::kFloat32), codec,
                       PixelFormat::kFloat32, decoded);
       }
-      EXPECT_EQ(std::memcmp(decoded.pixels().data(), image.pixels().data(),
-                            image.pixels().size() * sizeof(glm::vec4)),
+      EXPECT_EQ(std::memcmp(decoded.samples().data(), image.samples().data(),
+                            image.samples().size() * sizeof(float)),
                 0)
           << codecName(codec) << " " << sections << " sections";
     }
@@ -483,8 +483,8 @@ TEST(Codec, Float16ErrorBound) {
     for (int y = 0; y < 64; ++y)
       for (int x = 0; x < 64; ++x)
         for (int c = 0; c < 4; ++c) {
-          const double want = static_cast<double>(image.at(x, y)[c]);
-          const double got = static_cast<double>(decoded.at(x, y)[c]);
+          const double want = static_cast<double>(image.rgba(x, y)[c]);
+          const double got = static_cast<double>(decoded.rgba(x, y)[c]);
           if (y < 32) {
             worst = std::max(worst, std::fabs(got - want) / std::fabs(want));
           } else if (got != want) {
@@ -587,8 +587,8 @@ TEST(Codec, ReusedSegmentAndScratchMatchFreshCalls) {
         IntermediateImage once(image->width(), image->height());
         decodeSegment(segment, codec, format, reused, decodeScratch);
         decodeSegment(fresh, codec, format, once);
-        EXPECT_EQ(std::memcmp(reused.pixels().data(), once.pixels().data(),
-                              once.pixels().size() * sizeof(glm::vec4)),
+        EXPECT_EQ(std::memcmp(reused.samples().data(), once.samples().data(),
+                              once.samples().size() * sizeof(float)),
                   0);
       }
     }
@@ -773,7 +773,7 @@ TEST(CodecMalformed, CorruptedSegmentsThrowOrDecodeButStayInTheWindow) {
           for (int x = 0; x < 41; ++x) {
             const PixelWindow& w = s.window;
             if ((x < w.x0 || x >= w.x1 || y < w.y0 || y >= w.y1) &&
-                !sameBits(image.at(x, y), glm::vec4(kSentinel)))
+                !sameBits(image.rgba(x, y), glm::vec4(kSentinel)))
               ++outside;
           }
         ASSERT_EQ(outside, 0) << codecName(codec) << " trial " << trial;

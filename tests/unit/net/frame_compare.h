@@ -25,8 +25,9 @@ inline CameraSpec orbitCamera(double degrees, double distance = 2.8) {
 
 inline bool sameBits(const compositor::IntermediateImage& a,
                      const compositor::IntermediateImage& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) ==
+  return a.width() == b.width() && a.height() == b.height() && a.layout() == b.layout() &&
+         a.tint() == b.tint() &&
+         std::memcmp(a.samples().data(), b.samples().data(), a.samples().size() * sizeof(float)) ==
              0;
 }
 
