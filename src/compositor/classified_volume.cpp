@@ -32,6 +32,29 @@ TfTable::TfTable(const volume::TransferFunction& tf, int tableSize)
     opaquePrefix[static_cast<size_t>(i) + 1] =
         opaquePrefix[static_cast<size_t>(i)] + (c.a > 0.0 ? 1u : 0u);
   }
+  // The hue: the brightest entry's colour over its largest channel (which divides to exactly
+  // 1); every other entry must be a multiple of it.
+  const auto brightest = std::max_element(
+      entries.begin(), entries.begin() + size, [](const TfEntry& a, const TfEntry& b) {
+        return std::max({a.red, a.green, a.blue}) < std::max({b.red, b.green, b.blue});
+      });
+  const float peak = std::max({brightest->red, brightest->green, brightest->blue});
+  if (peak > 0.0f && !grey) {
+    hueChannel = brightest->red == peak ? 0 : brightest->green == peak ? 1 : 2;
+    tint = glm::vec3(brightest->red, brightest->green, brightest->blue) / peak;
+    tint[hueChannel] = 1.0f;
+    for (int i = 0; i < size && oneHue; ++i) {
+      const TfEntry& e = entries[static_cast<size_t>(i)];
+      const float s = hueChannel == 0 ? e.red : hueChannel == 1 ? e.green : e.blue;
+      oneHue = std::abs(e.red - s * tint.r) <= kHueTolerance &&
+               std::abs(e.green - s * tint.g) <= kHueTolerance &&
+               std::abs(e.blue - s * tint.b) <= kHueTolerance;
+    }
+    if (!oneHue) {
+      tint = glm::vec3(1.0f);
+      hueChannel = 0;
+    }
+  }
   // The NaN entry is transparent, so anyVisible() over a range reaching it says "yes" only
   // through real entries; cells touching NaN are excluded separately.
   entries[static_cast<size_t>(size)] = {0.0f, 0.0f, 0.0f, 0.0f};

@@ -12,6 +12,7 @@
 // transfer function changes.
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <vector>
 
 #include "volume/transfer_function.h"
@@ -28,6 +29,9 @@ namespace sw::compositor {
 // sample's colour and opacity by at most that times the TF's slope. The 4081 entries (64 KiB)
 // stay in the second-level cache where 65535 (1 MiB) missed it on every sample.
 inline constexpr int kFullTableSize = 65535;
+// How far (per channel, colours in [0, 1]) an entry may lie from a multiple of the tint and
+// still count as one hue: a few float roundings of a TF built as multiples of one colour.
+inline constexpr float kHueTolerance = 1e-6f;
 inline constexpr int kByteSubsteps = 16;
 int tableSizeFor(volume::SampleType type);
 
@@ -42,6 +46,13 @@ struct TfTable {
   std::vector<uint32_t> opaquePrefix;  // count of entries with a > 0 among [0, i)
   int size = 0;                        // entries over v in [0, 1]
   bool grey = true;                    // red == green == blue in every entry
+  // One hue (docs/performance.md, "the luminance path"): every entry's colour is a multiple
+  // of `tint` to within kHueTolerance per channel, tint's largest channel `hueChannel` being
+  // exactly 1, so an entry's intensity is its colour in that channel. A grey table has tint
+  // (1, 1, 1) and hue channel 0, exactly; a table whose colours are all black is grey.
+  bool oneHue = true;
+  glm::vec3 tint{1.0f};
+  int hueChannel = 0;
   TfTable(const volume::TransferFunction& tf, int size);
   uint16_t nanIndex() const { return static_cast<uint16_t>(size); }
   // Index of a normalised value v in [0, 1] (NaN -> nanIndex()).

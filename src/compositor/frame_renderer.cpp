@@ -49,8 +49,10 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
     int first, last;
   };
   std::vector<Task> tasks;
+  const PixelLayout layout = renderer.intermediateLayout(options);
   for (size_t p = 0; p < parts.size(); ++p) {
-    buffers.intermediate[p].reshape(parts[p].imageWidth, parts[p].imageHeight);
+    buffers.intermediate[p].reshape(parts[p].imageWidth, parts[p].imageHeight, layout);
+    buffers.intermediate[p].setTint(renderer.intermediateTint(options));
     const int height = parts[p].imageHeight;
     const int rowsPerTask =
         threads == 1 ? std::max(1, height) : std::max(8, height / (kTasksPerThread * threads));

@@ -92,13 +92,16 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
   frame.partition = partitionOf(partitionBytes, ranks);
   SW_CHECK_EQ(frame.partition.back(), rows.count());
 
-  mImages.resize(parts.size());
-  for (size_t p = 0; p < parts.size(); ++p) {
-    if (mImages[p].width() != parts[p].imageWidth || mImages[p].height() != parts[p].imageHeight)
-      mImages[p].resize(parts[p].imageWidth, parts[p].imageHeight);
-  }
   CompositeOptions options = settings.options;
   options.halfSpace = frame.plan.halfSpaceIndex;
+  const PixelLayout layout = mRenderer.intermediateLayout(options);
+  mImages.resize(parts.size());
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (mImages[p].width() != parts[p].imageWidth || mImages[p].height() != parts[p].imageHeight ||
+        mImages[p].layout() != layout)
+      mImages[p].resize(parts[p].imageWidth, parts[p].imageHeight, layout);
+    mImages[p].setTint(mRenderer.intermediateTint(options));
+  }
   const int64_t begin = frame.partition[static_cast<size_t>(rank)];
   const int64_t end = frame.partition[static_cast<size_t>(rank) + 1];
   const std::vector<RowRun> mine = rows.runs(begin, end);
@@ -145,9 +148,9 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
         mCommunicator.sendBlob(0, kTagSectionBlob, frame.encoded[i].bytes);
       } else {
         const IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-        mCommunicator.send(0, kTagSectionRows, image.row(run.first),
-                           static_cast<size_t>(run.last - run.first) *
-                               static_cast<size_t>(image.width()) * sizeof(glm::vec4));
+        mCommunicator.send(0, kTagSectionRows, image.rowData(run.first),
+                           static_cast<size_t>(run.last - run.first) * image.rowFloats() *
+                               sizeof(float));
       }
     }
     report.waitMs = clock.elapsedMs();
@@ -166,16 +169,15 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
     const int64_t rEnd = frame.partition[static_cast<size_t>(r) + 1];
     for (const RowRun& run : rows.runs(rBegin, rEnd)) {
       IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-      const size_t pixels =
-          static_cast<size_t>(run.last - run.first) * static_cast<size_t>(image.width());
+      const size_t bytes = static_cast<size_t>(run.last - run.first) * image.rowFloats() *
+                           sizeof(float);
       if (encoder) {
         const PixelWindow& region = frame.regions[static_cast<size_t>(run.part)];
         // An encoding never exceeds raw float pixels plus a small header.
         EncodedRun& slot = nextRun(run, {region.x0, run.first, region.x1, run.last});
-        mCommunicator.receiveBlob(r, kTagSectionBlob, pixels * sizeof(glm::vec4) + 4096,
-                                  slot.bytes);
+        mCommunicator.receiveBlob(r, kTagSectionBlob, bytes + 4096, slot.bytes);
       } else {
-        mCommunicator.receive(r, kTagSectionRows, image.row(run.first), pixels * sizeof(glm::vec4));
+        mCommunicator.receive(r, kTagSectionRows, image.rowData(run.first), bytes);
       }
     }
     mCommunicator.receiveBlob(

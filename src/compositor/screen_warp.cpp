@@ -53,40 +53,55 @@ struct PartWarp {
 };
 
 // The four texels of cell (x0, y0) where it crosses the image border, texels outside the
-// image reading zero: (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1). Not inlined:
-// the filter then reads these through a pointer, as it reads the image, so the compiler
-// keeps one straight-line vector filter instead of merging scalar values from two paths.
-[[gnu::noinline]] void edgeTexels(const IntermediateImage& image, int x0, int y0, glm::vec4* edge) {
+// image reading zero: (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1), each `kChannels`
+// floats. Not inlined: the filter then reads these through a pointer, as it reads the image,
+// so the compiler keeps one straight-line vector filter instead of merging scalar values from
+// two paths.
+template <int kChannels>
+[[gnu::noinline]] void edgeTexels(const IntermediateImage& image, int x0, int y0, float* edge) {
   const int w = image.width(), h = image.height();
-  const auto texel = [&](int x, int y) {
-    return (x < 0 || y < 0 || x >= w || y >= h) ? glm::vec4(0.0f) : image.rgba(x, y);
+  const auto texel = [&](int x, int y, float* out) {
+    const bool outside = x < 0 || y < 0 || x >= w || y >= h;
+    const float* in = outside ? nullptr : image.rowData(y) + static_cast<size_t>(x) * kChannels;
+    for (int c = 0; c < kChannels; ++c) out[c] = outside ? 0.0f : in[c];
   };
-  edge[0] = texel(x0, y0);
-  edge[1] = texel(x0 + 1, y0);
-  edge[2] = texel(x0, y0 + 1);
-  edge[3] = texel(x0 + 1, y0 + 1);
+  texel(x0, y0, edge);
+  texel(x0 + 1, y0, edge + kChannels);
+  texel(x0, y0 + 1, edge + 2 * kChannels);
+  texel(x0 + 1, y0 + 1, edge + 3 * kChannels);
 }
 
-// The bilinear filter of one pixel and its compositing, on the four channels at once: the
+// The bilinear filter of one pixel and its compositing, on all channels at once: the
 // GL shader's lerps between the texel centres c00 = (x, y), c10 = (x + 1, y), c01 = (x, y + 1)
 // and c11, then s + (1 - s.a) empty with empty = (background, 0), i.e. rgb over the
 // background and alpha kept ((1 - a) 0 adds an exact zero), replaced by `empty` where the
-// sample has no alpha. Loops over the channels of plain floats with no branch between the
-// loads and the store: the form GCC 12's SLP vectoriser turns into one SSE2 register per
-// texel (the same arithmetic on glm::vec4 values, or with the choice of `empty` folded into
-// the store, stays scalar).
+// sample has no alpha. A luminance-alpha sample (l, a) is first expanded to (tint l, a):
+// with a white tint that multiplication is exact, so a grey image warps to the same bits
+// as its RGBA form. Loops over the channels of plain floats with no branch between the loads
+// and the store: the form GCC 12's SLP vectoriser turns into one SSE2 register per texel
+// (the same arithmetic on glm::vec4 values, or with the choice of `empty` folded into the
+// store, stays scalar).
+template <int kChannels>
 inline void filterPixel(const float* __restrict c00, const float* __restrict c10,
                         const float* __restrict c01, const float* __restrict c11, float tx,
-                        float ty, const float* __restrict empty, float* __restrict out) {
-  float s[4];
-  for (int c = 0; c < 4; ++c) {
+                        float ty, const float* __restrict empty, const float* __restrict tint,
+                        float* __restrict out) {
+  float s[kChannels];
+  for (int c = 0; c < kChannels; ++c) {
     const float upper = c00[c] + tx * (c10[c] - c00[c]);
     const float lower = c01[c] + tx * (c11[c] - c01[c]);
     s[c] = upper + ty * (lower - upper);
   }
-  const float transmitted = 1.0f - s[3];
-  for (int c = 0; c < 4; ++c) out[c] = s[c] + transmitted * empty[c];
-  if (!(s[3] > 0.0f))
+  float rgba[4];
+  if constexpr (kChannels == 4) {
+    for (int c = 0; c < 4; ++c) rgba[c] = s[c];
+  } else {
+    for (int c = 0; c < 3; ++c) rgba[c] = tint[c] * s[0];
+    rgba[3] = s[1];
+  }
+  const float transmitted = 1.0f - rgba[3];
+  for (int c = 0; c < 4; ++c) out[c] = rgba[c] + transmitted * empty[c];
+  if (!(rgba[3] > 0.0f))
     for (int c = 0; c < 4; ++c) out[c] = empty[c];
 }
 
@@ -106,14 +121,16 @@ inline void filterPixel(const float* __restrict c00, const float* __restrict c10
 // through the same float operations in the same order whether the vector body or the scalar
 // tail of a loop handles it (no -ffast-math), so a pixel does not depend on where its row,
 // run or block starts.
+template <int kChannels>
 void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
              const glm::vec3& background) {
   const glm::dmat3& m = part.intermediateFromScreen;
   const IntermediateImage& image = *part.image;
+  const glm::vec3 tint = image.tint();
   const glm::dvec3 rowOrigin = m[1] * y + m[2];  // h at x = 0
   const glm::dvec3 step = m[0];                  // dh / dx
   const glm::vec4 empty(background, 0.0f);
-  glm::vec4 edge[4];
+  float edge[4 * kChannels];
   const unsigned lastCellX = static_cast<unsigned>(image.width() - 1);
   const unsigned lastCellY = static_cast<unsigned>(image.height() - 1);
   alignas(16) float weightX[kAnchorPixels], weightY[kAnchorPixels];
@@ -173,16 +190,16 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
       // Texels (cx, cy), (cx + 1, cy) at top[0], top[1] and (cx, cy + 1), (cx + 1, cy + 1)
       // at bottom[0], bottom[1]: in the image when 0 <= cx < w - 1 and 0 <= cy < h - 1.
       const int cx = x0 + cellX[k], cy = y0 + cellY[k];
-      const glm::vec4 *top = edge, *bottom = edge + 2;
+      const float *top = edge, *bottom = edge + 2 * kChannels;
       if (static_cast<unsigned>(cx) < lastCellX && static_cast<unsigned>(cy) < lastCellY) {
-        top = image.row(cy) + cx;
-        bottom = image.row(cy + 1) + cx;
+        top = image.rowData(cy) + static_cast<size_t>(cx) * kChannels;
+        bottom = image.rowData(cy + 1) + static_cast<size_t>(cx) * kChannels;
       } else {
-        edgeTexels(image, cx, cy, edge);
+        edgeTexels<kChannels>(image, cx, cy, edge);
       }
-      filterPixel(glm::value_ptr(top[0]), glm::value_ptr(top[1]), glm::value_ptr(bottom[0]),
-                  glm::value_ptr(bottom[1]), weightX[k], weightY[k], glm::value_ptr(empty),
-                  glm::value_ptr(out[k]));
+      filterPixel<kChannels>(top, top + kChannels, bottom, bottom + kChannels, weightX[k],
+                             weightY[k], glm::value_ptr(empty), glm::value_ptr(tint),
+                             glm::value_ptr(out[k]));
     }
     px += n;
   }
@@ -370,7 +387,10 @@ int64_t warpRow(const WarpJob& job, int py) {
       return;
     }
     std::fill(row + begin, row + first, empty);
-    warpRun(*p, y, first, last, row, job.background);
+    if (p->image->layout() == PixelLayout::kLuminanceAlpha)
+      warpRun<2>(*p, y, first, last, row, job.background);
+    else
+      warpRun<4>(*p, y, first, last, row, job.background);
     std::fill(row + last, row + end, empty);
     sampled += last - first;
   });

@@ -19,7 +19,10 @@
 // position is off by at most kWarpPositionErrorPx = 2^-15 intermediate pixels, so a channel
 // differs by at most warpChannelErrorBound(): with texel values in [0, 1] and a background
 // channel b, (1 + b) (2^-14 + 2^-20) <= 1.3e-4 on a white background, 1/30 of an 8-bit step.
-// tests/unit/compositor/screen_warp_test.cpp measures it against a double oracle.
+// tests/unit/compositor/screen_warp_test.cpp measures it against a double oracle. A
+// luminance-alpha image is filtered on its two channels and expanded to (tint l, a) before
+// compositing: one more float rounding (under 2^-24 maxTexel, inside the 2^-20 allowance);
+// with a white tint (grey) the result is bit-identical to warping its RGBA form.
 //
 // Work: per screen row, only the pixels whose centres can reach the intermediate image
 // (coveredRunOfRow) are sampled; for split views the row is cut into runs of one part each

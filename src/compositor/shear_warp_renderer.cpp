@@ -119,6 +119,15 @@ int ShearWarpRenderer::builtAxes() const {
       std::count_if(mAxes.begin(), mAxes.end(), [](const auto& a) { return a != nullptr; }));
 }
 
+PixelLayout ShearWarpRenderer::intermediateLayout(const CompositeOptions& options) const {
+  return options.luminance && mTable->oneHue ? PixelLayout::kLuminanceAlpha : PixelLayout::kRgba;
+}
+
+glm::vec3 ShearWarpRenderer::intermediateTint(const CompositeOptions& options) const {
+  return intermediateLayout(options) == PixelLayout::kLuminanceAlpha ? mTable->tint
+                                                                     : glm::vec3(1.0f);
+}
+
 void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOptions& options,
                                       IntermediateImage& image, int first, int last,
                                       CompositeStats* stats) const {
@@ -126,6 +135,7 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   SW_CHECK(classified != nullptr);
   SW_CHECK_EQ(image.width(), f.imageWidth);
   SW_CHECK_EQ(image.height(), f.imageHeight);
+  SW_CHECK(image.layout() == intermediateLayout(options));
   SW_CHECK(first >= 0 && first <= last && last <= f.imageHeight);
   CompositeStats local;
   const TfTable& table = *mTable;
@@ -186,6 +196,12 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   int64_t runsRead = 0;
   const bool simd = options.simd && bilinear && spanKernelAvailable();
   const bool grey = table.grey;
+  // Luminance-alpha: one float of intensity (the entry's colour in the hue channel, which
+  // for a grey table is red) and alpha per pixel, accumulated exactly as RGBA accumulates
+  // that channel.
+  const bool luminance = image.layout() == PixelLayout::kLuminanceAlpha;
+  const int channels = image.channels();
+  const int hue = luminance ? table.hueChannel : 0;
   const double q = f.quality;
 
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
@@ -234,11 +250,11 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
         }
       }
       ++local.sliceRows;
-      glm::vec4* out = image.row(first + r);
+      float* out = image.rowData(first + r);
       int* links = nextOpen + static_cast<size_t>(r) * stride;
       const size_t rowAt = static_cast<size_t>(r) * static_cast<size_t>(width);
       const float* rowExponent = rayExponent + rowAt;
-      SpanRow span{reinterpret_cast<float*>(out),
+      SpanRow span{out,
                    links,
                    rayBin + rowAt,
                    rayDelta + rowAt,
@@ -253,7 +269,9 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
                    table.entries.data(),
                    mOpacity->entries(),
                    threshold,
-                   grey};
+                   grey || luminance,
+                   luminance,
+                   hue};
       const auto findOpen = [links](int x) { return firstOpenAtOrAfter(links, x); };
       int64_t visited = 0;
       const CellRun* runsEnd = classified->runsEnd(kOriginal, j0);
@@ -282,7 +300,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
             if (x > x1) break;
           }
           ++processed;
-          glm::vec4& pixel = out[x];
+          float* pixel = out + static_cast<size_t>(x) * static_cast<size_t>(channels);
+          float& pixelAlpha = pixel[channels - 1];
           const double iFloat =
               std::clamp((x + 0.5 - uOrigin) * inverseScale, static_cast<double>(run->begin),
                          static_cast<double>(run->end));
@@ -310,12 +329,16 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
               unitWeight && bin >= 0
                   ? 1.0f - transparencyFromBin(span.bins[bin + index], span.rayDelta[x])
                   : opacityFromLogTransparency(rowExponent[x] * sliceWeight * logT);
-          const float weight = (1.0f - pixel.a) * alpha;
-          pixel.r += weight * entry.red;
-          pixel.g += weight * entry.green;
-          pixel.b += weight * entry.blue;
-          pixel.a += weight;
-          if (pixel.a >= threshold) links[x] = x + 1;
+          const float weight = (1.0f - pixelAlpha) * alpha;
+          if (luminance) {
+            pixel[0] += weight * (hue == 0 ? entry.red : hue == 1 ? entry.green : entry.blue);
+          } else {
+            pixel[0] += weight * entry.red;
+            pixel[1] += weight * entry.green;
+            pixel[2] += weight * entry.blue;
+          }
+          pixelAlpha += weight;
+          if (pixelAlpha >= threshold) links[x] = x + 1;
         }
         visited += x1 - x0 + 1;
         local.skippedOpaque += x1 - x0 + 1 - processed;

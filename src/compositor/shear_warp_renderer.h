@@ -40,6 +40,10 @@ struct CompositeOptions {
   // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
   // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
   bool simd = true;
+  // Composite two channels (luminance, opacity) instead of four when the transfer function
+  // has one hue (TfTable::oneHue; docs/performance.md, "the luminance path"); false: RGBA
+  // always, the luminance path's oracle.
+  bool luminance = true;
   // Index-space half-space n . X + d >= 0 outside which nothing is composited (near plane;
   // see camera_matrices.h compositeHalfSpace). Unset: no such limit.
   std::optional<glm::dvec4> halfSpace;
@@ -97,16 +101,23 @@ class ShearWarpRenderer {
   // tables for its ray lengths. Not thread-safe against itself; call before compositeRows.
   const ClassifiedVolume& prepare(const Factorization& f);
 
+  // The layout compositeRows writes with these options: luminance-alpha for a one-hue
+  // transfer function unless options.luminance is off, else RGBA; and the tint the image
+  // carries (white for RGBA).
+  PixelLayout intermediateLayout(const CompositeOptions& options) const;
+  glm::vec3 intermediateTint(const CompositeOptions& options) const;
+
   // Composites intermediate rows [first, last) into `image` (sized f.imageWidth x
-  // f.imageHeight and cleared by the caller). Thread-safe for disjoint row ranges.
+  // f.imageHeight in intermediateLayout(options) and cleared by the caller). Thread-safe for
+  // disjoint row ranges.
   void compositeRows(const Factorization& f, const CompositeOptions& options,
                      IntermediateImage& image, int first, int last, CompositeStats* stats) const;
 
   size_t classifiedMemoryBytes() const;
   int builtAxes() const;
   // Colour channels classification gathers per sample: 1 when the transfer function is grey
-  // (r == g == b everywhere: the kernel reads one channel), 3 otherwise.
-  int classifiedColourChannels() const { return mTable->grey ? 1 : 3; }
+  // or of one hue (the kernel reads one channel), 3 otherwise.
+  int classifiedColourChannels() const { return mTable->grey || mTable->oneHue ? 1 : 3; }
   // Entries of the transfer-function table (sized to the volume's sample type).
   int tableEntries() const { return mTable->size; }
   const volume::Volume& volume() const { return mVolume; }

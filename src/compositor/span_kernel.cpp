@@ -30,11 +30,54 @@ __attribute__((target("avx2,fma"))) inline void pickCorners(const uint16_t* samp
                                                 _mm256_permutevar8x32_epi32(high8, next), upper1));
 }
 
-// Lane k of every vector holds pixel x + kLane[k]: the order the 4x8 transpose of eight RGBA
-// pixels produces, so the pixels need no further shuffling.
+// Eight RGBA pixels at px to four 8-lane channels (lane order LaneOrder<false>), composited
+// with weight (1 - a) alpha on the active lanes, and back; the new alphas are left in `a`.
+__attribute__((target("avx2,fma"), always_inline)) inline void compositeRgba(
+    float* px, __m256 red, __m256 green, __m256 blue, __m256 alpha, __m256i active, __m256& a) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 p01 = _mm256_loadu_ps(px), p23 = _mm256_loadu_ps(px + 8);
+  const __m256 p45 = _mm256_loadu_ps(px + 16), p67 = _mm256_loadu_ps(px + 24);
+  const __m256 u0 = _mm256_unpacklo_ps(p01, p23), u1 = _mm256_unpackhi_ps(p01, p23);
+  const __m256 u2 = _mm256_unpacklo_ps(p45, p67), u3 = _mm256_unpackhi_ps(p45, p67);
+  __m256 r = _mm256_shuffle_ps(u0, u2, 0x44), g = _mm256_shuffle_ps(u0, u2, 0xEE);
+  __m256 b = _mm256_shuffle_ps(u1, u3, 0x44);
+  a = _mm256_shuffle_ps(u1, u3, 0xEE);
+  // Inactive lanes get weight 0, which leaves their pixel's four floats exactly as they are.
+  const __m256 weight =
+      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
+  r = _mm256_fmadd_ps(weight, red, r);
+  g = _mm256_fmadd_ps(weight, green, g);
+  b = _mm256_fmadd_ps(weight, blue, b);
+  a = _mm256_add_ps(a, weight);
+  const __m256 v0 = _mm256_unpacklo_ps(r, g), v1 = _mm256_unpackhi_ps(r, g);
+  const __m256 v2 = _mm256_unpacklo_ps(b, a), v3 = _mm256_unpackhi_ps(b, a);
+  _mm256_storeu_ps(px, _mm256_shuffle_ps(v0, v2, 0x44));
+  _mm256_storeu_ps(px + 8, _mm256_shuffle_ps(v0, v2, 0xEE));
+  _mm256_storeu_ps(px + 16, _mm256_shuffle_ps(v1, v3, 0x44));
+  _mm256_storeu_ps(px + 24, _mm256_shuffle_ps(v1, v3, 0xEE));
+}
+
+// Lane k of every vector holds pixel x + kLane[k]: the order in which de-interleaving eight
+// pixels leaves them (the 4x8 transpose of RGBA pixels, the even/odd split of luminance-alpha
+// pairs), so the pixels need no further shuffling. Every lane does the same arithmetic, so
+// the order changes nothing in the result.
+template <bool kLuminance>
+struct LaneOrder;
+template <>
+struct LaneOrder<false> {
+  static constexpr int kLane[8] = {0, 2, 4, 6, 1, 3, 5, 7};
+};
+template <>
+struct LaneOrder<true> {
+  static constexpr int kLane[8] = {0, 1, 4, 5, 2, 3, 6, 7};
+};
+
+template <bool kLuminance>
 __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
                                                                              int x, int last) {
-  const __m256i laneOrder = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
+  const __m256i laneOrder = _mm256_setr_epi32(kLane[0], kLane[1], kLane[2], kLane[3], kLane[4],
+                                              kLane[5], kLane[6], kLane[7]);
   // Lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
   const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(x), laneOrder);
   const __m256i links = _mm256_permutevar8x32_epi32(
@@ -99,9 +142,7 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   // Classification and opacity correction.
   const float* colours = reinterpret_cast<const float*>(row.colours);
   const __m256i colourAt = _mm256_slli_epi32(index, 2);
-  const __m256 red = _mm256_i32gather_ps(colours, colourAt, 4);
-  const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
-  const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
+  const __m256 red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
   // Each bin entry (T0, L0) is one 64-bit gather; the two gathers take lanes (0, 1, 4, 5)
   // and (2, 3, 6, 7) so that de-interleaving leaves T0 and L0 in lane order.
   const long long* bins = reinterpret_cast<const long long*>(row.bins);
@@ -117,35 +158,32 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   __m256 p = _mm256_fmadd_ps(xs, _mm256_set1_ps(1.0f / 6.0f), _mm256_set1_ps(0.5f));
   p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
   p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
+
   const __m256 one = _mm256_set1_ps(1.0f);
   const __m256 alpha = _mm256_sub_ps(one, _mm256_mul_ps(t0, p));
-
-  // Eight RGBA pixels to four 8-lane channels (lane order kLane), composite, and back.
-  float* px = row.pixels + 4 * static_cast<int64_t>(x);
-  const __m256 p01 = _mm256_loadu_ps(px), p23 = _mm256_loadu_ps(px + 8);
-  const __m256 p45 = _mm256_loadu_ps(px + 16), p67 = _mm256_loadu_ps(px + 24);
-  const __m256 u0 = _mm256_unpacklo_ps(p01, p23), u1 = _mm256_unpackhi_ps(p01, p23);
-  const __m256 u2 = _mm256_unpacklo_ps(p45, p67), u3 = _mm256_unpackhi_ps(p45, p67);
-  __m256 r = _mm256_shuffle_ps(u0, u2, 0x44), g = _mm256_shuffle_ps(u0, u2, 0xEE);
-  __m256 b = _mm256_shuffle_ps(u1, u3, 0x44), a = _mm256_shuffle_ps(u1, u3, 0xEE);
-  // Inactive lanes get weight 0, which leaves their pixel's four floats exactly as they are.
-  const __m256 weight =
-      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
-  r = _mm256_fmadd_ps(weight, red, r);
-  g = _mm256_fmadd_ps(weight, green, g);
-  b = _mm256_fmadd_ps(weight, blue, b);
-  a = _mm256_add_ps(a, weight);
-  const __m256 v0 = _mm256_unpacklo_ps(r, g), v1 = _mm256_unpackhi_ps(r, g);
-  const __m256 v2 = _mm256_unpacklo_ps(b, a), v3 = _mm256_unpackhi_ps(b, a);
-  _mm256_storeu_ps(px, _mm256_shuffle_ps(v0, v2, 0x44));
-  _mm256_storeu_ps(px + 8, _mm256_shuffle_ps(v0, v2, 0xEE));
-  _mm256_storeu_ps(px + 16, _mm256_shuffle_ps(v1, v3, 0x44));
-  _mm256_storeu_ps(px + 24, _mm256_shuffle_ps(v1, v3, 0xEE));
+  __m256 a;
+  if constexpr (kLuminance) {
+    // Eight (l, a) pairs to two 8-lane channels (lane order kLane), composite, and back;
+    // inactive lanes get weight 0 and keep their two floats exactly.
+    float* px = row.pixels + 2 * static_cast<int64_t>(x);
+    const __m256 p03 = _mm256_loadu_ps(px), p47 = _mm256_loadu_ps(px + 8);
+    __m256 l = _mm256_shuffle_ps(p03, p47, 0x88);
+    a = _mm256_shuffle_ps(p03, p47, 0xDD);
+    const __m256 weight =
+        _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
+    l = _mm256_fmadd_ps(weight, red, l);
+    a = _mm256_add_ps(a, weight);
+    _mm256_storeu_ps(px, _mm256_unpacklo_ps(l, a));
+    _mm256_storeu_ps(px + 8, _mm256_unpackhi_ps(l, a));
+  } else {
+    const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
+    const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
+    compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active, a);
+  }
 
   // Early termination: finished pixels link to their right neighbour.
   unsigned finished = activeBits & static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(
                                        a, _mm256_set1_ps(row.threshold), _CMP_GE_OQ)));
-  static constexpr int kLane[8] = {0, 2, 4, 6, 1, 3, 5, 7};
   while (finished != 0) {
     const int k = __builtin_ctz(finished);
     finished &= finished - 1;
@@ -157,7 +195,8 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
 __attribute__((target("avx2,fma"))) int compositeSpans(const SpanRow& row, int x, int last,
                                                        int width, int64_t& taken) {
   while (x <= last && x + 7 < width) {
-    const int count = compositeChunk(row, x, last);
+    const int count =
+        row.luminance ? compositeChunk<true>(row, x, last) : compositeChunk<false>(row, x, last);
     if (count < 0) return x;
     taken += count;
     x = firstOpenAtOrAfter(row.links, x + 8);

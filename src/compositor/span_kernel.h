@@ -30,7 +30,7 @@
 namespace sw::compositor {
 
 struct SpanRow {
-  float* pixels;          // the intermediate row, RGBA
+  float* pixels;          // the intermediate row, RGBA or luminance-alpha (`luminance`)
   int* links;             // the row's opaque-pixel links
   const int32_t* rayBin;  // per pixel: offset of its ray's bin in the flat bin table, or -1
   const float* rayDelta;  // per pixel: e / c_b - 1
@@ -43,7 +43,9 @@ struct SpanRow {
   const TfEntry* colours;
   const OpacityEntry* bins;
   float threshold;
-  bool grey;  // r == g == b in every table entry: one colour gather instead of three
+  bool grey;       // r == g == b in every table entry: one colour gather instead of three
+  bool luminance;  // pixels are (l, a) pairs accumulating the entries' channel `hue`
+  int hue;         // 0, 1, 2: the channel a luminance row reads
 };
 
 // Whether this CPU runs the kernel (AVX2 and FMA); false on every other architecture.

@@ -33,7 +33,9 @@ precision highp float;
 precision highp int;
 precision highp sampler2D;
 
-uniform sampler2D uImage;       // RGBA32F, texel (x, y) = intermediate pixel (x, y)
+uniform sampler2D uImage;       // RGBA32F or RG32F, texel (x, y) = intermediate pixel (x, y)
+uniform bool uLuminance;        // RG32F: (l, a), expanded to (uTint l, a) after filtering
+uniform vec3 uTint;
 uniform ivec4 uWindow;          // texels [x0, x1) x [y0, y1) are valid, zero outside
 uniform vec2 uImageSize;        // intermediate image width and height in pixels
 uniform vec2 uPixelReference;   // screen point the matrices are relative to
@@ -99,6 +101,7 @@ void main() {
   vec4 top = c00 + tx * (c10 - c00);
   vec4 bottom = c01 + tx * (c11 - c01);
   vec4 s = top + ty * (bottom - top);
+  if (uLuminance) s = vec4(uTint * s.r, s.g);
   fragColor = s.a > 0.0 ? vec4(s.rgb + (1.0 - s.a) * uBackground, s.a) : empty;
 }
 )";
@@ -211,6 +214,8 @@ GlWarp::GlWarp(EglContext& context, const GlWarpOptions& options)
   mUniforms.rayFromOffset = uniform("uRayFromOffset");
   mUniforms.rayWFromOffset = uniform("uRayWFromOffset");
   mUniforms.spacing = uniform("uSpacing");
+  mUniforms.luminance = uniform("uLuminance");
+  mUniforms.tint = uniform("uTint");
   glGenVertexArrays(1, &mVertexArray);
   glGenFramebuffers(1, &mFramebuffer);
   glGenRenderbuffers(1, &mColorBuffer);
@@ -247,7 +252,7 @@ void GlWarp::deleteObjects() noexcept {
 }
 
 std::string GlWarp::description() const {
-  return std::string("RGBA32F textures (texelFetch bilinear), ") +
+  return std::string("RGBA32F / RG32F textures (texelFetch bilinear), ") +
          (mFloatTarget ? "RGBA32F colour buffer"
                        : "RGBA8 colour buffer (8-bit output: " +
                              std::string(mOptions.floatTarget ? "no GL_EXT_color_buffer_float"
@@ -288,7 +293,11 @@ bool GlWarp::upload(size_t part, const compositor::IntermediateImage& image,
                     const compositor::PixelWindow& window) {
   if (mTextures.size() <= part) mTextures.resize(part + 1);
   Texture& t = mTextures[part];
-  if (image.width() > t.width || image.height() > t.height) {
+  // A luminance-alpha image uploads its two floats per pixel as they are (RG32F): half the
+  // bytes of RGBA32F; the shader expands them.
+  const bool luminance = image.layout() == compositor::PixelLayout::kLuminanceAlpha;
+  const unsigned internalFormat = luminance ? GL_RG32F : GL_RGBA32F;
+  if (image.width() > t.width || image.height() > t.height || internalFormat != t.format) {
     const int limit = mContext.maxTextureSize();
     if (image.width() > limit || image.height() > limit) {
       mError = "glTexStorage2D: the intermediate image " + std::to_string(image.width()) + "x" +
@@ -296,13 +305,16 @@ bool GlWarp::upload(size_t part, const compositor::IntermediateImage& image,
                std::to_string(limit) + " (lower --quality)";
       return false;
     }
-    const int width = std::min(limit, std::max(t.width, roundUp(image.width(), kTextureStep)));
-    const int height = std::min(limit, std::max(t.height, roundUp(image.height(), kTextureStep)));
+    const bool sameFormat = internalFormat == t.format;
+    const int width = std::min(
+        limit, std::max(sameFormat ? t.width : 0, roundUp(image.width(), kTextureStep)));
+    const int height = std::min(
+        limit, std::max(sameFormat ? t.height : 0, roundUp(image.height(), kTextureStep)));
     if (t.name != 0) glDeleteTextures(1, &t.name);
     glGenTextures(1, &t.name);
     glBindTexture(GL_TEXTURE_2D, t.name);
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, width, height);
-    // NEAREST, one level: an RGBA32F texture with a LINEAR filter is incomplete in GLES 3
+    glTexStorage2D(GL_TEXTURE_2D, 1, internalFormat, width, height);
+    // NEAREST, one level: a float texture with a LINEAR filter is incomplete in GLES 3
     // (texelFetch would then read (0, 0, 0, 1)); the shader filters by itself.
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -314,6 +326,7 @@ bool GlWarp::upload(size_t part, const compositor::IntermediateImage& image,
     }
     t.width = width;
     t.height = height;
+    t.format = internalFormat;
     ++mTimings.texturesAllocated;
   } else {
     glBindTexture(GL_TEXTURE_2D, t.name);
@@ -322,9 +335,11 @@ bool GlWarp::upload(size_t part, const compositor::IntermediateImage& image,
   glPixelStorei(GL_UNPACK_ROW_LENGTH, image.width());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   const int width = window.x1 - window.x0, height = window.y1 - window.y0;
-  glTexSubImage2D(GL_TEXTURE_2D, 0, window.x0, window.y0, width, height, GL_RGBA, GL_FLOAT,
-                  image.row(window.y0) + window.x0);
-  mTimings.uploadedBytes += static_cast<int64_t>(width) * height * 16;
+  glTexSubImage2D(GL_TEXTURE_2D, 0, window.x0, window.y0, width, height,
+                  luminance ? GL_RG : GL_RGBA, GL_FLOAT,
+                  image.rowData(window.y0) + static_cast<size_t>(window.x0) * image.channels());
+  mTimings.uploadedBytes +=
+      static_cast<int64_t>(width) * height * image.channels() * static_cast<int64_t>(sizeof(float));
   return check("glTexSubImage2D");
 }
 
@@ -435,6 +450,10 @@ bool GlWarp::warp(const compositor::ViewPlan& plan,
     const glm::dmat3 m = glm::inverse(f.screenFromIntermediate) * fromOffset;
     // h.z = 1 at the reference pixel where it is in front of the eye.
     setMatrix(mUniforms.intermediateFromOffset, normalised(m, m[2].z > 0.0 ? m[2].z : maxAbs(m)));
+    const bool luminance = images[p].layout() == compositor::PixelLayout::kLuminanceAlpha;
+    glUniform1i(mUniforms.luminance, luminance ? 1 : 0);
+    const glm::vec3 tint = luminance ? images[p].tint() : glm::vec3(1.0f);
+    glUniform3f(mUniforms.tint, tint.r, tint.g, tint.b);
     glBindTexture(GL_TEXTURE_2D, mTextures[p].name);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }

@@ -23,7 +23,9 @@
 // Formats: RGBA32F textures, so the GPU sees exactly the compositor's float image (RGBA16F
 // would halve the upload but round each channel to 11 bits, 5e-4 relative, and differ from
 // the CPU warp; GLES 3 cannot filter RGBA32F linearly without OES_texture_float_linear,
-// which the texelFetch bilinear does not need). Output RGBA32F where EXT_color_buffer_float
+// which the texelFetch bilinear does not need). A luminance-alpha image (intermediate_image.h)
+// uploads as RG32F, half the bytes, and the shader expands the filtered (l, a) to
+// (tint l, a) as the CPU warp does. Output RGBA32F where EXT_color_buffer_float
 // allows rendering to it, read back as float with no conversion; otherwise RGBA8, whose
 // readback is quantised to 1/255 and clamped to [0, 1].
 //
@@ -104,6 +106,7 @@ class GlWarp {
   struct Texture {
     unsigned name = 0;
     int width = 0, height = 0;  // allocated size, at least the image's
+    unsigned format = 0;        // GL_RGBA32F or GL_RG32F (the image's layout)
   };
   bool check(const char* call);
   bool ensureTarget(int width, int height);
@@ -124,7 +127,7 @@ class GlWarp {
   struct Uniforms {
     int image = -1, window = -1, imageSize = -1, pixelReference = -1;
     int intermediateFromOffset = -1, background = -1, select = -1, pyramidMask = -1;
-    int rayFromOffset = -1, rayWFromOffset = -1, spacing = -1;
+    int rayFromOffset = -1, rayWFromOffset = -1, spacing = -1, luminance = -1, tint = -1;
   } mUniforms;
 };
 

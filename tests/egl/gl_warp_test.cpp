@@ -84,12 +84,19 @@ struct Scene {
   volume::TransferFunction tf;
   compositor::ShearWarpRenderer renderer;
   compositor::ShearWarpRenderer anisotropicRenderer;
+  // One-hue transfer functions, composited as luminance-alpha (grey, and orange).
+  volume::TransferFunction greyTf, tintedTf;
+  compositor::ShearWarpRenderer greyRenderer, tintedRenderer;
   Scene()
       : volume(volume::loadVolume("synthetic:engine:64x64x28", {})),
         anisotropic(withSpacing(volume, {1.0, 1.0, 2.5})),
         tf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9")),
         renderer(volume, tf),
-        anisotropicRenderer(anisotropic, tf) {}
+        anisotropicRenderer(anisotropic, tf),
+        greyTf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:0.7:0.7:0.7:0.3,1:1:1:1:0.9")),
+        tintedTf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:0.6:0.3:0.06:0.3,1:1:0.5:0.1:0.9")),
+        greyRenderer(volume, greyTf),
+        tintedRenderer(volume, tintedTf) {}
 };
 
 Scene& scene() {
@@ -101,6 +108,21 @@ struct Frame {
   FrameResult result;
   FrameBuffers buffers;  // intermediate images, and screen = the CPU warp
 };
+
+Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& camera,
+                 int width, int height, double quality, const glm::dvec3& background,
+                 bool luminance = true) {
+  FrameSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.quality = quality;
+  settings.background = background;
+  settings.threads = 0;
+  settings.options.luminance = luminance;
+  Frame frame;
+  frame.result = compositor::renderFrame(renderer, camera, settings, frame.buffers);
+  return frame;
+}
 
 Frame render(const CameraSpec& camera, int width, int height, double quality,
              const glm::dvec3& background, bool anisotropic = false) {
@@ -284,6 +306,50 @@ TEST_F(GlWarpTest, MatchesCpuWarpForEveryKindOfView) {
     float alpha = 0.0f;
     for (const glm::vec4& p : out.pixels()) alpha = std::max(alpha, p.a);
     EXPECT_GT(alpha, 0.2f) << v.name;
+  }
+}
+
+// A one-hue transfer function gives luminance-alpha images (intermediate_image.h): uploaded
+// as RG32F, half the bytes of the same frame in RGBA, and expanded with the tint by the
+// shader as by the CPU warp, to the same tolerance.
+TEST_F(GlWarpTest, LuminanceAlphaImagesMatchTheCpuWarpWithHalfTheUpload) {
+  GlWarp warp(*mContext);
+  for (compositor::ShearWarpRenderer* renderer :
+       {&scene().greyRenderer, &scene().tintedRenderer}) {
+    const bool grey = renderer == &scene().greyRenderer;
+    for (const ViewCase& v : viewCases()) {
+      if (v.anisotropic) continue;
+      const std::string name = std::string(v.name) + (grey ? "/grey" : "/tinted");
+      const Frame frame = renderWith(*renderer, v.camera, v.width, v.height, v.quality, v.background);
+      for (const IntermediateImage& image : frame.buffers.intermediate) {
+        ASSERT_EQ(image.layout(), compositor::PixelLayout::kLuminanceAlpha) << name;
+        EXPECT_EQ(image.tint(), grey ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.5f, 0.1f)) << name;
+      }
+      Image out(v.width, v.height);
+      ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, v.background, out))
+          << warp.error();
+      const int64_t luminanceBytes = warp.timings().uploadedBytes;
+      expectMatches(name, frame.result.plan, out, frame.buffers.screen, kTolerance);
+      // A picture, and (on black) in its hue.
+      float red = 0.0f, blue = 0.0f, alpha = 0.0f;
+      for (const glm::vec4& p : out.pixels()) {
+        red = std::max(red, p.r);
+        blue = std::max(blue, p.b);
+        alpha = std::max(alpha, p.a);
+      }
+      EXPECT_GT(alpha, 0.2f) << name;
+      if (!grey && v.background == glm::dvec3(0.0)) {
+        EXPECT_LT(blue, 0.25f * red) << name;
+      }
+
+      const Frame rgba =
+          renderWith(*renderer, v.camera, v.width, v.height, v.quality, v.background, false);
+      ASSERT_EQ(rgba.buffers.intermediate.at(0).layout(), compositor::PixelLayout::kRgba);
+      Image outRgba(v.width, v.height);
+      ASSERT_TRUE(warp.warp(rgba.result.plan, rgba.buffers.intermediate, v.background, outRgba));
+      EXPECT_EQ(2 * luminanceBytes, warp.timings().uploadedBytes) << name;
+      expectMatches(name + " vs rgba", frame.result.plan, out, outRgba, kTolerance);
+    }
   }
 }
 

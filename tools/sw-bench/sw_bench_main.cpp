@@ -63,6 +63,7 @@ struct Settings {
   double orthoHeight = 1.5;
   double quality = 1.0;
   double earlyTermination = 0.99;
+  bool luminance = true;  // luminance-alpha intermediate images for a one-hue TF
   int threads = 1;          // 0: all cores
   int referenceEvery = 10;  // 0: no reference frames
   bool volpack = true;
@@ -183,6 +184,7 @@ struct Bench {
     frameSettings.height = s.height;
     frameSettings.quality = s.quality;
     frameSettings.options.earlyTermination = static_cast<float>(s.earlyTermination);
+    frameSettings.options.luminance = s.luminance;
     frameSettings.threads = s.threads;
   }
 };
@@ -323,6 +325,8 @@ nlohmann::json resultJson(const Bench& b) {
       {"ortho_height", s.orthoHeight},
       {"quality", s.quality},
       {"early_termination", s.earlyTermination},
+      {"intermediate_layout",
+       sw::compositor::pixelLayoutName(b.renderer.intermediateLayout(b.frameSettings.options))},
       {"threads", s.threads},
       {"threads_used", resolveThreads(s.threads)},
       {"frame_order", order},
@@ -431,6 +435,9 @@ int main(int argc, char** argv) {
                  "shear-warp compositing threads (default 1; 0: all cores); VolPack has one");
   app.add_option("--reference-every", s.referenceEvery,
                  "ray cast every Nth frame for the PSNR (default 10; 0: none)");
+  std::string luminance = "auto";
+  app.add_option("--luminance", luminance,
+                 "luminance-alpha intermediate images for a one-hue TF: auto (default) | off");
   app.add_flag("--no-volpack", noVolpack, "skip VolPack");
   app.add_flag("--vtk", s.vtk,
                "also VTK's fixed-point CPU ray caster (python3-vtk9 and Xvfb; skipped with a "
@@ -449,6 +456,9 @@ int main(int argc, char** argv) {
     s.width = static_cast<int>(w);
     s.height = static_cast<int>(h);
     s.volpack = !noVolpack;
+    if (luminance != "auto" && luminance != "off")
+      sw::fail("--luminance", "expected auto or off, got '" + luminance + "'");
+    s.luminance = luminance == "auto";
     if (s.frames < 1) sw::fail("--frames", "at least one frame");
     if (s.threads < 0) sw::fail("--threads", "must be 0 (all cores) or a positive count");
     if (s.vtkThreads < -1) sw::fail("--vtk-threads", "must be 0 (all cores) or a positive count");

@@ -84,6 +84,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
       settings.interp == "nearest" ? swc::Interpolation::kNearest : swc::Interpolation::kBilinear;
   frame.options.earlyTermination = static_cast<float>(settings.earlyTermination);
   frame.options.opacityCorrection = settings.opacityCorrection;
+  frame.options.luminance = settings.luminance;
   frame.background = settings.rayCast.background;
   frame.threads = settings.threads;
   swc::FrameBuffers buffers;
@@ -132,6 +133,12 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                   {"warped_pixels", r.warpedPixels},
                   {"classified_axes", renderer.builtAxes()},
                   {"classified_colour_channels", renderer.classifiedColourChannels()},
+                  {"intermediate_layout",
+                   swc::pixelLayoutName(renderer.intermediateLayout(frame.options))},
+                  {"intermediate_tint",
+                   {renderer.intermediateTint(frame.options).r,
+                    renderer.intermediateTint(frame.options).g,
+                    renderer.intermediateTint(frame.options).b}},
                   {"transfer_function_table_entries", renderer.tableEntries()},
                   {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
                   {"plan_ms", r.planMs},

@@ -63,6 +63,10 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   std::string opacityCorrection = "on";
   app.add_option("--opacity-correction", opacityCorrection,
                  "shear-warp: per-ray opacity correction on | off (default on)");
+  std::string luminance = "auto";
+  app.add_option("--luminance", luminance,
+                 "shear-warp: composite luminance + opacity when the TF has one hue: auto "
+                 "(default) | off (always RGBA)");
   app.add_option("--background", background, "background colour R,G,B in [0,1] (default 0,0,0)");
   app.add_option("--step", settings.rayCast.step,
                  "raycast: fixed step in voxels (default 0: per ray, halved until 8-bit stable)");
@@ -142,6 +146,9 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   if (opacityCorrection != "on" && opacityCorrection != "off")
     fail("--opacity-correction", "expected on or off, got '" + opacityCorrection + "'");
   settings.opacityCorrection = opacityCorrection == "on";
+  if (luminance != "auto" && luminance != "off")
+    fail("--luminance", "expected auto or off, got '" + luminance + "'");
+  settings.luminance = luminance == "auto";
   if (settings.interp != "nearest" && settings.interp != "bilinear")
     fail("--interp", "expected nearest or bilinear, got '" + settings.interp + "'");
   if (!background.empty()) {

@@ -27,6 +27,7 @@ struct RenderSettings {
   std::string interp = "bilinear";
   double earlyTermination = 0.99;
   bool opacityCorrection = true;
+  bool luminance = true;  // luminance-alpha intermediate images for a one-hue TF
   reference::RayCastOptions rayCast;
   std::string out;
   std::string outFloat;

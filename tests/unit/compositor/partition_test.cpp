@@ -83,7 +83,7 @@ void expectPartitionInvariance(const std::string& name, const Volume& vol,
   for (size_t part = 0; part < plan.parts.size(); ++part) {
     const Factorization& f = plan.parts[part];
     CompositeStats wholeStats;
-    IntermediateImage whole(f.imageWidth, f.imageHeight);
+    IntermediateImage whole(f.imageWidth, f.imageHeight, renderer.intermediateLayout(options));
     renderer.compositeRows(f, options, whole, 0, f.imageHeight, &wholeStats);
     samplesInView += wholeStats.samples;
     for (int n = 0; n < kPartitions; ++n) {
@@ -92,7 +92,7 @@ void expectPartitionInvariance(const std::string& name, const Volume& vol,
       // Every third partition is composited by several threads at once, each taking every
       // threads-th range of the shuffled list, with its own statistics.
       const int threads = n % 3 == 2 ? 2 + n % 4 : 1;
-      IntermediateImage image(f.imageWidth, f.imageHeight);
+      IntermediateImage image(f.imageWidth, f.imageHeight, renderer.intermediateLayout(options));
       std::vector<CompositeStats> stats(static_cast<size_t>(threads));
       const auto work = [&](int t) {
         for (size_t r = static_cast<size_t>(t); r < ranges.size();

@@ -109,7 +109,9 @@ inline compositor::IntermediateImage compositeAll(compositor::ShearWarpRenderer&
                                                   int rowsPerCall = 0,
                                                   compositor::CompositeStats* stats = nullptr) {
   renderer.prepare(f);
-  compositor::IntermediateImage image(f.imageWidth, f.imageHeight);
+  compositor::IntermediateImage image(f.imageWidth, f.imageHeight,
+                                      renderer.intermediateLayout(options));
+  image.setTint(renderer.intermediateTint(options));
   const int block = rowsPerCall > 0 ? rowsPerCall : std::max(1, f.imageHeight);
   for (int first = 0; first < f.imageHeight; first += block)
     renderer.compositeRows(f, options, image, first, std::min(first + block, f.imageHeight), stats);

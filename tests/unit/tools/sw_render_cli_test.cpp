@@ -75,16 +75,42 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
   EXPECT_LE(stats["samples_by_simd_kernel"].get<int64_t>(),
             stats["samples_composited"].get<int64_t>());
   EXPECT_EQ(stats["classified_colour_channels"], 1);
+  // A grey TF composites luminance and opacity (docs/performance.md, "the luminance path").
+  EXPECT_EQ(stats["intermediate_layout"], "luminance-alpha");
+  EXPECT_EQ(stats["intermediate_tint"], nlohmann::json::array({1.0, 1.0, 1.0}));
   EXPECT_EQ(stats["transfer_function_table_entries"],
             stats["volume"]["type"] == "uint8" ? 4081 : 65535);
+  // Black to orange is one hue: luminance-alpha with the hue as the tint; --luminance off
+  // keeps RGBA; a second hue needs all three channels.
+  const auto hue = test::runCommand(kRender +
+                                    " --volume synthetic:sphere:20x20x20 --size 40x30"
+                                    " --eye 0.4,0.3,2 --tf 0:0:0:0:0,1:1:0.5:0:1 --out " +
+                                    dir.file("h.png") + " --stats " + dir.file("h.json"));
+  ASSERT_EQ(hue.status, 0) << hue.output;
+  const nlohmann::json hueStats = nlohmann::json::parse(test::readBytes(dir.file("h.json")));
+  EXPECT_EQ(hueStats["classified_colour_channels"], 1);
+  EXPECT_EQ(hueStats["intermediate_layout"], "luminance-alpha");
+  EXPECT_EQ(hueStats["intermediate_tint"], nlohmann::json::array({1.0, 0.5, 0.0}));
+  const auto rgba = test::runCommand(kRender +
+                                     " --volume synthetic:sphere:20x20x20 --size 40x30"
+                                     " --eye 0.4,0.3,2 --tf 0:0:0:0:0,1:1:0.5:0:1 --luminance off"
+                                     " --out " +
+                                     dir.file("r.png") + " --stats " + dir.file("r.json"));
+  ASSERT_EQ(rgba.status, 0) << rgba.output;
+  EXPECT_EQ(nlohmann::json::parse(test::readBytes(dir.file("r.json")))["intermediate_layout"],
+            "rgba");
   const auto coloured =
       test::runCommand(kRender +
                        " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
-                       " --tf 0:0:0:0:0,1:1:0.5:0:1 --out " +
+                       " --tf 0:0:0:0:0,0.5:0:0:1:0.5,1:1:0.5:0:1 --out " +
                        dir.file("c.png") + " --stats " + dir.file("c.json"));
   ASSERT_EQ(coloured.status, 0) << coloured.output;
-  EXPECT_EQ(
-      nlohmann::json::parse(test::readBytes(dir.file("c.json")))["classified_colour_channels"], 3);
+  const nlohmann::json colouredStats = nlohmann::json::parse(test::readBytes(dir.file("c.json")));
+  EXPECT_EQ(colouredStats["classified_colour_channels"], 3);
+  EXPECT_EQ(colouredStats["intermediate_layout"], "rgba");
+  const auto bad = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --luminance maybe --out " + dir.file("b.png"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("--luminance"), std::string::npos) << bad.output;
   // From inside the volume the view splits into pyramids, one axis each.
   const auto inside = test::runCommand(kRender +
                                        " --volume synthetic:sphere:20x20x20 --size 40x30"
