@@ -173,9 +173,10 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
                            sizeof(float);
       if (encoder) {
         const PixelWindow& region = frame.regions[static_cast<size_t>(run.part)];
-        // An encoding never exceeds raw float pixels plus a small header.
+        // An encoding never exceeds raw float pixels plus a small header and LZ4's worst
+        // case growth of one byte in 255 (net/codec.h maxEncodedBytes is below this).
         EncodedRun& slot = nextRun(run, {region.x0, run.first, region.x1, run.last});
-        mCommunicator.receiveBlob(r, kTagSectionBlob, bytes + 4096, slot.bytes);
+        mCommunicator.receiveBlob(r, kTagSectionBlob, bytes + bytes / 128 + 4096, slot.bytes);
       } else {
         mCommunicator.receive(r, kTagSectionRows, image.rowData(run.first), bytes);
       }

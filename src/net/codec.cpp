@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -17,12 +18,12 @@ namespace sw::net {
 namespace {
 
 using compositor::IntermediateImage;
+using compositor::PixelLayout;
 using compositor::PixelWindow;
 
 static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big,
               "mixed-endian hosts are not supported");
 constexpr bool kLittleEndianHost = std::endian::native == std::endian::little;
-static_assert(sizeof(glm::vec4) == 16, "a pixel is four packed floats");
 
 constexpr size_t kMaxVarintBytes = 10;  // ceil(64 / 7)
 constexpr int kZstdLevel = 1;
@@ -33,6 +34,7 @@ constexpr uint32_t kLargestFloatToHalfZero = 0x33000000u;
 
 bool isValid(Codec codec) { return static_cast<uint8_t>(codec) <= 4; }
 bool isValid(PixelFormat format) { return static_cast<uint8_t>(format) <= 1; }
+bool isValid(PixelLayout layout) { return static_cast<uint8_t>(layout) <= 1; }
 
 int64_t pixelCount(const PixelWindow& w) {
   if (w.empty()) return 0;
@@ -65,68 +67,102 @@ uint16_t loadLe16(const uint8_t* in) {
   return value;
 }
 
+// E: bytes of one number (one channel of one pixel) on the wire.
+constexpr size_t bytesPerNumber(PixelFormat format) {
+  return format == PixelFormat::kFloat16 ? 2 : 4;
+}
+
 // The float's bits, never its value: copies through bit_cast keep NaN payloads and -0.0.
-uint32_t bitsOf(const glm::vec4& pixel, int channel) {
-  return std::bit_cast<uint32_t>(pixel[channel]);
-}
+uint32_t bitsOf(float value) { return std::bit_cast<uint32_t>(value); }
 
-void storePixel(const glm::vec4& pixel, PixelFormat format, uint8_t* out) {
-  if (format == PixelFormat::kFloat32) {
-    for (int c = 0; c < 4; ++c) storeLe32(bitsOf(pixel, c), out + 4 * c);
+// The wire form of one number as an integer whose byte k (k = 0 least significant) is the
+// number's byte k on the wire; the plane gather and scatter below work on these directly.
+template <PixelFormat kFormat>
+uint32_t wireBitsOf(float value) {
+  if constexpr (kFormat == PixelFormat::kFloat32) {
+    return bitsOf(value);
   } else {
-    for (int c = 0; c < 4; ++c) storeLe16(floatToHalfBits(pixel[c]), out + 2 * c);
+    return floatToHalfBits(value);
+  }
+}
+template <PixelFormat kFormat>
+float numberFromWireBits(uint32_t bits) {
+  if constexpr (kFormat == PixelFormat::kFloat32) {
+    return std::bit_cast<float>(bits);
+  } else {
+    return halfBitsToFloat(static_cast<uint16_t>(bits));
   }
 }
 
-void loadPixel(const uint8_t* in, PixelFormat format, glm::vec4& pixel) {
-  if (format == PixelFormat::kFloat32) {
-    for (int c = 0; c < 4; ++c) pixel[c] = std::bit_cast<float>(loadLe32(in + 4 * c));
-  } else {
-    for (int c = 0; c < 4; ++c) pixel[c] = halfBitsToFloat(loadLe16(in + 2 * c));
-  }
-}
-
-// Wire bytes of `count` consecutive pixels; on a little-endian host float32 is a plain copy.
-void storePixels(const glm::vec4* pixels, size_t count, PixelFormat format, uint8_t* out) {
+// Wire bytes of `count` consecutive numbers (pixels x channels: the layout does not matter
+// to a contiguous run); on a little-endian host float32 is a plain copy.
+void storeNumbers(const float* numbers, size_t count, PixelFormat format, uint8_t* out) {
   if (kLittleEndianHost && format == PixelFormat::kFloat32) {
-    std::memcpy(out, pixels, count * sizeof(glm::vec4));
+    std::memcpy(out, numbers, count * sizeof(float));
     return;
   }
-  const size_t bpp = bytesPerPixel(format);
-  for (size_t i = 0; i < count; ++i) storePixel(pixels[i], format, out + i * bpp);
+  if (format == PixelFormat::kFloat32) {
+    for (size_t i = 0; i < count; ++i) storeLe32(bitsOf(numbers[i]), out + 4 * i);
+  } else {
+    for (size_t i = 0; i < count; ++i) storeLe16(floatToHalfBits(numbers[i]), out + 2 * i);
+  }
 }
 
-void loadPixels(const uint8_t* in, size_t count, PixelFormat format, glm::vec4* pixels) {
+void loadNumbers(const uint8_t* in, size_t count, PixelFormat format, float* numbers) {
   if (kLittleEndianHost && format == PixelFormat::kFloat32) {
-    std::memcpy(static_cast<void*>(pixels), in, count * sizeof(glm::vec4));
+    std::memcpy(numbers, in, count * sizeof(float));
     return;
   }
-  const size_t bpp = bytesPerPixel(format);
-  for (size_t i = 0; i < count; ++i) loadPixel(in + i * bpp, format, pixels[i]);
+  if (format == PixelFormat::kFloat32) {
+    for (size_t i = 0; i < count; ++i) numbers[i] = std::bit_cast<float>(loadLe32(in + 4 * i));
+  } else {
+    for (size_t i = 0; i < count; ++i) numbers[i] = halfBitsToFloat(loadLe16(in + 2 * i));
+  }
 }
 
-// All four floats bitwise zero: the pixels a touched window may leave out.
-bool isZeroFloat32(const glm::vec4& pixel) {
-  return (bitsOf(pixel, 0) | bitsOf(pixel, 1) | bitsOf(pixel, 2) | bitsOf(pixel, 3)) == 0;
+// Runs f(std::integral_constant<int, C>{}) for the image's channel count C, so that the
+// per-pixel zero tests below are compiled for 2 and for 4 channels, with no branch on the
+// layout inside their loops.
+template <class F>
+decltype(auto) withChannels(int channels, F&& f) {
+  if (channels == 2) return f(std::integral_constant<int, 2>{});
+  SW_CHECK_EQ(channels, 4);
+  return f(std::integral_constant<int, 4>{});
+}
+
+// All kChannels floats of the pixel at `p` bitwise zero: the pixels a touched window may
+// leave out.
+template <int kChannels>
+bool isZeroFloat32(const float* p) {
+  uint32_t bits = 0;
+  for (int c = 0; c < kChannels; ++c) bits |= bitsOf(p[c]);
+  return bits == 0;
 }
 
 // Whether the pixel's wire bytes in `format` are all zero (an RLE zero pixel), decided from
 // the floats without converting them.
-bool isZeroOnWire(const glm::vec4& pixel, PixelFormat format) {
-  if (format == PixelFormat::kFloat32) return isZeroFloat32(pixel);
-  return std::max({bitsOf(pixel, 0), bitsOf(pixel, 1), bitsOf(pixel, 2), bitsOf(pixel, 3)}) <=
-         kLargestFloatToHalfZero;
+template <int kChannels>
+bool isZeroOnWire(const float* p, PixelFormat format) {
+  if (format == PixelFormat::kFloat32) return isZeroFloat32<kChannels>(p);
+  uint32_t largest = 0;
+  for (int c = 0; c < kChannels; ++c) largest = std::max(largest, bitsOf(p[c]));
+  return largest <= kLargestFloatToHalfZero;
 }
 
+template <int kChannels>
 PixelWindow touchedWindowOf(const IntermediateImage& image, const PixelWindow& region) {
+  constexpr size_t C = kChannels;
   PixelWindow w{region.x1, region.y1, region.x0, region.y0};
   for (int y = region.y0; y < region.y1; ++y) {
-    const glm::vec4* row = image.row(y);
+    const float* row = image.rowData(y);
+    const auto zero = [&](int x) {
+      return isZeroFloat32<kChannels>(row + C * static_cast<size_t>(x));
+    };
     int first = region.x0;
-    while (first < region.x1 && isZeroFloat32(row[first])) ++first;
+    while (first < region.x1 && zero(first)) ++first;
     if (first == region.x1) continue;
     int last = region.x1 - 1;
-    while (isZeroFloat32(row[last])) --last;
+    while (zero(last)) --last;
     w.x0 = std::min(w.x0, first);
     w.x1 = std::max(w.x1, last + 1);
     w.y0 = std::min(w.y0, y);
@@ -136,15 +172,18 @@ PixelWindow touchedWindowOf(const IntermediateImage& image, const PixelWindow& r
   return w;
 }
 
-// Calls f(row pointer, count) for the pixels [start, start + count) of `w` in row-major
-// order, one call per row they span. Img is IntermediateImage or const IntermediateImage.
+// Calls f(first float of the span, pixel count) for the pixels [start, start + count) of `w`
+// in row-major order, one call per row they span. Img is IntermediateImage or const
+// IntermediateImage.
 template <class Img, class F>
 void forEachSpan(Img& image, const PixelWindow& w, int64_t start, int64_t count, F&& f) {
+  const size_t channels = static_cast<size_t>(image.channels());
   const int64_t width = w.x1 - w.x0;
   int64_t y = start / width, x = start % width;
   while (count > 0) {
     const int64_t n = std::min(count, width - x);
-    f(image.row(static_cast<int>(w.y0 + y)) + (w.x0 + x), static_cast<size_t>(n));
+    f(image.rowData(static_cast<int>(w.y0 + y)) + static_cast<size_t>(w.x0 + x) * channels,
+      static_cast<size_t>(n));
     count -= n;
     x = 0;
     ++y;
@@ -152,14 +191,16 @@ void forEachSpan(Img& image, const PixelWindow& w, int64_t start, int64_t count,
 }
 
 // How many pixels from `start` on have isZeroOnWire == zero, at most up to the window's end.
+template <int kChannels>
 int64_t runLength(const IntermediateImage& image, const PixelWindow& w, int64_t start, bool zero,
                   PixelFormat format) {
+  constexpr size_t C = kChannels;
   const int64_t width = w.x1 - w.x0, height = w.y1 - w.y0;
   int64_t y = start / width, x = start % width, count = 0;
   for (; y < height; ++y, x = 0) {
-    const glm::vec4* row = image.row(static_cast<int>(w.y0 + y)) + w.x0;
+    const float* row = image.rowData(static_cast<int>(w.y0 + y)) + C * static_cast<size_t>(w.x0);
     for (; x < width; ++x) {
-      if (isZeroOnWire(row[x], format) != zero) return count;
+      if (isZeroOnWire<kChannels>(row + C * static_cast<size_t>(x), format) != zero) return count;
       ++count;
     }
   }
@@ -192,83 +233,97 @@ uint8_t* atLeast(std::vector<uint8_t>& v, size_t size,
   return v.data();
 }
 
+// The window's pixel bytes in the image's layout and `format`.
+size_t windowBytes(const PixelWindow& w, PixelFormat format, const IntermediateImage& image) {
+  return static_cast<size_t>(pixelCount(w)) * bytesPerPixel(format, image.layout());
+}
+
 // A decoder's bound on scratch growth: the image's pixels in the format (the caller's
 // allocation), so nothing from the network can make a decoder allocate more.
 size_t imageBytes(const IntermediateImage& image, PixelFormat format) {
   return static_cast<size_t>(image.width()) * static_cast<size_t>(image.height()) *
-         bytesPerPixel(format);
+         bytesPerPixel(format, image.layout());
 }
 
 void encodeRaw(const IntermediateImage& image, const PixelWindow& w, PixelFormat format,
                std::vector<uint8_t>& out) {
-  const size_t bpp = bytesPerPixel(format);
-  resizeReused(out, static_cast<size_t>(pixelCount(w)) * bpp);
-  const size_t width = static_cast<size_t>(w.x1 - w.x0);
+  const size_t channels = static_cast<size_t>(image.channels());
+  const size_t rowNumbers = static_cast<size_t>(w.x1 - w.x0) * channels;
+  const size_t rowBytes = rowNumbers * bytesPerNumber(format);
+  resizeReused(out, windowBytes(w, format, image));
   for (int y = w.y0; y < w.y1; ++y)
-    storePixels(image.row(y) + w.x0, width, format,
-                out.data() + static_cast<size_t>(y - w.y0) * width * bpp);
+    storeNumbers(image.rowData(y) + static_cast<size_t>(w.x0) * channels, rowNumbers, format,
+                 out.data() + static_cast<size_t>(y - w.y0) * rowBytes);
 }
 
+template <int kChannels>
 void encodeRle(const IntermediateImage& image, const PixelWindow& w, PixelFormat format,
                std::vector<uint8_t>& out) {
   const int64_t n = pixelCount(w);
-  const size_t bpp = bytesPerPixel(format);
+  const size_t bpp = bytesPerPixel(format, image.layout());
   out.clear();
   for (int64_t i = 0; i < n;) {
-    const int64_t zeros = runLength(image, w, i, true, format);
-    const int64_t literals = i + zeros < n ? runLength(image, w, i + zeros, false, format) : 0;
+    const int64_t zeros = runLength<kChannels>(image, w, i, true, format);
+    const int64_t literals =
+        i + zeros < n ? runLength<kChannels>(image, w, i + zeros, false, format) : 0;
     appendVarint(out, static_cast<uint64_t>(zeros));
     appendVarint(out, static_cast<uint64_t>(literals));
     size_t at = out.size();
     out.resize(at + static_cast<size_t>(literals) * bpp);
-    forEachSpan(image, w, i + zeros, literals, [&](const glm::vec4* pixels, size_t count) {
-      storePixels(pixels, count, format, out.data() + at);
+    forEachSpan(image, w, i + zeros, literals, [&](const float* pixels, size_t count) {
+      storeNumbers(pixels, count * kChannels, format, out.data() + at);
       at += count * bpp;
     });
     i += zeros + literals;
   }
 }
 
-// Byte planes (see codec.h). The pixel bytes are 4n numbers of kBytes bytes each (4 for
-// float32, 2 for float16), number q = 4p + c being channel c of pixel p; plane k holds byte k
-// of every number, so byte k of number q sits at k * 4n + q. Writing four consecutive bytes
-// into each plane per pixel keeps the gather about as fast as a copy.
+// Byte planes (see codec.h). The pixel bytes are CN numbers of kBytes bytes each (4 for
+// float32, 2 for float16), number q = Cp + c being channel c of pixel p; plane k holds byte k
+// of every number, so byte k of number q sits at k * CN + q. A row of the window is CW
+// consecutive numbers in the image and CW consecutive bytes in each plane, so the loops walk
+// the row's floats in order whatever C is, writing consecutive bytes into each plane, which
+// keeps the gather about as fast as a copy.
 template <PixelFormat kFormat>
 void gatherPlanesOf(const IntermediateImage& image, const PixelWindow& w, uint8_t* planes) {
-  constexpr size_t kBytes = kFormat == PixelFormat::kFloat32 ? 4 : 2;
-  const size_t numbers = 4 * static_cast<size_t>(pixelCount(w));
-  size_t q = 0;
-  uint8_t wire[4 * kBytes];
+  constexpr size_t kBytes = bytesPerNumber(kFormat);
+  const size_t channels = static_cast<size_t>(image.channels());
+  const size_t numbers = channels * static_cast<size_t>(pixelCount(w));
+  const size_t rowNumbers = channels * static_cast<size_t>(w.x1 - w.x0);
+  uint8_t* at = planes;
   for (int y = w.y0; y < w.y1; ++y) {
-    const glm::vec4* row = image.row(y);
-    for (int x = w.x0; x < w.x1; ++x) {
-      storePixel(row[x], kFormat, wire);
-      for (size_t c = 0; c < 4; ++c, ++q)
-        for (size_t k = 0; k < kBytes; ++k) planes[k * numbers + q] = wire[c * kBytes + k];
+    const float* row = image.rowData(y) + channels * static_cast<size_t>(w.x0);
+    for (size_t i = 0; i < rowNumbers; ++i) {
+      const uint32_t bits = wireBitsOf<kFormat>(row[i]);
+      for (size_t k = 0; k < kBytes; ++k)
+        at[k * numbers + i] = static_cast<uint8_t>(bits >> (8 * k));
     }
+    at += rowNumbers;
   }
 }
 
 template <PixelFormat kFormat>
 void scatterPlanesOf(const uint8_t* planes, const PixelWindow& w, IntermediateImage& image) {
-  constexpr size_t kBytes = kFormat == PixelFormat::kFloat32 ? 4 : 2;
-  const size_t numbers = 4 * static_cast<size_t>(pixelCount(w));
-  size_t q = 0;
-  uint8_t wire[4 * kBytes];
+  constexpr size_t kBytes = bytesPerNumber(kFormat);
+  const size_t channels = static_cast<size_t>(image.channels());
+  const size_t numbers = channels * static_cast<size_t>(pixelCount(w));
+  const size_t rowNumbers = channels * static_cast<size_t>(w.x1 - w.x0);
+  const uint8_t* at = planes;
   for (int y = w.y0; y < w.y1; ++y) {
-    glm::vec4* row = image.row(y);
-    for (int x = w.x0; x < w.x1; ++x) {
-      for (size_t c = 0; c < 4; ++c, ++q)
-        for (size_t k = 0; k < kBytes; ++k) wire[c * kBytes + k] = planes[k * numbers + q];
-      loadPixel(wire, kFormat, row[x]);
+    float* row = image.rowData(y) + channels * static_cast<size_t>(w.x0);
+    for (size_t i = 0; i < rowNumbers; ++i) {
+      uint32_t bits = 0;
+      for (size_t k = 0; k < kBytes; ++k) bits |= uint32_t{at[k * numbers + i]} << (8 * k);
+      row[i] = numberFromWireBits<kFormat>(bits);
     }
+    at += rowNumbers;
   }
 }
 
 // The window's pixel bytes as byte planes, in `scratch`.
 const uint8_t* gatherPlanes(const IntermediateImage& image, const PixelWindow& w,
                             PixelFormat format, std::vector<uint8_t>& scratch) {
-  uint8_t* planes = atLeast(scratch, static_cast<size_t>(pixelCount(w)) * bytesPerPixel(format));
+  uint8_t* planes = atLeast(scratch, windowBytes(w, format, image));
   if (format == PixelFormat::kFloat32) {
     gatherPlanesOf<PixelFormat::kFloat32>(image, w, planes);
   } else {
@@ -288,7 +343,7 @@ void scatterPlanes(const uint8_t* planes, const PixelWindow& w, PixelFormat form
 
 void encodeLz4(const IntermediateImage& image, const PixelWindow& w, PixelFormat format,
                std::vector<uint8_t>& out, CodecScratch& scratch) {
-  const size_t size = static_cast<size_t>(pixelCount(w)) * bytesPerPixel(format);
+  const size_t size = windowBytes(w, format, image);
   if (size > static_cast<size_t>(LZ4_MAX_INPUT_SIZE))
     fail("lz4-window encode", "window " + windowText(w) + " has " + std::to_string(size) +
                                   " bytes, more than LZ4's limit of " +
@@ -307,7 +362,7 @@ void encodeLz4(const IntermediateImage& image, const PixelWindow& w, PixelFormat
 
 void encodeZstd(const IntermediateImage& image, const PixelWindow& w, PixelFormat format,
                 std::vector<uint8_t>& out, CodecScratch& scratch) {
-  const size_t size = static_cast<size_t>(pixelCount(w)) * bytesPerPixel(format);
+  const size_t size = windowBytes(w, format, image);
   const uint8_t* planes = gatherPlanes(image, w, format, scratch.planes);
   const size_t bound = ZSTD_compressBound(size);
   resizeReused(out, bound);
@@ -375,18 +430,21 @@ void checkExactSize(const EncodedSegment& segment, size_t expected, const std::s
 void decodeRaw(const EncodedSegment& segment, PixelFormat format, IntermediateImage& image,
                const std::string& where) {
   const PixelWindow& w = segment.window;
-  const size_t bpp = bytesPerPixel(format), width = static_cast<size_t>(w.x1 - w.x0);
-  checkExactSize(segment, static_cast<size_t>(pixelCount(w)) * bpp, where);
+  const size_t channels = static_cast<size_t>(image.channels());
+  const size_t rowNumbers = static_cast<size_t>(w.x1 - w.x0) * channels;
+  const size_t rowBytes = rowNumbers * bytesPerNumber(format);
+  checkExactSize(segment, windowBytes(w, format, image), where);
   for (int y = w.y0; y < w.y1; ++y)
-    loadPixels(segment.bytes.data() + static_cast<size_t>(y - w.y0) * width * bpp, width, format,
-               image.row(y) + w.x0);
+    loadNumbers(segment.bytes.data() + static_cast<size_t>(y - w.y0) * rowBytes, rowNumbers, format,
+                image.rowData(y) + static_cast<size_t>(w.x0) * channels);
 }
 
 void decodeRle(const EncodedSegment& segment, PixelFormat format, IntermediateImage& image,
                const std::string& where) {
   const PixelWindow& w = segment.window;
   const int64_t n = pixelCount(w);
-  const size_t bpp = bytesPerPixel(format);
+  const size_t channels = static_cast<size_t>(image.channels());
+  const size_t bpp = bytesPerPixel(format, image.layout());
   ByteReader in(segment.bytes, where);
   for (int64_t i = 0; i < n;) {
     const size_t tokenAt = in.position();
@@ -396,11 +454,11 @@ void decodeRle(const EncodedSegment& segment, PixelFormat format, IntermediateIm
       fail(where, "RLE token at offset " + std::to_string(tokenAt) + " covers no pixel");
     const int64_t z = static_cast<int64_t>(zeros), l = static_cast<int64_t>(literals);
     const uint8_t* data = in.take(static_cast<size_t>(l) * bpp, "the literal pixels");
-    forEachSpan(image, w, i, z, [](glm::vec4* pixels, size_t count) {
-      std::fill(pixels, pixels + count, glm::vec4(0.0f));
+    forEachSpan(image, w, i, z, [&](float* pixels, size_t count) {
+      std::fill(pixels, pixels + count * channels, 0.0f);
     });
-    forEachSpan(image, w, i + z, l, [&](glm::vec4* pixels, size_t count) {
-      loadPixels(data, count, format, pixels);
+    forEachSpan(image, w, i + z, l, [&](float* pixels, size_t count) {
+      loadNumbers(data, count * channels, format, pixels);
       data += count * bpp;
     });
     i += z + l;
@@ -411,7 +469,7 @@ void decodeRle(const EncodedSegment& segment, PixelFormat format, IntermediateIm
 
 void decodeLz4(const EncodedSegment& segment, PixelFormat format, IntermediateImage& image,
                CodecScratch& scratch, const std::string& where) {
-  const size_t expected = static_cast<size_t>(pixelCount(segment.window)) * bytesPerPixel(format);
+  const size_t expected = windowBytes(segment.window, format, image);
   const size_t size = segment.bytes.size();
   // LZ4 blocks have no header; the smallest block (one token, no literals) is one byte.
   if (size == 0) fail(where, "truncated: no lz4 data for " + std::to_string(expected) + " bytes");
@@ -435,7 +493,7 @@ void decodeLz4(const EncodedSegment& segment, PixelFormat format, IntermediateIm
 
 void decodeZstd(const EncodedSegment& segment, PixelFormat format, IntermediateImage& image,
                 CodecScratch& scratch, const std::string& where) {
-  const size_t expected = static_cast<size_t>(pixelCount(segment.window)) * bytesPerPixel(format);
+  const size_t expected = windowBytes(segment.window, format, image);
   const uint8_t* src = segment.bytes.data();
   const size_t size = segment.bytes.size();
   const unsigned long long declared = ZSTD_getFrameContentSize(src, size);
@@ -501,7 +559,9 @@ std::optional<PixelFormat> parsePixelFormat(std::string_view name) {
   return std::nullopt;
 }
 
-size_t bytesPerPixel(PixelFormat format) { return format == PixelFormat::kFloat16 ? 8 : 16; }
+size_t bytesPerPixel(PixelFormat format, PixelLayout layout) {
+  return static_cast<size_t>(compositor::channelsOf(layout)) * bytesPerNumber(format);
+}
 
 EncodedSegment encodeRegion(const IntermediateImage& image, const PixelWindow& region, Codec codec,
                             PixelFormat format) {
@@ -525,8 +585,13 @@ void encodeRegion(const IntermediateImage& image, const PixelWindow& region, Cod
     fail("encodeRegion", "unknown codec " + std::to_string(static_cast<int>(codec)));
   if (!isValid(format))
     fail("encodeRegion", "unknown pixel format " + std::to_string(static_cast<int>(format)));
+  const int channels = image.channels();
   const bool windowed = codec != Codec::kRaw && codec != Codec::kRleImage;
-  segment.window = windowed ? touchedWindowOf(image, region) : region;
+  segment.layout = image.layout();
+  segment.window =
+      windowed
+          ? withChannels(channels, [&](auto c) { return touchedWindowOf<c.value>(image, region); })
+          : region;
   // The bytes are resized, not cleared, so that a reused vector is not zeroed again in full.
   if (segment.window.empty()) {
     segment.bytes.clear();
@@ -538,7 +603,9 @@ void encodeRegion(const IntermediateImage& image, const PixelWindow& region, Cod
       break;
     case Codec::kRleImage:
     case Codec::kRleWindow:
-      encodeRle(image, segment.window, format, segment.bytes);
+      withChannels(channels, [&](auto c) {
+        encodeRle<c.value>(image, segment.window, format, segment.bytes);
+      });
       break;
     case Codec::kLz4Window:
       encodeLz4(image, segment.window, format, segment.bytes, scratch);
@@ -552,11 +619,20 @@ void encodeRegion(const IntermediateImage& image, const PixelWindow& region, Cod
 void decodeSegment(const EncodedSegment& segment, Codec codec, PixelFormat format,
                    IntermediateImage& image, CodecScratch& scratch) {
   const PixelWindow& w = segment.window;
-  const std::string where =
-      std::string(codecName(codec)) + " " + pixelFormatName(format) + " segment " + windowText(w);
+  const std::string where = std::string(codecName(codec)) + " " + pixelFormatName(format) + " " +
+                            compositor::pixelLayoutName(segment.layout) + " segment " +
+                            windowText(w);
   if (!isValid(codec)) fail(where, "unknown codec " + std::to_string(static_cast<int>(codec)));
   if (!isValid(format))
     fail(where, "unknown pixel format " + std::to_string(static_cast<int>(format)));
+  if (!isValid(segment.layout))
+    fail(where, "unknown pixel layout " + std::to_string(static_cast<int>(segment.layout)));
+  // The bytes alone cannot tell the layouts apart (an RLE stream of either may parse as the
+  // other), so a mismatch is refused before anything is read or written.
+  if (image.layout() != segment.layout)
+    fail(where, std::string("the image to decode into is ") +
+                    compositor::pixelLayoutName(image.layout()) +
+                    " (size it with the reply's layout)");
   if (w.x0 < 0 || w.y0 < 0) fail(where, "window has a negative corner");
   if (w.x1 < w.x0) fail(where, "window has x1 < x0");
   if (w.y1 < w.y0) fail(where, "window has y1 < y0");
@@ -585,15 +661,19 @@ void decodeSegment(const EncodedSegment& segment, Codec codec, PixelFormat forma
   }
 }
 
-size_t maxEncodedBytes(Codec codec, PixelFormat format, int64_t pixels) {
+size_t maxEncodedBytes(Codec codec, PixelFormat format, PixelLayout layout, int64_t pixels) {
   SW_CHECK_GE(pixels, 0);
   // Far beyond any image (2^31 x 2^31 pixels would be 2^62); keeps the sums below in range.
   SW_CHECK_LE(pixels, int64_t{1} << 56);
   if (!isValid(codec))
     fail("maxEncodedBytes", "unknown codec " + std::to_string(static_cast<int>(codec)));
+  if (!isValid(format))
+    fail("maxEncodedBytes", "unknown pixel format " + std::to_string(static_cast<int>(format)));
+  if (!isValid(layout))
+    fail("maxEncodedBytes", "unknown pixel layout " + std::to_string(static_cast<int>(layout)));
   if (pixels == 0) return 0;
   const size_t n = static_cast<size_t>(pixels);
-  const size_t raw = n * bytesPerPixel(format);
+  const size_t raw = n * bytesPerPixel(format, layout);
   switch (codec) {
     case Codec::kRaw:
       return raw;

@@ -25,8 +25,10 @@ std::string hostName() {
 
 void zeroWindow(compositor::IntermediateImage& image, const compositor::PixelWindow& w) {
   if (w.empty()) return;
+  const size_t channels = static_cast<size_t>(image.channels());
   for (int y = w.y0; y < w.y1; ++y)
-    std::fill(image.row(y) + w.x0, image.row(y) + w.x1, glm::vec4(0.0f));
+    std::fill(image.rowData(y) + static_cast<size_t>(w.x0) * channels,
+              image.rowData(y) + static_cast<size_t>(w.x1) * channels, 0.0f);
 }
 
 }  // namespace
@@ -39,13 +41,16 @@ void decodeFrameImages(const FrameReply& reply, ReceivedFrame& frame, CodecScrat
   for (size_t p = 0; p < parts; ++p) {
     const EncodedPart& part = reply.parts[p];
     compositor::IntermediateImage& image = frame.images[p];
-    // An image of the same size is reused: only what the last frame wrote is cleared, so a
-    // frame costs the touched window, not the whole intermediate image.
-    if (image.width() != part.width || image.height() != part.height) {
-      image.resize(part.width, part.height);
+    // An image of the same size and layout is reused: only what the last frame wrote is
+    // cleared, so a frame costs the touched window, not the whole intermediate image. A new
+    // layout reinterprets the floats, so it clears everything, as a new size does.
+    if (image.width() != part.width || image.height() != part.height ||
+        image.layout() != reply.layout) {
+      image.resize(part.width, part.height, reply.layout);
     } else {
       for (const compositor::PixelWindow& w : frame.written[p]) zeroWindow(image, w);
     }
+    image.setTint(reply.tint);
     frame.written[p].clear();
     for (const EncodedSegment& segment : part.segments) {
       frame.written[p].push_back(segment.window);  // before decoding: a throw may leave part of it

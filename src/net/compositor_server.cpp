@@ -11,6 +11,7 @@
 
 #include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
+#include "core/check.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/stopwatch.h"
@@ -249,9 +250,23 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
   reply.pixelFormat = mParameters.pixelFormat;
   reply.reports = frame.reports;
   reply.planMs = frame.planMs;
+  const std::vector<swc::Factorization>& parts = frame.plan.plan.parts;
+  // Every rank composites with the same transfer function, so the root's images have the
+  // layout and tint the ranks' sections were encoded with. The reply states them once for
+  // all parts; the parts agree by construction (one renderer, one table), checked here (a
+  // tint only matters to luminance-alpha; RGBA sends white).
+  const std::vector<swc::IntermediateImage>& images = mParallel->images();
+  SW_CHECK(!parts.empty());
+  SW_CHECK_GE(images.size(), parts.size());
+  const bool luminance = images[0].layout() == swc::PixelLayout::kLuminanceAlpha;
+  reply.layout = images[0].layout();
+  reply.tint = luminance ? images[0].tint() : glm::vec3(1.0f);
+  for (size_t p = 1; p < parts.size(); ++p) {
+    SW_CHECK(images[p].layout() == reply.layout);
+    SW_CHECK(!luminance || images[p].tint() == reply.tint);
+  }
   WireWriter w(mSender ? mSender->spare() : std::move(mReplyBuffer));
   writeFrameReplyHead(w, reply);
-  const std::vector<swc::Factorization>& parts = frame.plan.plan.parts;
   const Stopwatch encodeClock;
   for (size_t p = 0; p < parts.size(); ++p) {
     EncodedPart part{parts[p].imageWidth, parts[p].imageHeight, frame.regions[p], {}};

@@ -14,7 +14,8 @@
 namespace sw::net {
 
 constexpr uint32_t kMagic = 0x504e5753;  // "SWNP" as little-endian bytes
-constexpr uint16_t kProtocolVersion = 1;
+// 2: frame replies carry the pixel layout and tint (luminance-alpha images).
+constexpr uint16_t kProtocolVersion = 2;
 constexpr size_t kHeaderBytes = 12;
 
 enum class MessageType : uint16_t {

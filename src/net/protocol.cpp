@@ -400,6 +400,9 @@ void writeFrameReplyHead(WireWriter& w, const FrameReply& m) {
   writePlan(w, m.plan);
   w.u8(static_cast<uint8_t>(m.codec));
   w.u8(static_cast<uint8_t>(m.pixelFormat));
+  w.u8(static_cast<uint8_t>(m.layout));
+  // As doubles, which hold every float exactly, like the protocol's other real numbers.
+  for (int c = 0; c < 3; ++c) w.f64(static_cast<double>(m.tint[c]));
   w.i64(static_cast<int64_t>(m.plan.parts.size()));
 }
 
@@ -463,6 +466,17 @@ void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& m) {
     if (format > static_cast<uint8_t>(PixelFormat::kFloat16))
       fail("frame reply", "pixel format: " + std::to_string(format) + " is unknown");
     m.pixelFormat = static_cast<PixelFormat>(format);
+    const auto layout = r.u8("pixel layout");
+    if (layout > static_cast<uint8_t>(compositor::PixelLayout::kLuminanceAlpha))
+      fail("frame reply", "pixel layout: " + std::to_string(layout) + " is unknown");
+    m.layout = static_cast<compositor::PixelLayout>(layout);
+    for (int c = 0; c < 3; ++c) {
+      const double t = r.finite("tint");
+      if (!(t >= 0.0 && t <= 1.0))
+        fail("frame reply",
+             "tint: channel " + std::to_string(c) + " is " + std::to_string(t) + ", not in [0, 1]");
+      m.tint[c] = static_cast<float>(t);
+    }
     partCount =
         static_cast<size_t>(r.ranged("part count", static_cast<int64_t>(m.plan.parts.size()),
                                      static_cast<int64_t>(m.plan.parts.size())));
@@ -479,12 +493,14 @@ void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& m) {
       for (EncodedSegment& segment : part.segments) {
         segment.window = readWindow(r, "segment window", part.region);
         const uint32_t size = r.u32("segment bytes");
-        const size_t limit = maxEncodedBytes(m.codec, m.pixelFormat, pixelsOf(segment.window));
+        const size_t limit =
+            maxEncodedBytes(m.codec, m.pixelFormat, m.layout, pixelsOf(segment.window));
         if (size > limit)
           fail("frame reply", "segment bytes: length " + std::to_string(size) +
                                   " over the limit of " + std::to_string(limit));
         const uint8_t* bytes = r.raw("segment bytes", size);
         segment.bytes.assign(bytes, bytes + size);
+        segment.layout = m.layout;
       }
     }
   }

@@ -106,6 +106,11 @@ struct FrameReply {
   compositor::ViewPlan plan;
   Codec codec = Codec::kRaw;
   PixelFormat pixelFormat = PixelFormat::kFloat32;
+  // Of every part's image (one transfer function colours them all): the segments' pixels are
+  // in this layout (codec.h), and a luminance-alpha image's colour is tint * l. tint is in
+  // [0, 1] per channel; it is sent for RGBA too, where it means nothing.
+  compositor::PixelLayout layout = compositor::PixelLayout::kRgba;
+  glm::vec3 tint{1.0f};
   std::vector<EncodedPart> parts;
   std::vector<compositor::RankReport> reports;  // rank order
   double planMs = 0.0;
@@ -142,7 +147,7 @@ FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload);
 
 // A frame reply is written in pieces, so that sections encoded on the ranks are copied into
 // the payload once, as they arrive.
-void writeFrameReplyHead(WireWriter& w, const FrameReply& m);  // id .. codec, part count
+void writeFrameReplyHead(WireWriter& w, const FrameReply& m);  // id .. layout, part count
 void writePartHead(WireWriter& w, const EncodedPart& part, uint32_t segments);
 // A segment as it travels: window (4 x i32), u32 length, bytes. Ranks produce exactly this.
 void writeSegment(WireWriter& w, const EncodedSegment& segment);
@@ -150,7 +155,8 @@ std::vector<uint8_t> segmentBytes(const EncodedSegment& segment);
 void writeFrameReplyTail(WireWriter& w, const FrameReply& m);  // reports and timings
 std::vector<uint8_t> encodeFrameReply(const FrameReply& m);    // all of the above
 FrameReply decodeFrameReply(const std::vector<uint8_t>& payload);
-// Into `reply`, reusing its vectors' capacity (segment bytes above all) across frames.
+// Into `reply`, reusing its vectors' capacity (segment bytes above all) across frames. Each
+// segment's layout (EncodedSegment::layout, not on the wire) is set to the reply's.
 void decodeFrameReply(const std::vector<uint8_t>& payload, FrameReply& reply);
 
 }  // namespace sw::net

@@ -6,8 +6,11 @@
 // lengths, fovy 30, 2-degree steps); every intermediate image of every frame (one per part of
 // the view plan) is encoded and decoded by each codec and pixel format, as the ranks would
 // send their sections. Prints, per codec and format, the median bytes per frame, the median
-// ratio to the raw float32 full image, and the median encode and decode milliseconds on one
-// thread, with the segment and scratch buffers kept across frames as a frame loop keeps them.
+// ratio to the raw float32 full image (in the images' own layout: 4 floats a pixel for RGBA,
+// 2 for luminance-alpha, which the renderer picks for a one-hue transfer function; the JSON
+// also has the ratio to an RGBA float32 image), and the median encode and decode milliseconds
+// on one thread, with the segment and scratch buffers kept across frames as a frame loop
+// keeps them.
 // A benchmark, not a test: it checks nothing against a threshold. It does verify that
 // float32 decodes bit for bit (a failure there is a bug and exits non-zero) and reports the
 // float16 error.
@@ -60,7 +63,7 @@ struct Settings {
 struct Variant {
   swn::Codec codec;
   swn::PixelFormat format;
-  std::vector<double> bytes, ratio, encodeMs, decodeMs;
+  std::vector<double> bytes, ratio, rgbaRatio, encodeMs, decodeMs;
   double maxAbsError = 0.0;  // over every channel of every frame
 };
 
@@ -83,10 +86,11 @@ int run(const Settings& s) {
   for (const swn::Codec codec : {swn::Codec::kRaw, swn::Codec::kRleImage, swn::Codec::kRleWindow,
                                  swn::Codec::kLz4Window, swn::Codec::kZstdWindow})
     for (const swn::PixelFormat format : {swn::PixelFormat::kFloat32, swn::PixelFormat::kFloat16})
-      variants.push_back({codec, format, {}, {}, {}, {}, 0.0});
+      variants.push_back({codec, format, {}, {}, {}, {}, {}, 0.0});
 
   // widths and heights per part image; the rest per frame.
   std::vector<double> widths, heights, parts, framePixels, touchedFraction, renderMs;
+  std::vector<std::string> layouts;  // every layout the frames had, in order of appearance
   swc::IntermediateImage decoded;
   // Kept across frames, as a rank's and the display's frame loops keep them, so the times are
   // of the codecs and not of mapping fresh buffers (see CodecScratch in codec.h).
@@ -101,23 +105,36 @@ int run(const Settings& s) {
     parts.push_back(static_cast<double>(result.plan.parts.size()));
 
     int64_t imagePixels = 0, touchedPixels = 0;
+    double rawImageBytes = 0.0, rawRgbaBytes = 0.0;
     for (const swc::IntermediateImage& image : buffers.intermediate) {
       widths.push_back(image.width());
       heights.push_back(image.height());
-      imagePixels += static_cast<int64_t>(image.width()) * image.height();
+      const int64_t pixels = static_cast<int64_t>(image.width()) * image.height();
+      imagePixels += pixels;
       touchedPixels += pixelCount(image.touchedWindow());
+      rawImageBytes +=
+          static_cast<double>(pixels) *
+          static_cast<double>(swn::bytesPerPixel(swn::PixelFormat::kFloat32, image.layout()));
+      rawRgbaBytes +=
+          static_cast<double>(pixels) * static_cast<double>(swn::bytesPerPixel(
+                                            swn::PixelFormat::kFloat32, swc::PixelLayout::kRgba));
+      const std::string layout = swc::pixelLayoutName(image.layout());
+      if (std::find(layouts.begin(), layouts.end(), layout) == layouts.end())
+        layouts.push_back(layout);
     }
     framePixels.push_back(static_cast<double>(imagePixels));
     touchedFraction.push_back(static_cast<double>(touchedPixels) /
                               static_cast<double>(std::max<int64_t>(1, imagePixels)));
-    const double rawImageBytes =
-        static_cast<double>(imagePixels) *
-        static_cast<double>(swn::bytesPerPixel(swn::PixelFormat::kFloat32));
+    rawImageBytes = std::max(rawImageBytes, 1.0);
+    rawRgbaBytes = std::max(rawRgbaBytes, 1.0);
 
     for (Variant& v : variants) {
       double bytes = 0.0, encodeMs = 0.0, decodeMs = 0.0;
       for (const swc::IntermediateImage& image : buffers.intermediate) {
-        decoded.resize(image.width(), image.height());
+        // The decoder writes into an image of the segment's layout, as the display sizes it
+        // from the reply.
+        decoded.resize(image.width(), image.height(), image.layout());
+        decoded.setTint(image.tint());
         for (int section = 0; section < s.sections; ++section) {
           const swc::PixelWindow region{0, image.height() * section / s.sections, image.width(),
                                         image.height() * (section + 1) / s.sections};
@@ -144,6 +161,7 @@ int run(const Settings& s) {
       }
       v.bytes.push_back(bytes);
       v.ratio.push_back(bytes / rawImageBytes);
+      v.rgbaRatio.push_back(bytes / rawRgbaBytes);
       v.encodeMs.push_back(encodeMs);
       v.decodeMs.push_back(decodeMs);
     }
@@ -155,9 +173,12 @@ int run(const Settings& s) {
     const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
     return nlohmann::json{{"min", *lo}, {"median", median(values)}, {"max", *hi}};
   };
-  std::printf("%s %s, screen %dx%d, quality %g, %d frames of %g degrees, %d section(s)\n",
-              s.volume.c_str(), tf.text().c_str(), s.width, s.height, s.quality, s.frames,
-              s.stepDeg, s.sections);
+  std::string layoutText;
+  for (const std::string& layout : layouts) layoutText += (layoutText.empty() ? "" : "+") + layout;
+  std::printf(
+      "%s %s, screen %dx%d, quality %g, %d frames of %g degrees, %d section(s), %s pixels\n",
+      s.volume.c_str(), tf.text().c_str(), s.width, s.height, s.quality, s.frames, s.stepDeg,
+      s.sections, layoutText.c_str());
   std::printf(
       "intermediate pixels per frame %.0f median (%.0f..%.0f), %g..%g part(s) per frame, part "
       "images %g..%g x %g..%g; touched window (alpha > 0) %.1f%% of them (median); render "
@@ -181,6 +202,7 @@ int run(const Settings& s) {
                        {"format", swn::pixelFormatName(v.format)},
                        {"median_bytes", median(v.bytes)},
                        {"median_ratio_to_raw_float32_image", median(v.ratio)},
+                       {"median_ratio_to_raw_float32_rgba_image", median(v.rgbaRatio)},
                        {"median_encode_ms", median(v.encodeMs)},
                        {"median_decode_ms", median(v.decodeMs)},
                        {"max_abs_error", v.maxAbsError}});
@@ -196,6 +218,7 @@ int run(const Settings& s) {
                                 {"eye_distance", s.distance},
                                 {"fovy_deg", s.fovyDeg},
                                 {"sections", s.sections},
+                                {"pixel_layouts", layouts},
                                 {"codec_threads", 1},
                                 {"intermediate_pixels_per_frame", minmax(framePixels)},
                                 {"part_width", minmax(widths)},

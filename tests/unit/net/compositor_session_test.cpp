@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "compositor/frame_renderer.h"
@@ -105,6 +106,75 @@ TEST_P(SessionMatrix, EveryCodecAndPartitionReproducesTheSerialImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ranks, SessionMatrix, testing::Values(1, 2, 3, 4));
+
+// A one-hue transfer function (every colour a multiple of (1, 0.5, 0.25)): the renderer
+// composites luminance-alpha images, and they must cross the protocol as they are, layout
+// and tint included, for every codec, both encoding places and both pixel formats. Oracle:
+// renderFrame; float32 bit for bit, float16 within the half rounding of each sample.
+TEST(Session, LuminanceAlphaFramesArriveWithTheirLayoutAndTint) {
+  constexpr const char* kOneHueTf = "0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.5:0.25:0.3,1:0.8:0.4:0.2:0.9";
+  struct {
+    volume::Volume volume = volume::loadVolume(kVolume, {});
+    volume::TransferFunction tf = volume::TransferFunction::parse(kOneHueTf);
+  } data;
+  swc::ShearWarpRenderer renderer(data.volume, data.tf);
+  swc::FrameBuffers buffers;
+  const int size = 80;
+  const CameraSpec camera = orbitCamera(30.0);
+  swc::FrameSettings settings;
+  settings.width = settings.height = size;
+  swc::renderFrame(renderer, camera, settings, buffers);
+  ASSERT_FALSE(buffers.intermediate.empty());
+  ASSERT_EQ(buffers.intermediate[0].layout(), swc::PixelLayout::kLuminanceAlpha)
+      << "the premise: a one-hue TF composites luminance-alpha";
+  EXPECT_EQ(buffers.intermediate[0].tint(), glm::vec3(1.0f, 0.5f, 0.25f));
+  for (const int ranks : {1, 3}) {
+    test::LocalSession session(ranks);
+    CompositorConnection& link = session.connection();
+    link.uploadVolume(kVolume, {});
+    uint64_t id = 0;
+    for (const PixelFormat format : {PixelFormat::kFloat32, PixelFormat::kFloat16})
+      for (const Codec codec : {Codec::kRaw, Codec::kRleImage, Codec::kRleWindow, Codec::kLz4Window,
+                                Codec::kZstdWindow})
+        for (const bool onRanks : {false, true}) {
+          RenderParameters p = parametersFor(codec, swc::PartitionMode::kEqual, onRanks);
+          p.transferFunction = kOneHueTf;
+          p.pixelFormat = format;
+          link.setParameters(p);
+          ASSERT_TRUE(link.requestFrame({++id, swc::viewSpecOf(camera, size, size), {}}));
+          ReceivedFrame frame;
+          ASSERT_EQ(link.receiveFrame(frame, 20000), FrameStatus::kOk) << link.lastError();
+          ASSERT_TRUE(frame.error.empty()) << frame.error;
+          const std::string name = std::string(codecName(codec)) + " " + pixelFormatName(format) +
+                                   " ranks " + std::to_string(ranks) + " on ranks " +
+                                   std::to_string(onRanks);
+          ASSERT_EQ(frame.images.size(), buffers.intermediate.size()) << name;
+          for (size_t i = 0; i < frame.images.size(); ++i) {
+            const swc::IntermediateImage& got = frame.images[i];
+            const swc::IntermediateImage& want = buffers.intermediate[i];
+            if (format == PixelFormat::kFloat32) {
+              EXPECT_TRUE(sameBits(got, want)) << name << " part " << i;
+              continue;
+            }
+            ASSERT_EQ(got.layout(), want.layout()) << name;
+            EXPECT_EQ(got.tint(), want.tint()) << name;
+            ASSERT_EQ(got.samples().size(), want.samples().size()) << name;
+            int bad = 0;
+            for (size_t k = 0; k < want.samples().size(); ++k) {
+              const double w = want.samples()[k], g = got.samples()[k];
+              if (std::fabs(g - w) > std::ldexp(std::fabs(w), -11) + std::ldexp(1.0, -24)) ++bad;
+            }
+            EXPECT_EQ(bad, 0) << name << " part " << i;
+          }
+          if (format == PixelFormat::kFloat32) {
+            const Image warped =
+                swc::warpPlanToScreen(frame.plan, frame.images, size, size, glm::dvec3(0.0));
+            EXPECT_TRUE(sameBits(warped, buffers.screen)) << name;
+          }
+        }
+    for (const int s : session.finish()) EXPECT_EQ(s, 0);
+  }
+}
 
 // A file volume that converts on loading (float64 with overflow and NaN) arrives as loading
 // it here would make it: same note, same pixels. Oracle: loadVolume + renderFrame.

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "compositor/camera_matrices.h"
 #include "core/error.h"
+#include "net/compositor_client.h"
 
 namespace sw::net {
 namespace {
@@ -158,7 +160,7 @@ TEST(Protocol, VolumeBeginChecksSizes) {
             std::string::npos);
 }
 
-FrameReply sampleReply() {
+FrameReply sampleReply(swc::PixelLayout layout = swc::PixelLayout::kRgba) {
   FrameReply reply;
   reply.frameId = 9;
   swc::Factorization f;
@@ -170,9 +172,17 @@ FrameReply sampleReply() {
   reply.plan.single = true;
   reply.plan.partOfPyramid = {0, -1, -1, -1, -1, -1};
   reply.codec = Codec::kRaw;
+  reply.layout = layout;
   EncodedPart part{6, 4, {1, 1, 5, 3}, {}};
-  swc::IntermediateImage image(6, 4);
-  image.row(2)[3] = glm::vec4(0.5f, 0.25f, 0.125f, 0.75f);
+  swc::IntermediateImage image(6, 4, layout);
+  if (layout == swc::PixelLayout::kRgba) {
+    image.row(2)[3] = glm::vec4(0.5f, 0.25f, 0.125f, 0.75f);
+  } else {
+    reply.tint = {1.0f, 0.625f, 0.0f};
+    image.setTint(reply.tint);
+    image.rowData(2)[3 * 2] = 0.5f;
+    image.rowData(2)[3 * 2 + 1] = 0.75f;
+  }
   part.segments.push_back(encodeRegion(image, {1, 1, 5, 3}, Codec::kRaw, PixelFormat::kFloat32));
   reply.parts = {part};
   swc::RankReport report;
@@ -219,6 +229,110 @@ TEST(Protocol, FrameReplyRoundTripAndBounds) {
   error.frameId = 4;
   error.error = "view matrix is not finite";
   EXPECT_EQ(decodeFrameReply(encodeFrameReply(error)).error, error.error);
+}
+
+TEST(Protocol, LuminanceAlphaReplyRoundTripsWithItsTint) {
+  // Oracle: the reply as encoded; its segments come back marked with the reply's layout
+  // (EncodedSegment::layout is not on the wire), and the byte limit is the layout's: a raw
+  // 4x2 luminance-alpha window holds 8 x 8 = 64 bytes.
+  const FrameReply reply = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  ASSERT_EQ(reply.parts[0].segments[0].bytes.size(), 64u);
+  const std::vector<uint8_t> bytes = encodeFrameReply(reply);
+  const FrameReply back = decodeFrameReply(bytes);
+  EXPECT_EQ(back.layout, swc::PixelLayout::kLuminanceAlpha);
+  EXPECT_EQ(back.tint, glm::vec3(1.0f, 0.625f, 0.0f));
+  ASSERT_EQ(back.parts.size(), 1u);
+  ASSERT_EQ(back.parts[0].segments.size(), 1u);
+  EXPECT_EQ(back.parts[0].segments[0].layout, swc::PixelLayout::kLuminanceAlpha);
+  EXPECT_EQ(back.parts[0].segments[0].bytes, reply.parts[0].segments[0].bytes);
+  expectTruncationsRefused(bytes,
+                           [](const std::vector<uint8_t>& b) { return decodeFrameReply(b); });
+  // An RGBA reply decodes with RGBA segments and a white tint, into a reused reply too.
+  FrameReply reused = back;
+  decodeFrameReply(encodeFrameReply(sampleReply()), reused);
+  EXPECT_EQ(reused.layout, swc::PixelLayout::kRgba);
+  EXPECT_EQ(reused.tint, glm::vec3(1.0f));
+  EXPECT_EQ(reused.parts[0].segments[0].layout, swc::PixelLayout::kRgba);
+
+  FrameReply tooManyBytes = reply;
+  tooManyBytes.parts[0].segments[0].bytes.resize(64 + 1);
+  EXPECT_NE(messageOf([&] {
+              decodeFrameReply(encodeFrameReply(tooManyBytes));
+            }).find("segment bytes: length 65 over the limit of 64"),
+            std::string::npos);
+}
+
+TEST(Protocol, FrameReplyRefusesBadLayoutOrTint) {
+  // Oracle: the layout byte must name a PixelLayout; each tint channel must be finite and in
+  // [0, 1]; the error names the field.
+  FrameReply badLayout = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  badLayout.layout = static_cast<swc::PixelLayout>(2);
+  EXPECT_NE(messageOf([&] {
+              decodeFrameReply(encodeFrameReply(badLayout));
+            }).find("frame reply: pixel layout: 2 is unknown"),
+            std::string::npos);
+  badLayout.layout = static_cast<swc::PixelLayout>(255);
+  EXPECT_NE(messageOf([&] {
+              decodeFrameReply(encodeFrameReply(badLayout));
+            }).find("pixel layout: 255 is unknown"),
+            std::string::npos);
+  for (const glm::vec3 tint : {glm::vec3(1.5f, 0.0f, 0.0f), glm::vec3(0.0f, -0.25f, 1.0f),
+                               glm::vec3(1.0f, 1.0f, 1.0001f), glm::vec3(NAN, 1.0f, 1.0f),
+                               glm::vec3(1.0f, INFINITY, 1.0f), glm::vec3(0.5f, 0.5f, -INFINITY)}) {
+    FrameReply bad = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+    bad.tint = tint;
+    const std::string message = messageOf([&] { decodeFrameReply(encodeFrameReply(bad)); });
+    EXPECT_NE(message.find("frame reply"), std::string::npos) << message;
+    EXPECT_NE(message.find("tint"), std::string::npos)
+        << tint.x << " " << tint.y << " " << tint.z << ": " << message;
+  }
+  FrameReply edges = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  edges.tint = {0.0f, 1.0f, 0.0f};
+  EXPECT_EQ(decodeFrameReply(encodeFrameReply(edges)).tint, edges.tint);
+}
+
+TEST(Protocol, DecodedImagesTakeTheReplysLayoutAndTint) {
+  // Oracle: the source images. One ReceivedFrame goes through RGBA, RGBA again (reused: only
+  // the last windows cleared), luminance-alpha (same size), luminance-alpha twice more (reused)
+  // and RGBA again, the touched pixels moving each time; each decode must equal its source
+  // exactly (a stale pixel from the other layout, or a window not cleared, would show), with
+  // the reply's layout and tint.
+  const auto source = [](swc::PixelLayout layout, int shift) {
+    swc::IntermediateImage image(6, 4, layout);
+    const int c = image.channels();
+    for (int x = 1 + shift; x < 4 + shift; ++x)
+      for (int k = 0; k < c; ++k)
+        image.rowData(1 + shift)[x * c + k] = 0.125f * static_cast<float>(k + 1);
+    if (layout == swc::PixelLayout::kLuminanceAlpha) image.setTint({0.5f, 1.0f, 0.25f});
+    return image;
+  };
+  const auto replyOf = [](const swc::IntermediateImage& image, Codec codec) {
+    FrameReply reply = sampleReply(image.layout());
+    reply.codec = codec;
+    reply.tint = image.layout() == swc::PixelLayout::kRgba ? glm::vec3(1.0f) : image.tint();
+    reply.parts[0].region = {0, 0, 6, 4};
+    reply.parts[0].segments = {encodeRegion(image, {0, 0, 6, 4}, codec, PixelFormat::kFloat32)};
+    return decodeFrameReply(encodeFrameReply(reply));
+  };
+  for (const Codec codec : {Codec::kRaw, Codec::kRleWindow, Codec::kZstdWindow}) {
+    ReceivedFrame frame;
+    CodecScratch scratch;
+    for (const auto& [layout, shift] :
+         {std::pair{swc::PixelLayout::kRgba, 0}, std::pair{swc::PixelLayout::kRgba, 2},
+          std::pair{swc::PixelLayout::kLuminanceAlpha, 1},
+          std::pair{swc::PixelLayout::kLuminanceAlpha, 2},
+          std::pair{swc::PixelLayout::kLuminanceAlpha, 0}, std::pair{swc::PixelLayout::kRgba, 1}}) {
+      const swc::IntermediateImage image = source(layout, shift);
+      decodeFrameImages(replyOf(image, codec), frame, scratch);
+      ASSERT_EQ(frame.images.size(), 1u);
+      const swc::IntermediateImage& got = frame.images[0];
+      EXPECT_EQ(got.layout(), layout) << codecName(codec);
+      if (layout == swc::PixelLayout::kLuminanceAlpha) {
+        EXPECT_EQ(got.tint(), image.tint()) << codecName(codec);
+      }
+      EXPECT_EQ(got.samples(), image.samples()) << codecName(codec) << " shift " << shift;
+    }
+  }
 }
 
 }  // namespace
