@@ -148,9 +148,9 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
         mCommunicator.sendBlob(0, kTagSectionBlob, frame.encoded[i].bytes);
       } else {
         const IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-        mCommunicator.send(0, kTagSectionRows, image.rowData(run.first),
-                           static_cast<size_t>(run.last - run.first) * image.rowFloats() *
-                               sizeof(float));
+        mCommunicator.send(
+            0, kTagSectionRows, image.rowData(run.first),
+            static_cast<size_t>(run.last - run.first) * image.rowFloats() * sizeof(float));
       }
     }
     report.waitMs = clock.elapsedMs();
@@ -169,8 +169,8 @@ const ParallelFrame& ParallelCompositor::compositeFrame(
     const int64_t rEnd = frame.partition[static_cast<size_t>(r) + 1];
     for (const RowRun& run : rows.runs(rBegin, rEnd)) {
       IntermediateImage& image = mImages[static_cast<size_t>(run.part)];
-      const size_t bytes = static_cast<size_t>(run.last - run.first) * image.rowFloats() *
-                           sizeof(float);
+      const size_t bytes =
+          static_cast<size_t>(run.last - run.first) * image.rowFloats() * sizeof(float);
       if (encoder) {
         const PixelWindow& region = frame.regions[static_cast<size_t>(run.part)];
         // An encoding never exceeds raw float pixels plus a small header and LZ4's worst

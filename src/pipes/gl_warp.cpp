@@ -306,10 +306,10 @@ bool GlWarp::upload(size_t part, const compositor::IntermediateImage& image,
       return false;
     }
     const bool sameFormat = internalFormat == t.format;
-    const int width = std::min(
-        limit, std::max(sameFormat ? t.width : 0, roundUp(image.width(), kTextureStep)));
-    const int height = std::min(
-        limit, std::max(sameFormat ? t.height : 0, roundUp(image.height(), kTextureStep)));
+    const int width =
+        std::min(limit, std::max(sameFormat ? t.width : 0, roundUp(image.width(), kTextureStep)));
+    const int height =
+        std::min(limit, std::max(sameFormat ? t.height : 0, roundUp(image.height(), kTextureStep)));
     if (t.name != 0) glDeleteTextures(1, &t.name);
     glGenTextures(1, &t.name);
     glBindTexture(GL_TEXTURE_2D, t.name);

@@ -93,8 +93,10 @@ struct Scene {
         tf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9")),
         renderer(volume, tf),
         anisotropicRenderer(anisotropic, tf),
-        greyTf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:0.7:0.7:0.7:0.3,1:1:1:1:0.9")),
-        tintedTf(volume::TransferFunction::parse("0:0:0:0:0,0.3:0:0:0:0,0.5:0.6:0.3:0.06:0.3,1:1:0.5:0.1:0.9")),
+        greyTf(volume::TransferFunction::parse(
+            "0:0:0:0:0,0.3:0:0:0:0,0.5:0.7:0.7:0.7:0.3,1:1:1:1:0.9")),
+        tintedTf(volume::TransferFunction::parse(
+            "0:0:0:0:0,0.3:0:0:0:0,0.5:0.6:0.3:0.06:0.3,1:1:0.5:0.1:0.9")),
         greyRenderer(volume, greyTf),
         tintedRenderer(volume, tintedTf) {}
 };
@@ -109,9 +111,8 @@ struct Frame {
   FrameBuffers buffers;  // intermediate images, and screen = the CPU warp
 };
 
-Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& camera,
-                 int width, int height, double quality, const glm::dvec3& background,
-                 bool luminance = true) {
+Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& camera, int width,
+                 int height, double quality, const glm::dvec3& background, bool luminance = true) {
   FrameSettings settings;
   settings.width = width;
   settings.height = height;
@@ -126,17 +127,8 @@ Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& came
 
 Frame render(const CameraSpec& camera, int width, int height, double quality,
              const glm::dvec3& background, bool anisotropic = false) {
-  FrameSettings settings;
-  settings.width = width;
-  settings.height = height;
-  settings.quality = quality;
-  settings.background = background;
-  settings.threads = 0;
-  Frame frame;
-  frame.result =
-      compositor::renderFrame(anisotropic ? scene().anisotropicRenderer : scene().renderer, camera,
-                              settings, frame.buffers);
-  return frame;
+  return renderWith(anisotropic ? scene().anisotropicRenderer : scene().renderer, camera, width,
+                    height, quality, background);
 }
 
 bool seamPixel(const ViewPlan& plan, int px, int py, int width, int height) {
@@ -314,13 +306,13 @@ TEST_F(GlWarpTest, MatchesCpuWarpForEveryKindOfView) {
 // shader as by the CPU warp, to the same tolerance.
 TEST_F(GlWarpTest, LuminanceAlphaImagesMatchTheCpuWarpWithHalfTheUpload) {
   GlWarp warp(*mContext);
-  for (compositor::ShearWarpRenderer* renderer :
-       {&scene().greyRenderer, &scene().tintedRenderer}) {
+  for (compositor::ShearWarpRenderer* renderer : {&scene().greyRenderer, &scene().tintedRenderer}) {
     const bool grey = renderer == &scene().greyRenderer;
     for (const ViewCase& v : viewCases()) {
       if (v.anisotropic) continue;
       const std::string name = std::string(v.name) + (grey ? "/grey" : "/tinted");
-      const Frame frame = renderWith(*renderer, v.camera, v.width, v.height, v.quality, v.background);
+      const Frame frame =
+          renderWith(*renderer, v.camera, v.width, v.height, v.quality, v.background);
       for (const IntermediateImage& image : frame.buffers.intermediate) {
         ASSERT_EQ(image.layout(), compositor::PixelLayout::kLuminanceAlpha) << name;
         EXPECT_EQ(image.tint(), grey ? glm::vec3(1.0f) : glm::vec3(1.0f, 0.5f, 0.1f)) << name;

@@ -6,7 +6,7 @@ include(GoogleTest)
 
 add_library(sw_test_support STATIC test_support.cpp)
 target_include_directories(sw_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sw_test_support PUBLIC GTest::gtest GTest::gmock)
+target_link_libraries(sw_test_support PUBLIC GTest::gtest GTest::gmock sw_core)
 sw_set_warnings(sw_test_support)
 
 function(sw_add_unit_tests folder)

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +63,17 @@ CommandResult runCommand(const std::string& commandLine) {
   const int status = ::pclose(pipe);
   result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+double maxChannelDifference(const Image& a, const Image& b) {
+  if (a.width() != b.width() || a.height() != b.height())
+    throw std::invalid_argument("maxChannelDifference: images of different sizes");
+  double worst = 0.0;
+  for (size_t i = 0; i < a.pixels().size(); ++i)
+    for (int c = 0; c < 4; ++c)
+      worst = std::max(worst, std::abs(static_cast<double>(a.pixels()[i][c]) -
+                                       static_cast<double>(b.pixels()[i][c])));
+  return worst;
 }
 
 }  // namespace sw::test

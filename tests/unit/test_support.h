@@ -1,9 +1,12 @@
 #pragma once
-// Small helpers shared by the unit tests: a per-test scratch folder and whole-file I/O.
+// Small helpers shared by the unit tests: a per-test scratch folder, whole-file I/O and the
+// largest channel difference of two images.
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "core/image.h"
 
 namespace sw::test {
 
@@ -32,5 +35,8 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 CommandResult runCommand(const std::string& commandLine);
+
+// max over pixels and the four channels of |a - b|; the images must have the same size.
+double maxChannelDifference(const Image& a, const Image& b);
 
 }  // namespace sw::test

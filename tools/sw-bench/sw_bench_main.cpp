@@ -63,7 +63,7 @@ struct Settings {
   double orthoHeight = 1.5;
   double quality = 1.0;
   double earlyTermination = 0.99;
-  bool luminance = true;  // luminance-alpha intermediate images for a one-hue TF
+  bool luminance = true;    // luminance-alpha intermediate images for a one-hue TF
   int threads = 1;          // 0: all cores
   int referenceEvery = 10;  // 0: no reference frames
   bool volpack = true;

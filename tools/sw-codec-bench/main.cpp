@@ -154,9 +154,9 @@ int run(const Settings& s) {
                                                   std::to_string(frame) + " (a codec bug)");
         } else {
           for (size_t i = 0; i < image.samples().size(); ++i)
-            v.maxAbsError = std::max(
-                v.maxAbsError,
-                std::fabs(static_cast<double>(decoded.samples()[i] - image.samples()[i])));
+            v.maxAbsError =
+                std::max(v.maxAbsError,
+                         std::fabs(static_cast<double>(decoded.samples()[i] - image.samples()[i])));
         }
       }
       v.bytes.push_back(bytes);

@@ -199,12 +199,12 @@ void runRotation(std::vector<Group>& groups, const Settings& s,
         swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
         bool same = serialBuffers.intermediate.size() == g.frame.images.size();
         for (size_t i = 0; same && i < g.frame.images.size(); ++i)
-          same =
-              g.frame.images[i].layout() == serialBuffers.intermediate[i].layout() &&
-              g.frame.images[i].samples().size() == serialBuffers.intermediate[i].samples().size() &&
-              std::memcmp(g.frame.images[i].samples().data(),
-                          serialBuffers.intermediate[i].samples().data(),
-                          g.frame.images[i].samples().size() * sizeof(float)) == 0;
+          same = g.frame.images[i].layout() == serialBuffers.intermediate[i].layout() &&
+                 g.frame.images[i].samples().size() ==
+                     serialBuffers.intermediate[i].samples().size() &&
+                 std::memcmp(g.frame.images[i].samples().data(),
+                             serialBuffers.intermediate[i].samples().data(),
+                             g.frame.images[i].samples().size() * sizeof(float)) == 0;
         if (!same) ++g.series.mismatches;
       }
       if (!s.outDir.empty() && step > 0)

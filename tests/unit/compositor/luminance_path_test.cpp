@@ -20,6 +20,7 @@
 #include "compositor/classified_volume.h"
 #include "compositor/span_kernel.h"
 #include "shear_warp_test_support.h"
+#include "test_support.h"
 #include "volume/synthetic.h"
 #include "volume/transfer_function.h"
 
@@ -53,15 +54,6 @@ double maxChannelDifference(const IntermediateImage& a, const IntermediateImage&
       for (int c = 0; c < 4; ++c)
         worst = std::max(worst, std::abs(static_cast<double>(a.rgba(x, y)[c]) -
                                          static_cast<double>(b.rgba(x, y)[c])));
-  return worst;
-}
-
-double maxChannelDifference(const Image& a, const Image& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.pixels().size(); ++i)
-    for (int c = 0; c < 4; ++c)
-      worst = std::max(worst, std::abs(static_cast<double>(a.pixels()[i][c]) -
-                                       static_cast<double>(b.pixels()[i][c])));
   return worst;
 }
 
@@ -128,7 +120,8 @@ TEST(LuminancePath, GreyIsBitIdenticalToRgba) {
 TEST(LuminancePath, OneHueMatchesRgbaWithinTheBound) {
   const volume::Volume volume = volume::makeSynthetic("engine:128x128x55", {});
   // Black to orange; one constant colour; a green-led hue (hue channel 1).
-  const char* hues[] = {"0:0:0:0:0,1:1:0.5:0:1", "0:0.9:0.6:0.3:0,0.4:0.9:0.6:0.3:0.2,1:0.9:0.6:0.3:0.9",
+  const char* hues[] = {"0:0:0:0:0,1:1:0.5:0:1",
+                        "0:0.9:0.6:0.3:0,0.4:0.9:0.6:0.3:0.2,1:0.9:0.6:0.3:0.9",
                         "0:0:0:0:0,0.3:0.06:0.3:0.12:0.1,1:0.2:1:0.4:0.8"};
   for (const char* spec : hues) {
     const volume::TransferFunction tf = volume::TransferFunction::parse(spec);
@@ -139,18 +132,20 @@ TEST(LuminancePath, OneHueMatchesRgbaWithinTheBound) {
       double worstIntermediate = 0.0;
       int64_t slices = 0;
       for (size_t i = 0; i < p.rgba.intermediates.size(); ++i) {
-        worstIntermediate = std::max(worstIntermediate, maxChannelDifference(
-                                                            p.luminance.intermediates[i],
-                                                            p.rgba.intermediates[i]));
+        worstIntermediate =
+            std::max(worstIntermediate,
+                     maxChannelDifference(p.luminance.intermediates[i], p.rgba.intermediates[i]));
         slices = std::max(slices, p.rgba.plan.parts[i].nk);
       }
-      const double bound = static_cast<double>(kHueTolerance) + 2.0 * static_cast<double>(slices) * std::ldexp(1.0, -24);
+      const double bound = static_cast<double>(kHueTolerance) +
+                           2.0 * static_cast<double>(slices) * std::ldexp(1.0, -24);
       EXPECT_LE(worstIntermediate, bound) << what;
-      EXPECT_LE(maxChannelDifference(p.luminance.image, p.rgba.image), bound + 3.0 * std::ldexp(1.0, -24))
+      EXPECT_LE(test::maxChannelDifference(p.luminance.image, p.rgba.image),
+                bound + 3.0 * std::ldexp(1.0, -24))
           << what;
       std::printf("%-40s %-50s intermediate %.2e screen %.2e (bound %.2e)\n", view.name.c_str(),
-                  spec, worstIntermediate, maxChannelDifference(p.luminance.image, p.rgba.image),
-                  bound);
+                  spec, worstIntermediate,
+                  test::maxChannelDifference(p.luminance.image, p.rgba.image), bound);
     }
   }
 }

@@ -66,7 +66,8 @@ int64_t pixelsDifferingBy(const IntermediateImage& a, const IntermediateImage& b
   for (size_t i = 0; i < a.samples().size(); i += channels) {
     bool differs = false;
     for (size_t c = 0; c < channels; ++c)
-      differs = differs || static_cast<double>(std::abs(a.samples()[i + c] - b.samples()[i + c])) > by;
+      differs =
+          differs || static_cast<double>(std::abs(a.samples()[i + c] - b.samples()[i + c])) > by;
     count += differs;
   }
   return count;
@@ -95,7 +96,8 @@ TEST(SpanKernel, MatchesTheScalarLoop) {
       for (size_t p = 0; p < a.intermediates.size(); ++p) {
         worst = std::max(worst, maxDifference(a.intermediates[p], b.intermediates[p]));
         over += pixelsDifferingBy(a.intermediates[p], b.intermediates[p], 2e-6);
-        pixels += static_cast<int64_t>(a.intermediates[p].samples().size() / a.intermediates[p].channels());
+        pixels += static_cast<int64_t>(a.intermediates[p].samples().size() /
+                                       a.intermediates[p].channels());
       }
       const double share =
           static_cast<double>(b.stats.spanSamples) / static_cast<double>(b.stats.samples);

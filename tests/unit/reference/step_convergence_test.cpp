@@ -12,20 +12,12 @@
 
 #include "core/image.h"
 #include "reference/ray_caster.h"
+#include "test_support.h"
 #include "volume/synthetic.h"
 #include "volume/transfer_function.h"
 
 namespace sw::reference {
 namespace {
-
-double maxDifference(const Image& a, const Image& b) {
-  double worst = 0.0;
-  for (size_t i = 0; i < a.pixels().size(); ++i)
-    for (int c = 0; c < 4; ++c)
-      worst = std::max(worst, std::abs(static_cast<double>(a.pixels()[i][c]) -
-                                       static_cast<double>(b.pixels()[i][c])));
-  return worst;
-}
 
 struct Scene {
   volume::Volume volume = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
@@ -48,7 +40,7 @@ TEST(StepConvergence, FixedStepErrorFallsQuadratically) {
   const Image truth = scene.render(1.0 / 128.0);
   double previous = 0.0;
   for (double step : {0.5, 0.25, 0.125}) {
-    const double error = maxDifference(scene.render(step), truth);
+    const double error = test::maxChannelDifference(scene.render(step), truth);
     std::printf("step %.4f voxels: max error %.3g\n", step, error);
     if (previous > 0.0) {
       EXPECT_GT(previous / error, 2.5) << "halving the step to " << step << " voxels";

@@ -108,7 +108,8 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
   const nlohmann::json colouredStats = nlohmann::json::parse(test::readBytes(dir.file("c.json")));
   EXPECT_EQ(colouredStats["classified_colour_channels"], 3);
   EXPECT_EQ(colouredStats["intermediate_layout"], "rgba");
-  const auto bad = test::runCommand(kRender + " --volume synthetic:sphere:20x20x20 --luminance maybe --out " + dir.file("b.png"));
+  const auto bad = test::runCommand(
+      kRender + " --volume synthetic:sphere:20x20x20 --luminance maybe --out " + dir.file("b.png"));
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.output.find("--luminance"), std::string::npos) << bad.output;
   // From inside the volume the view splits into pyramids, one axis each.
