@@ -116,8 +116,10 @@ class ShearWarpRenderer {
   size_t classifiedMemoryBytes() const;
   int builtAxes() const;
   // Colour channels classification gathers per sample: 1 when the transfer function is grey
-  // or of one hue (the kernel reads one channel), 3 otherwise.
-  int classifiedColourChannels() const { return mTable->grey || mTable->oneHue ? 1 : 3; }
+  // or composited as luminance-alpha (the kernel reads one channel), 3 otherwise.
+  int classifiedColourChannels(const CompositeOptions& options) const {
+    return mTable->grey || intermediateLayout(options) == PixelLayout::kLuminanceAlpha ? 1 : 3;
+  }
   // Entries of the transfer-function table (sized to the volume's sample type).
   int tableEntries() const { return mTable->size; }
   const volume::Volume& volume() const { return mVolume; }

@@ -112,6 +112,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                      {"window", {window.x0, window.y0, window.x1, window.y1}},
                      {"front_pixels_per_voxel", f.sliceScale(0.0)}});
   }
+  const glm::vec3 tint = renderer.intermediateTint(frame.options);
   result.stats = {
       {"renderer", "shearwarp"},
       {"principal_axis", plan.single || plan.parts.size() == 1
@@ -133,11 +134,9 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
       {"classified_bytes_read", r.stats.bytesRead},
       {"warped_pixels", r.warpedPixels},
       {"classified_axes", renderer.builtAxes()},
-      {"classified_colour_channels", renderer.classifiedColourChannels()},
+      {"classified_colour_channels", renderer.classifiedColourChannels(frame.options)},
       {"intermediate_layout", swc::pixelLayoutName(renderer.intermediateLayout(frame.options))},
-      {"intermediate_tint",
-       {renderer.intermediateTint(frame.options).r, renderer.intermediateTint(frame.options).g,
-        renderer.intermediateTint(frame.options).b}},
+      {"intermediate_tint", {tint.r, tint.g, tint.b}},
       {"transfer_function_table_entries", renderer.tableEntries()},
       {"classified_memory_bytes", renderer.classifiedMemoryBytes()},
       {"plan_ms", r.planMs},

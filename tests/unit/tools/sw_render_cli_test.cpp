@@ -97,8 +97,10 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
                                      " --out " +
                                      dir.file("r.png") + " --stats " + dir.file("r.json"));
   ASSERT_EQ(rgba.status, 0) << rgba.output;
-  EXPECT_EQ(nlohmann::json::parse(test::readBytes(dir.file("r.json")))["intermediate_layout"],
-            "rgba");
+  const nlohmann::json rgbaStats = nlohmann::json::parse(test::readBytes(dir.file("r.json")));
+  EXPECT_EQ(rgbaStats["intermediate_layout"], "rgba");
+  // In RGBA the kernel gathers all three colour channels of a hue that is not grey.
+  EXPECT_EQ(rgbaStats["classified_colour_channels"], 3);
   const auto coloured =
       test::runCommand(kRender +
                        " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
