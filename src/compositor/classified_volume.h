@@ -6,7 +6,7 @@
 // is fully transparent over the whole range of its four corner values: bilinear interpolation
 // inside the cell never leaves that range, so skipping it changes nothing (post-classification is
 // kept exact). Cells touching a NaN voxel are skipped too: a sample touching NaN is
-// transparent (docs/contract-conventions.md).
+// transparent (docs/rendering-contract.md).
 //
 // Built only for the axes that views use (see ClassifiedVolumeCache), and again when the
 // transfer function changes.

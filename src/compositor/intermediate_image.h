@@ -1,8 +1,8 @@
 #pragma once
 // The sheared intermediate image: float pixels with associated (premultiplied) colour, as the
-// compositing equations of CONTRACT.md accumulate it (colour = C, a = 1 - T). Float, not
-// 8-bit: faint transfer functions would lose most of their signal in 8 bits
-// (SHEARWARP-NOTES.md). Pixel (x, y) covers [x, x+1) x [y, y+1) of the factorization's
+// compositing equations of docs/rendering-contract.md accumulate it (colour = C, a = 1 - T). Float,
+// not 8-bit: faint transfer functions would lose most of their signal in 8 bits
+// (docs/shear-warp.md). Pixel (x, y) covers [x, x+1) x [y, y+1) of the factorization's
 // intermediate coordinates.
 //
 // Two layouts (docs/performance.md, "the luminance path"):

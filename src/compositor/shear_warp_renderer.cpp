@@ -140,7 +140,7 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   CompositeStats local;
   const TfTable& table = *mTable;
   const int64_t ni = f.ni, nj = f.nj, nk = f.nk;
-  // A one-sample axis leaves a flat domain (CONTRACT.md): nothing to composite.
+  // A one-sample axis leaves a flat domain (docs/rendering-contract.md): nothing to composite.
   const volume::Dims& dims = mVolume.dims();
   if (dims.x < 2 || dims.y < 2 || dims.z < 2 || nk < 1) {
     if (stats) stats->add(local);

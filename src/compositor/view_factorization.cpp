@@ -321,7 +321,7 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
       return plan;
     }
   }
-  // The exact answer (SHEARWARP-NOTES.md): the pyramids with apex at the eye, each with its
+  // The exact answer (docs/shear-warp.md): the pyramids with apex at the eye, each with its
   // own axis and only the slices in front of the eye; every ray lies in exactly one.
   for (int c = 0; c < 3; ++c) {
     const double eyeK = eye[c];

@@ -1,7 +1,7 @@
 #pragma once
 // Factorization of a view into a 3D shear with per-slice scale and a 2D projective warp
 // (Lacroute & Levoy 1994; the perspective form of Schulze, Niemeier & Lang 2001, used by
-// Schulze & Lang's parallel renderer; see SHEARWARP-NOTES.md). Everything here is double.
+// Schulze & Lang's parallel renderer; see docs/shear-warp.md). Everything here is double.
 //
 // Frames:
 //   index     voxel (x, y, z) of the volume, centred at integer coordinates.
@@ -12,7 +12,7 @@
 //             u = a_k (i + sI k) + tU,  v = a_k (j + sJ k) + tV,  a_k = q / (1 + sW k),
 //             continuous coordinates, pixel (x, y) covering [x, x+1) x [y, y+1).
 //   screen    output pixels, continuous, pixel (px, py) centred at (px + 0.5, py + 0.5),
-//             row 0 at the top (CONTRACT.md).
+//             row 0 at the top (docs/rendering-contract.md).
 // In the sheared frame every viewing ray runs along k: a ray is one intermediate pixel, and
 // the warp screenFromIntermediate maps it to the screen.
 
@@ -104,7 +104,7 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims, const g
 // A view as the set of factorizations that together cover every ray: one when a single
 // principal axis serves the whole volume (parallel projection, or all 8 domain corners in one
 // pyramid of the eye with no slice behind it), otherwise one per pyramid with apex at the
-// eye (SHEARWARP-NOTES.md): the eye close to a face or inside the volume. Every screen ray
+// eye (docs/shear-warp.md): the eye close to a face or inside the volume. Every screen ray
 // belongs to exactly one part; neighbouring parts overlap by a margin of intermediate pixels
 // so the warp can filter across the seams.
 struct ViewPlan {

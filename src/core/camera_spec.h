@@ -1,7 +1,7 @@
 #pragma once
-// A camera as CONTRACT.md describes it, as plain data in the world frame (volume centred at
-// the origin, longest edge 1 world unit). Each renderer turns it into rays or matrices its
-// own way; this header carries no projection math so that the reference ray caster and the
+// A camera as docs/rendering-contract.md describes it, as plain data in the world frame (volume
+// centred at the origin, longest edge 1 world unit). Each renderer turns it into rays or matrices
+// its own way; this header carries no projection math so that the reference ray caster and the
 // renderers it judges share no camera code.
 
 #include <glm/vec3.hpp>

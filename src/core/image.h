@@ -1,6 +1,6 @@
 #pragma once
-// A float RGBA image, row 0 at the top (CONTRACT.md), pixels interleaved, linear values.
-// rgb is the final pixel C + T * background; a is the accumulated opacity 1 - T. Images
+// A float RGBA image, row 0 at the top (docs/rendering-contract.md), pixels interleaved, linear
+// values. rgb is the final pixel C + T * background; a is the accumulated opacity 1 - T. Images
 // written as 8-bit quantise each channel to round(255 * clamp(x, 0, 1)).
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Image comparison metrics on linear RGB in [0, 1] (SHEARWARP-NOTES.md):
+// Image comparison metrics on linear RGB in [0, 1] (docs/shear-warp.md):
 // - RMSE and PSNR = 10 log10(1 / MSE) over the three colour channels of every pixel;
 // - the same masked to pixels whose alpha exceeds 0.01 in either image (what a renderer drew,
 //   so large empty backgrounds cannot inflate the score);

@@ -1,6 +1,6 @@
 #pragma once
 // The reference ray caster: the oracle every renderer in shearwall is measured against. It
-// follows CONTRACT.md literally and favours exactness over speed:
+// follows docs/rendering-contract.md literally and favours exactness over speed:
 // - exact ray-box clipping against the box spanned by the voxel centres, then the eye or the
 //   near plane;
 // - the clipped chord is cut into N equal segments of length d <= step and each segment is

@@ -1,9 +1,9 @@
 #pragma once
-// Primary rays of the reference ray caster, built from CONTRACT.md's camera definitions
-// directly (an orthonormal view frame and the pixel-centre rule), deliberately without the
-// 4x4 matrices the renderers use, so that a matrix bug elsewhere cannot hide here.
-// Frame: world (volume centred at the origin, longest edge 1). Pixel (px, py), row py from
-// the top. Directions are unit length, so ray parameters t are world distances.
+// Primary rays of the reference ray caster, built from docs/rendering-contract.md's camera
+// definitions directly (an orthonormal view frame and the pixel-centre rule), deliberately without
+// the 4x4 matrices the renderers use, so that a matrix bug elsewhere cannot hide here. Frame: world
+// (volume centred at the origin, longest edge 1). Pixel (px, py), row py from the top. Directions
+// are unit length, so ray parameters t are world distances.
 
 #include <glm/vec3.hpp>
 

@@ -2,8 +2,8 @@
 // The "check report" of a display configuration: what each pipe will show at one frame of
 // the path, as plain data a tool prints (as text or JSON) before anything is rendered.
 // Frustum values are in the room frame, metres, at a near plane 1 m from the eye; corners
-// and eyes are given both in the room frame and in the world frame of CONTRACT.md (the
-// volume centred at the origin, longest edge 1), the latter being what `sw-render --eye E
+// and eyes are given both in the room frame and in the world frame of docs/rendering-contract.md
+// (the volume centred at the origin, longest edge 1), the latter being what `sw-render --eye E
 // --screen LL:LR:UL --size WxH` takes to render that pipe's image.
 
 #include <cstdint>

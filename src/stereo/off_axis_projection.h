@@ -8,7 +8,7 @@
 //   bottom = (up . (LL - eye)) near / d      top = (up . (UL - eye)) near / d.
 // Everything is in the frame the screen and eye are given in (the room, metres); the same
 // formulas hold in any frame related to it by a rotation, translation and uniform scale
-// (the world frame of CONTRACT.md), with `near` scaled alike.
+// (the world frame of docs/rendering-contract.md), with `near` scaled alike.
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>

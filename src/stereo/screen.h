@@ -1,6 +1,6 @@
 #pragma once
 // A screen: one physical display rectangle of the installation, in the room frame (metres),
-// given by three corners as CONTRACT.md's off-axis camera takes them: lower-left LL,
+// given by three corners as docs/rendering-contract.md's off-axis camera takes them: lower-left LL,
 // lower-right LR, upper-left UL. "Lower" and "left" are as a viewer in front of the screen
 // sees the picture; the front is the side the normal (LR - LL) x (UL - LL) points to, and
 // pixel row 0 of the screen's image runs along the top edge UL -> UR.

@@ -1,7 +1,7 @@
 #pragma once
-// Where the volume stands in the room. CONTRACT.md's world frame has the volume centred at
-// the origin with its longest edge 1 world unit and its voxel axes on the world axes; the
-// placement puts that frame into the room (metres):
+// Where the volume stands in the room. docs/rendering-contract.md's world frame has the volume
+// centred at the origin with its longest edge 1 world unit and its voxel axes on the world axes;
+// the placement puts that frame into the room (metres):
 //   pointRoom  = centreRoom + size * roomFromWorldRotation * pointWorld
 //   pointWorld = transpose(roomFromWorldRotation) * (pointRoom - centreRoom) / size
 // so `size` is the volume's longest edge in metres, and the columns of roomFromWorldRotation

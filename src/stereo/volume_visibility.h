@@ -15,9 +15,10 @@
 
 namespace sw::stereo {
 
-// The box is [-halfExtentsWorld, +halfExtentsWorld] in the world frame of CONTRACT.md
-// (default the unit cube; a volume of extent E has half-extents E / (2 max(E))). An eye
-// that is not strictly in front of the screen sees nothing (the pipe cannot render).
+// The box is [-halfExtentsWorld, +halfExtentsWorld] in the world frame of
+// docs/rendering-contract.md (default the unit cube; a volume of extent E has half-extents E / (2
+// max(E))). An eye that is not strictly in front of the screen sees nothing (the pipe cannot
+// render).
 bool screenSeesVolume(const Screen& screen, const glm::dvec3& eyeRoom,
                       const VolumePlacement& volume,
                       const glm::dvec3& halfExtentsWorld = glm::dvec3(0.5));

@@ -5,8 +5,8 @@
 // finalized Volume. Both throw sw::Error "PATH: problem" for bad input:
 // truncated data, header/size mismatch, unsupported encoding or type, over-budget sizes.
 // Orientation (NIfTI qform/sform, NRRD space directions) is reported in Volume::info, never
-// applied (CONTRACT.md). Signed and wider integer and float64 samples convert to float32,
-// which the contract then normalises by min/max; Volume::info.note says so.
+// applied (docs/rendering-contract.md). Signed and wider integer and float64 samples convert to
+// float32, which the contract then normalises by min/max; Volume::info.note says so.
 
 #include <string>
 

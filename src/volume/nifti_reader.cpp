@@ -3,7 +3,7 @@
 // sizeof_hdr == 348 decides; the samples start at vox_offset in the file, or in the decoded
 // stream when the whole file is gzip (detected by its magic bytes, not its name).
 // qform/sform, units and scl_slope/scl_inter are reported in Volume::info, never applied
-// (CONTRACT.md: voxel axes are world axes, scalars are normalised by type).
+// (docs/rendering-contract.md: voxel axes are world axes, scalars are normalised by type).
 
 #include <cmath>
 #include <cstdio>

@@ -26,7 +26,8 @@ namespace sw::volume {
 class ByteStream;
 
 // Sample types as files store them. The first three load as they are; the others convert
-// to float32, which CONTRACT.md then normalises by min/max (readers say so in info.note).
+// to float32, which docs/rendering-contract.md then normalises by min/max (readers say so in
+// info.note).
 enum class StoredType { kUint8, kUint16, kFloat32, kInt8, kInt16, kInt32, kUint32, kFloat64 };
 
 size_t storedBytes(StoredType type);

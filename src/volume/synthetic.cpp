@@ -1,6 +1,6 @@
 // Synthetic volumes by name. Marschner-Lobb: S. R. Marschner and R. J. Lobb, "An Evaluation of
 // Reconstruction Filters for Volume Rendering", IEEE Visualization '94 (the formula as in
-// SHEARWARP-NOTES.md). The engine and Shepp-Logan phantoms cite their sources in their files.
+// docs/shear-warp.md). The engine and Shepp-Logan phantoms cite their sources in their files.
 #include "volume/synthetic.h"
 
 #include <algorithm>
@@ -19,7 +19,8 @@ namespace {
 constexpr int64_t kMaxSize = 65536;
 
 // Voxel centre i of n on [-1, 1], voxel 0 at -1 and voxel n-1 at +1 (a single voxel sits at
-// 0): the rendered domain of CONTRACT.md, first to last voxel centre, is then [-1, 1]^3.
+// 0): the rendered domain of docs/rendering-contract.md, first to last voxel centre, is then [-1,
+// 1]^3.
 double cubeCoordinate(int64_t i, int64_t n) {
   if (n == 1) return 0.0;
   return -1.0 + 2.0 * static_cast<double>(i) / static_cast<double>(n - 1);

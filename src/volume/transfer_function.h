@@ -1,7 +1,7 @@
 #pragma once
-// Transfer functions as CONTRACT.md defines them: piecewise-linear RGBA over the normalised
-// scalar v in [0, 1], given as control points v:r:g:b:a (inline comma list, a file with one
-// point per line and # comments, or "ramp"). Colour is not premultiplied; a is the opacity of
+// Transfer functions as docs/rendering-contract.md defines them: piecewise-linear RGBA over the
+// normalised scalar v in [0, 1], given as control points v:r:g:b:a (inline comma list, a file with
+// one point per line and # comments, or "ramp"). Colour is not premultiplied; a is the opacity of
 // a one-voxel segment d0 = min(s)/m. Below the first control point and above the last the end
 // values hold (as VTK's piecewise functions clamp). Two points at the same v make a step: v
 // below it takes the left point, v at or above it the right one.

@@ -2,10 +2,10 @@
 // A regular grid of scalar samples, x fastest in memory, with voxel spacing. Indices and
 // sizes are 64-bit throughout so that 2048^3 or 65536x65536x1 volumes index correctly.
 //
-// Normalised scalar v (CONTRACT.md): uint8 x/255, uint16 x/65535, float32 (x-min)/(max-min)
-// over the finite samples of the whole volume. NaN stays NaN (transparent); +Inf maps to 1
-// and -Inf to 0. A float32 volume whose finite samples are all equal (max == min) maps every
-// finite sample to 0, as VTK's colour maps do for a degenerate range.
+// Normalised scalar v (docs/rendering-contract.md): uint8 x/255, uint16 x/65535, float32
+// (x-min)/(max-min) over the finite samples of the whole volume. NaN stays NaN (transparent); +Inf
+// maps to 1 and -Inf to 0. A float32 volume whose finite samples are all equal (max == min) maps
+// every finite sample to 0, as VTK's colour maps do for a degenerate range.
 
 #include <cmath>
 #include <cstddef>
@@ -83,7 +83,7 @@ class Volume {
   int64_t nanCount() const { return mNanCount; }
   int64_t infCount() const { return mInfCount; }
 
-  // Physical extent E = n * s, and the world scale 1 / max(E) of CONTRACT.md.
+  // Physical extent E = n * s, and the world scale 1 / max(E) of docs/rendering-contract.md.
   glm::dvec3 extent() const;
   double worldScale() const;
 

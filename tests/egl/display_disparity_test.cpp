@@ -7,13 +7,12 @@
 // screen positions x_eye = e (1 - d/D) + X d/D, so the right image shows it IOD (D - d) / D
 // to the right of the left image (uncrossed behind the screen, zero on it, crossed in front)
 // and at the same height. Converted to pixels with the pipe's pixels per metre; each eye's own
-// position follows from CONTRACT.md's pixel centres (pixel px covers x = LL + (px + 0.5) w/W).
-// Measure: the alpha-weighted centroid of each pipe's PNG (8-bit alpha; the background has
-// alpha 0 exactly).
-// Tolerance, per eye and for the disparity: 0.25 px for the renderer's resampling (two linear
-// resamplings, the slices into the intermediate image and the warp, which keep a smooth
-// blob's centroid up to a small fraction of a pixel), plus the centroid's sampling error, the
-// worst case of every alpha's 8-bit rounding (0.5/255) pulling the same way,
+// position follows from docs/rendering-contract.md's pixel centres (pixel px covers x = LL + (px +
+// 0.5) w/W). Measure: the alpha-weighted centroid of each pipe's PNG (8-bit alpha; the background
+// has alpha 0 exactly). Tolerance, per eye and for the disparity: 0.25 px for the renderer's
+// resampling (two linear resamplings, the slices into the intermediate image and the warp, which
+// keep a smooth blob's centroid up to a small fraction of a pixel), plus the centroid's sampling
+// error, the worst case of every alpha's 8-bit rounding (0.5/255) pulling the same way,
 //   sum |x - c| * 0.5/255 / sum alpha,
 // plus the perspective bias: a ball's image is centred on the projection of its centre only
 // to first order; its silhouette spans d tan(t - r) .. d tan(t + r) (t the angle of the

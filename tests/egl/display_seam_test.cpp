@@ -140,7 +140,7 @@ glm::dvec3 vec3(const nlohmann::json& a) {
 
 struct View {
   glm::dvec3 eye, ll, lr, ul;
-  // The world-frame point pixel (px, py) is sampled through (CONTRACT.md, off-axis).
+  // The world-frame point pixel (px, py) is sampled through (docs/rendering-contract.md, off-axis).
   glm::dvec3 pixelPoint(double px, double py) const {
     return ll + (px + 0.5) / kSize * (lr - ll) + (1.0 - (py + 0.5) / kSize) * (ul - ll);
   }

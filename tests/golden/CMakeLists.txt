@@ -1,4 +1,4 @@
-# Golden tests: an independent numpy ray caster written from /work/shared/CONTRACT.md (the
+# Golden tests: an independent numpy ray caster written from docs/rendering-contract.md (the
 # oracle) checks itself against analytic answers, then judges sw-render --renderer raycast.
 # They need /usr/bin/python3 with numpy (Debian python3-numpy) and, for the agreement test,
 # the sample volumes of libvolpack1-dev and mricron-data (missing volumes fail the test).

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Cross-check sw-render --renderer raycast against the independent contract ray caster.
 
-Oracle: contract_raycast.py, a numpy ray caster written from CONTRACT.md alone (it shares no
+Oracle: contract_raycast.py, a numpy ray caster written from docs/rendering-contract.md alone (it shares no
 code with the C++ tree). Both render the same scene with the same sw-render command line; the
 two 8-bit PNGs are read back and compared by PSNR on RGB in [0, 1]:
 PSNR = 10 log10(1 / MSE), MSE over every pixel and the three colour channels.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Independent ray caster for the rendering contract (/work/shared/CONTRACT.md).
+"""Independent ray caster for the rendering contract (docs/rendering-contract.md).
 
-This is an oracle: it is written from CONTRACT.md alone and shares no code, no reader and no
+This is an oracle: it is written from docs/rendering-contract.md alone and shares no code, no reader and no
 convention with the C++ renderers it judges. It uses only the Python standard library and numpy.
 
 Algorithm: classic emission-absorption ray casting with post-classification (Levoy, "Display
@@ -12,7 +12,7 @@ N = ceil(chord / (step * d0)), and each segment is classified at its midpoint (m
 trilinear interpolation of the normalised scalar, then the transfer function, then the opacity
 correction 1 - (1 - a)^(d/d0). Segments are composited front to back in float64.
 
-Frames and units (all from CONTRACT.md):
+Frames and units (all from docs/rendering-contract.md):
 - World units: the volume's longest physical edge m = max(n * s) is 1 world unit, and the
   volume is centred at the origin. Voxel axes are world axes.
 - Voxel (i, j, k) has its centre at (i + 0.5) * s / m - E / (2m). The domain is the box
@@ -625,7 +625,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def parse_args(argv):
-    p = _Parser(description='Independent numpy ray caster following CONTRACT.md.')
+    p = _Parser(description='Independent numpy ray caster following docs/rendering-contract.md.')
     p.add_argument('--volume', required=True, help='.den, .nii, .nii.gz or .nrrd (raw)')
     tf = p.add_mutually_exclusive_group()
     tf.add_argument('--tf', default='ramp', help="'ramp' or v:r:g:b:a,... (default ramp)")

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Self-test of contract_raycast.py against analytic answers (before it judges anything).
 
-Oracles, all derived from CONTRACT.md by hand, none from another renderer:
+Oracles, all derived from docs/rendering-contract.md by hand, none from another renderer:
 - Fog box: a constant volume (every sample 128, constant TF alpha a) seen along an axis by a
   parallel camera. Every ray crosses the domain (the box spanned by voxel centres) along its
   full length chord = (n - 1) * s / m on that axis, so the pixel alpha is exactly

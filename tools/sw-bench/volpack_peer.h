@@ -1,8 +1,8 @@
 #pragma once
 // VolPackPeer: Lacroute's VolPack library (the parallel-projection shear-warp of Lacroute and
 // Levoy, "Fast Volume Rendering Using a Shear-Warp Factorization of the Viewing
-// Transformation", SIGGRAPH 1994) set up to render CONTRACT.md's picture of a uint8 volume
-// under a transfer function, so that shearwall's timings and images can be set beside the
+// Transformation", SIGGRAPH 1994) set up to render docs/rendering-contract.md's picture of a uint8
+// volume under a transfer function, so that shearwall's timings and images can be set beside the
 // original implementation. Benchmark code only: nothing in src/ may depend on it.
 //
 // VolPack configuration (and why):
@@ -26,18 +26,17 @@
 //   shearwall's renderers; VolPack's own default is 1.0 and 0.95 its suggestion).
 // - Depth cueing, shadows, min-max octree: off / unused.
 //
-// Frames and conventions. World is CONTRACT.md's: the volume centred at the origin, longest
-// physical edge 1 world unit. VolPack's object frame puts voxel (i, j, k) at
-// (i, j, k) / N - n / (2N), N = max(nx, ny, nz), a half voxel off the contract's voxel
-// centres and without voxel spacing; the model matrix worldFromObject corrects both. The
-// view matrix is the caller's eyeFromWorld (eye looks down -z, y up, as glm::lookAt). The
-// projection is a parallel window orthoHeight world units high (width from the aspect ratio),
-// shifted by half a pixel because VolPack samples output pixel (px, py) at image coordinate
-// (px, py) where the contract samples its centre (px + 0.5, py + 0.5). VolPack's output row 0
-// is the bottom of the picture; the returned sw::Image has row 0 at the top. The projection's
-// depth row is z_clip = -z_eye, the negation of vpWindow's: with vpWindow's sign
-// vpRenderClassifiedVolume composites the far side first (the view down -z showed the
-// volume's z = 0 face; checked against sw-render).
+// Frames and conventions. World is docs/rendering-contract.md's: the volume centred at the origin,
+// longest physical edge 1 world unit. VolPack's object frame puts voxel (i, j, k) at (i, j, k) / N
+// - n / (2N), N = max(nx, ny, nz), a half voxel off the contract's voxel centres and without voxel
+// spacing; the model matrix worldFromObject corrects both. The view matrix is the caller's
+// eyeFromWorld (eye looks down -z, y up, as glm::lookAt). The projection is a parallel window
+// orthoHeight world units high (width from the aspect ratio), shifted by half a pixel because
+// VolPack samples output pixel (px, py) at image coordinate (px, py) where the contract samples its
+// centre (px + 0.5, py + 0.5). VolPack's output row 0 is the bottom of the picture; the returned
+// sw::Image has row 0 at the top. The projection's depth row is z_clip = -z_eye, the negation of
+// vpWindow's: with vpWindow's sign vpRenderClassifiedVolume composites the far side first (the view
+// down -z showed the volume's z = 0 face; checked against sw-render).
 //
 // Known departures from the contract (VolPack's algorithm, not this setup): pre-classified
 // opacities and colours resampled bilinearly within each slice and composited once per slice

@@ -2,7 +2,7 @@
 // parallel view turned about the vertical axis in --frames steps of --step-deg (default 90 x 2
 // degrees: 0 to 178), one thread. Prints one JSON object on stdout: per-frame times of the
 // vpRenderClassifiedVolume call alone, their median, and the one-off classification apart.
-// See volpack_peer.h for how VolPack is configured to draw CONTRACT.md's picture.
+// See volpack_peer.h for how VolPack is configured to draw docs/rendering-contract.md's picture.
 
 #include <volpack.h>
 

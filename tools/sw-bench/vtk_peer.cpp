@@ -46,7 +46,7 @@ std::string triple(double x, double y, double z) {
   return s.str();
 }
 
-// The stored values that normalise to 0 and 1 (CONTRACT.md, "Scalars").
+// The stored values that normalise to 0 and 1 (docs/rendering-contract.md, "Scalars").
 std::string scalarRange(const volume::Volume& volume) {
   std::ostringstream s;
   s.precision(9);

@@ -2,9 +2,9 @@
 // VtkPeer: VTK's fixed-point CPU ray caster (vtkFixedPointVolumeRayCastMapper, Debian's
 // python3-vtk9) as an optional timing and image peer in sw-bench's run. The renderer lives
 // in tools/sw-bench/vtk_peer.py, which places the volume, maps the transfer function and
-// sets the cameras as CONTRACT.md says (its comments give each choice); this class hands it
-// the volume through a private temporary folder, gives it a private Xvfb display, and drives
-// it one frame at a time over its stdin/stdout, so that VTK's frames interleave with the
+// sets the cameras as docs/rendering-contract.md says (its comments give each choice); this class
+// hands it the volume through a private temporary folder, gives it a private Xvfb display, and
+// drives it one frame at a time over its stdin/stdout, so that VTK's frames interleave with the
 // other renderers' in the same loop.
 //
 // Every wait is bounded (start-up, each frame, shutdown). Nothing here throws once start()

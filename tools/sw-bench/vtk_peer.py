@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""VTK's fixed-point CPU ray caster (vtkFixedPointVolumeRayCastMapper) drawing CONTRACT.md's
+"""VTK's fixed-point CPU ray caster (vtkFixedPointVolumeRayCastMapper) drawing docs/rendering-contract.md's
 picture of a raw volume, as a timing and image peer for sw-bench.
 
 Two modes:
@@ -64,7 +64,7 @@ def parse_args():
     p.add_argument("--spacing", required=True, help="SX,SY,SZ (voxel spacing)")
     p.add_argument("--type", required=True, choices=["uint8", "uint16", "float32"])
     p.add_argument("--scalar-range", required=True,
-                   help="LO,HI: the stored values that normalise to 0 and 1 (CONTRACT.md)")
+                   help="LO,HI: the stored values that normalise to 0 and 1 (docs/rendering-contract.md)")
     p.add_argument("--tf", required=True, help="v:r:g:b:a,... (canonical form)")
     p.add_argument("--size", default="512x512")
     p.add_argument("--fovy", type=float, default=30.0)
@@ -94,7 +94,7 @@ def parse_args():
 
 
 class VtkScene:
-    """The volume placed, classified and viewed as CONTRACT.md says."""
+    """The volume placed, classified and viewed as docs/rendering-contract.md says."""
 
     def __init__(self, args, vtk):
         self.args = args

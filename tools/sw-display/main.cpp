@@ -93,8 +93,8 @@ std::string frameFolder(int frame) {
   return name;
 }
 
-// The box of voxel centres in the world frame of CONTRACT.md (half extents): what culling
-// tests against. Without a volume, the unit cube (the largest any volume can be).
+// The box of voxel centres in the world frame of docs/rendering-contract.md (half extents): what
+// culling tests against. Without a volume, the unit cube (the largest any volume can be).
 glm::dvec3 halfDomainOf(const std::string& spec) {
   if (spec.empty()) return glm::dvec3(0.5);
   const sw::volume::VolumeDescription volume = sw::volume::describeVolume(spec, {});

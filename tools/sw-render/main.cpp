@@ -1,5 +1,5 @@
-// sw-render: one image of one volume from one camera, as CONTRACT.md specifies; the command
-// every check and comparison calls. Stages are timed separately so that setup (loading,
+// sw-render: one image of one volume from one camera, as docs/rendering-contract.md specifies; the
+// command every check and comparison calls. Stages are timed separately so that setup (loading,
 // classification) never hides inside per-frame numbers.
 
 #include <cstdio>

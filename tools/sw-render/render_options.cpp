@@ -32,7 +32,7 @@ volume::SampleType parseSampleType(const std::string& text) {
 std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   RenderSettings settings;
   CLI::App app{
-      "sw-render: render one image of a volume as CONTRACT.md specifies.\n"
+      "sw-render: render one image of a volume as docs/rendering-contract.md specifies.\n"
       "Example: sw-render --volume synthetic:engine --eye 1.6,1.2,1.9 --out engine.png"};
   std::string eye, center, up, screen, size, background, renderer = "shearwarp";
   std::string rawDims, rawType, rawSpacing, rawEndian = "little";

@@ -1,6 +1,6 @@
 #pragma once
-// sw-render's command line (CONTRACT.md "sw-render"), parsed and validated into plain
-// settings before any work starts, so a bad flag fails in milliseconds with one line.
+// sw-render's command line (docs/rendering-contract.md "sw-render"), parsed and validated into
+// plain settings before any work starts, so a bad flag fails in milliseconds with one line.
 
 #include <optional>
 #include <string>

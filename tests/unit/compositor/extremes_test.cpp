@@ -1,4 +1,4 @@
-// The extremes of SHEARWARP-NOTES.md that the other files do not sweep: the eye approaching
+// The extremes of docs/shear-warp.md that the other files do not sweep: the eye approaching
 // a face from 10 voxels to 1e-6 voxels (and just crossing it), and the lazy per-axis
 // classification. Oracles: finiteness and bounded sizes by construction, the reference ray
 // caster for the images (thresholds below the measured PSNR, see each comment), and the

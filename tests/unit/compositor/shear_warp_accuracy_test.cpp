@@ -1,7 +1,7 @@
 // Shear-warp's final image against the reference ray caster (src/reference), the contract's
 // literal renderer: exact ray-box clipping, trilinear post-classification, midpoint samples
 // refined until the 8-bit pixel settles, compositing in double. The two share no rendering
-// code, so the difference measures shear-warp's approximation error (SHEARWARP-NOTES.md,
+// code, so the difference measures shear-warp's approximation error (docs/shear-warp.md,
 // "Accuracy"), not bugs, which slice_oracle_test.cpp excludes to ~1e-6 on the intermediate
 // image:
 // - samples only where rays cross slices (one per voxel along the principal axis, stretched
@@ -424,7 +424,7 @@ TEST(ShearWarpAccuracy, AnisotropicVoxels) {
 }
 
 // The contract: a one-sample axis leaves the domain (box of voxel centres) flat, so nothing
-// is drawn (docs/contract-conventions.md). Both renderers must give the background bit for
+// is drawn (docs/rendering-contract.md). Both renderers must give the background bit for
 // bit, including for an eye in the plane of the slab and an eye "inside" it, which the
 // split must neither throw on nor fill.
 TEST(ShearWarpAccuracy, OneSampleAxesDrawNothing) {
@@ -534,12 +534,12 @@ TEST(ShearWarpAccuracy, QualitySweep) {
   }
 }
 
-// Early ray termination changes a pixel by at most what its threshold allows (CONTRACT.md):
-// a pixel is finished once its alpha reaches tau, and everything behind it could add at most
-// its remaining transmittance 1 - alpha <= 1 - tau to any channel. The oracle is the same
-// render with termination off; the bound is checked on the intermediate image and on the
-// warped image (a convex combination of intermediate pixels, over a black background), with
-// 1e-6 for float rounding. The cell runs do not depend on tau, so every sample off is either
+// Early ray termination changes a pixel by at most what its threshold allows
+// (docs/rendering-contract.md): a pixel is finished once its alpha reaches tau, and everything
+// behind it could add at most its remaining transmittance 1 - alpha <= 1 - tau to any channel. The
+// oracle is the same render with termination off; the bound is checked on the intermediate image
+// and on the warped image (a convex combination of intermediate pixels, over a black background),
+// with 1e-6 for float rounding. The cell runs do not depend on tau, so every sample off is either
 // composited or counted as skipped-opaque: samples(tau) + skippedOpaque(tau) = samples(off).
 // Measured with this dense TF, engine:128x128x55, perspective: 346938 samples off, 98043 at
 // 0.99 (-72%), 73965 at 0.95 (-79%), max change 0.009998 and 0.050000; parallel 420829,

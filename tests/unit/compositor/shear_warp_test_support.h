@@ -4,7 +4,7 @@
 // planView -> ShearWarpRenderer::prepare per part -> compositeRows with the camera's
 // compositeHalfSpace -> warpPlanToScreen), single-threaded, in one compositeRows call per
 // part unless the caller asks for row blocks; and the same view with the reference ray
-// caster. The volume is centred at the world origin (CONTRACT.md).
+// caster. The volume is centred at the world origin (docs/rendering-contract.md).
 
 #include <algorithm>
 #include <glm/mat4x4.hpp>

@@ -1,4 +1,4 @@
-// The slice-intersection oracle of SHEARWARP-NOTES.md. For every intermediate pixel the test
+// The slice-intersection oracle of docs/shear-warp.md. For every intermediate pixel the test
 // walks the slices front to back itself, finds the ray's crossing of each slice with
 // Factorization::sliceOf, samples the volume there with its own trilinear interpolation in
 // voxel-index space (on a slice the weight across slices is exactly 0, so this is the
@@ -93,7 +93,8 @@ struct OracleImage {
   bool frontToBack = true;
 };
 
-// The contract's placement (CONTRACT.md): index p has world position (p + 0.5) s / m - E/(2m).
+// The contract's placement (docs/rendering-contract.md): index p has world position (p + 0.5) s / m
+// - E/(2m).
 struct WorldFrame {
   glm::dvec3 scale, offset;
   explicit WorldFrame(const Volume& v) {

@@ -1,4 +1,4 @@
-// The factorization identities of SHEARWARP-NOTES.md. The oracle is direct projection with
+// The factorization identities of docs/shear-warp.md. The oracle is direct projection with
 // the 4x4 matrix: every object point, sheared onto its slice and warped, must land where
 // clipFromIndex puts it. All arithmetic is double, so agreement is ~1e-12 relative; 1e-8
 // pixels leaves room for matrix inversion and conditioning at wide fields of view.

@@ -1,6 +1,6 @@
-// Camera conventions (CONTRACT.md): a single bright voxel must land on the pixel that the
-// camera projects its centre to. The oracle is independent of the ray caster's camera code:
-// glm::lookAt + glm::perspective / glm::ortho for the on-axis cameras, and a line-plane
+// Camera conventions (docs/rendering-contract.md): a single bright voxel must land on the pixel
+// that the camera projects its centre to. The oracle is independent of the ray caster's camera
+// code: glm::lookAt + glm::perspective / glm::ortho for the on-axis cameras, and a line-plane
 // intersection with the screen rectangle for off-axis. The bright blob (trilinear around one
 // voxel, ramp TF) is point-symmetric about the voxel centre, so its alpha-weighted centroid
 // sits on the projected centre up to perspective foreshortening across the blob (second

@@ -1,8 +1,8 @@
 // Analytic oracles for the reference ray caster. A constant medium has transmittance
-// exp(-sigma * chord) with sigma = -ln(1 - a) / d0 (CONTRACT.md's opacity correction), and the
-// caster cuts each clipped chord into equal segments, so it reproduces that value up to
-// floating-point rounding whatever the step: tolerances here are float32 storage (~1e-7)
-// with headroom, not discretisation error.
+// exp(-sigma * chord) with sigma = -ln(1 - a) / d0 (docs/rendering-contract.md's opacity
+// correction), and the caster cuts each clipped chord into equal segments, so it reproduces that
+// value up to floating-point rounding whatever the step: tolerances here are float32 storage
+// (~1e-7) with headroom, not discretisation error.
 
 #include "reference/ray_caster.h"
 
@@ -269,8 +269,8 @@ TEST(RayCasterExtremes, NaNVoxelsAreTransparentAndInfinitiesClamp) {
 }
 
 TEST(RayCasterExtremes, OneVoxelThickVolumeHasAnEmptyDomain) {
-  // CONTRACT.md: the domain is the box spanned by voxel centres; with one sample along an
-  // axis that box is flat, so no ray has a chord inside it and the image is background.
+  // docs/rendering-contract.md: the domain is the box spanned by voxel centres; with one sample
+  // along an axis that box is flat, so no ray has a chord inside it and the image is background.
   const Volume slab = constantVolume({1, 16, 16}, {1, 1, 1}, 255);
   const Image image =
       rayCast(slab, TransferFunction::ramp(), CameraSpec{}, 16, 16, RayCastOptions{});

@@ -1,10 +1,10 @@
-// The CameraSpec of a pipe in CONTRACT.md's world frame. Oracles: (1) a placement worked
-// out by hand (exact: quarter-turn rotation, power-of-two size); (2) round trips of the
+// The CameraSpec of a pipe in docs/rendering-contract.md's world frame. Oracles: (1) a placement
+// worked out by hand (exact: quarter-turn rotation, power-of-two size); (2) round trips of the
 // world-frame eye and corners back to the room under random rotated, scaled, offset
 // placements; (3) stereo disparity: a point at distance D seen on a screen at distance d by
 // eyes IOD apart appears IOD (D - d) / D apart on the screen (similar triangles), measured
-// here through CONTRACT.md's pixel formula on the world-frame cameras. Tolerances: 1e-12 m
-// for round trips and disparities (a few roundings of metre-sized values through two
+// here through docs/rendering-contract.md's pixel formula on the world-frame cameras. Tolerances:
+// 1e-12 m for round trips and disparities (a few roundings of metre-sized values through two
 // similarity maps and a ray-plane intersection).
 
 #include "stereo/off_axis_camera.h"
@@ -66,7 +66,7 @@ TEST(OffAxisCamera, CornersAndEyeMapBackToTheRoom) {
 }
 
 // Where the ray from the camera's eye through `pointWorld` crosses the screen, as the
-// continuous pixel coordinates (px, py) of CONTRACT.md's formula
+// continuous pixel coordinates (px, py) of docs/rendering-contract.md's formula
 // LL + (px + 0.5)/W (LR - LL) + (1 - (py + 0.5)/H) (UL - LL), solved for px and py.
 glm::dvec2 pixelOf(const CameraSpec& c, const glm::dvec3& pointWorld, int w, int h) {
   const glm::dvec3 across = c.screenLR - c.screenLL;

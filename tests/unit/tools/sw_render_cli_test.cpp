@@ -1,6 +1,6 @@
 // sw-render and sw-compare as a user meets them: every bad input is one line on stderr, a
 // non-zero exit and no output file; good input writes the PNG and the stats JSON with the
-// fields CONTRACT.md requires.
+// fields docs/rendering-contract.md requires.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

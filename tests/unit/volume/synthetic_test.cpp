@@ -147,7 +147,7 @@ double marschnerLobbRho(double x, double y, double z) {
          (2.0 * (1.0 + alpha));
 }
 
-// Oracle: the formula of SHEARWARP-NOTES.md at voxel centres i -> -1 + 2 i / (n - 1). The
+// Oracle: the formula of docs/shear-warp.md at voxel centres i -> -1 + 2 i / (n - 1). The
 // stored value must be 65535 rho rounded: within 0.5, plus 1e-6 for libm's last bits.
 TEST(SyntheticMarschnerLobb, SamplesMatchTheFormula) {
   const Volume v = make("marschner-lobb");

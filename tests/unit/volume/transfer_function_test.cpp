@@ -1,5 +1,6 @@
-// Transfer functions (CONTRACT.md): piecewise-linear interpolation of control points; the
-// expected values are computed by hand from the points, so tolerances are double rounding.
+// Transfer functions (docs/rendering-contract.md): piecewise-linear interpolation of control
+// points; the expected values are computed by hand from the points, so tolerances are double
+// rounding.
 
 #include "volume/transfer_function.h"
 
