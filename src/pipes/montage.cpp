@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 #include <map>
 
+#include "pipes/label_font.h"
+
 namespace sw::pipes {
 
 namespace {
@@ -29,7 +31,7 @@ struct Block {
 
 }  // namespace
 
-Image montage(const std::vector<MontageTile>& tiles) {
+Image montage(const std::vector<MontageTile>& tiles, const MontageStyle& style) {
   std::array<Block, 6> blocks;
   for (size_t t = 0; t < tiles.size(); ++t)
     blocks[static_cast<size_t>(classOf(tiles[t].normalRoom))].tiles.push_back(t);
@@ -76,6 +78,9 @@ Image montage(const std::vector<MontageTile>& tiles) {
   for (size_t i = 0; i < 4; ++i) x0[i + 1] = x0[i] + gridWidth[i] + (gridWidth[i] > 0 ? kGap : 0);
   for (size_t i = 0; i < 3; ++i) y0[i + 1] = y0[i] + gridHeight[i] + (gridHeight[i] > 0 ? kGap : 0);
   Image out(std::max(1, x0[4] - kGap), std::max(1, y0[3] - kGap));
+  if (!style.keepAlpha)
+    for (int y = 0; y < out.height(); ++y)
+      std::fill(&out.at(0, y), &out.at(0, y) + out.width(), glm::vec4(style.gapColour, 1.0f));
   for (size_t c = 0; c < 6; ++c) {
     const Block& b = blocks[c];
     if (b.tiles.empty()) continue;
@@ -91,9 +96,23 @@ Image montage(const std::vector<MontageTile>& tiles) {
       for (int i = 0; i < b.row[k]; ++i) ty += b.rowHeight[static_cast<size_t>(i)];
       for (int y = 0; y < image.height() && ty + y < out.height(); ++y)
         for (int x = 0; x < image.width() && tx + x < out.width(); ++x)
-          out.at(tx + x, ty + y) = image.at(x, y);
+          out.at(tx + x, ty + y) =
+              style.keepAlpha ? image.at(x, y) : glm::vec4(glm::vec3(image.at(x, y)), 1.0f);
+      if (style.labels && !tiles[b.tiles[k]].label.empty()) {
+        // Labels scale with the tile so they stay legible on a 4K wall and fit on a small one.
+        const int scale = std::clamp(image.height() / 160, 1, 4);
+        drawLabel(out, tx + scale, ty + scale, tiles[b.tiles[k]].label, scale,
+                  glm::vec3(1.0f, 0.85f, 0.2f));
+      }
     }
   }
+  return out;
+}
+
+Image opaqueCopy(const Image& image) {
+  Image out = image;
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x) out.at(x, y).a = 1.0f;
   return out;
 }
 

@@ -19,10 +19,24 @@ struct MontageTile {
   const Image* image = nullptr;
   glm::dvec3 centreRoom{0.0}, rightRoom{1.0, 0.0, 0.0}, upRoom{0.0, 1.0, 0.0},
       normalRoom{0.0, 0.0, 1.0};
+  std::string label;  // drawn in the tile's top-left corner (the pipe's name)
 };
 
-// The tiles laid out, background black with alpha 0 where no screen is. A 2-pixel gap
-// separates the walls of a CAVE so their seams stay visible.
-Image montage(const std::vector<MontageTile>& tiles);
+// How a montage is drawn. By default it is a picture for a person: opaque (a pipe image's
+// rgb is already over the display's background, so its alpha only matters to comparisons),
+// gaps and empty cells in a neutral grey, each tile labelled.
+struct MontageStyle {
+  bool keepAlpha = false;  // true: tiles keep alpha = accumulated opacity, gaps are alpha 0
+  bool labels = true;
+  glm::vec3 gapColour{0.3f, 0.3f, 0.3f};
+};
+
+// The tiles laid out. A 2-pixel gap separates the walls of a CAVE so their seams stay
+// visible.
+Image montage(const std::vector<MontageTile>& tiles, const MontageStyle& style = {});
+
+// A copy of a pipe image with alpha 1 everywhere: what a display shows, for a PNG any image
+// viewer draws as the screen did.
+Image opaqueCopy(const Image& image);
 
 }  // namespace sw::pipes
