@@ -376,7 +376,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
         sw::writePng(sync.image(p), folder + "/" + config.pipes[p].outputFile);
         const sws::Screen& s = config.screens[config.pipes[p].screenIndex];
         byEye[static_cast<size_t>(config.pipes[p].eye)].push_back(
-            {&sync.image(p), s.centreRoom(), s.rightRoom(), s.upRoom(), s.normalRoom()});
+            {&sync.image(p), s.centreRoom(), s.rightRoom(), s.upRoom(), s.normalRoom(),
+             config.pipes[p].name});
       }
       for (size_t e = 0; e < 3; ++e)
         if (!byEye[e].empty())
