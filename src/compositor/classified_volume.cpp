@@ -63,8 +63,9 @@ TfTable::TfTable(const volume::TransferFunction& tf, int tableSize)
 
 namespace {
 
-// Table index of every stored value: integer samples map through a table built once (256 or
-// 65536 entries), float samples through the volume's min/max normalisation.
+// Table index of every stored value: integer samples through a value-to-index map built once
+// per axis (256 or 65536 values, one per stored value; not the TF table, which has
+// table.size + 1 entries), float samples through the volume's min/max normalisation.
 template <class T>
 void permute(const volume::Volume& volume, const TfTable& table, int axis,
              std::vector<uint16_t>& out) {
@@ -142,13 +143,11 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
           mRuns.push_back({begin, static_cast<uint32_t>(i)});
           open = false;
         }
-        mVisibleCells += visible;
       }
       if (open) mRuns.push_back({begin, static_cast<uint32_t>(cellsI)});
       mRowStart[static_cast<size_t>(k * mCellRows + j + 1)] = mRuns.size();
     }
   }
-  mTotalCells = cellsI * mCellRows * mNk;
 }
 
 size_t ClassifiedVolume::memoryBytes() const {

@@ -8,8 +8,8 @@
 // kept exact). Cells touching a NaN voxel are skipped too: a sample touching NaN is
 // transparent (docs/rendering-contract.md).
 //
-// Built only for the axes that views use (see ClassifiedVolumeCache), and again when the
-// transfer function changes.
+// Built only for the axes that views use (ShearWarpRenderer::prepare, lazily per principal
+// axis), and again when the transfer function changes (ShearWarpRenderer::setTransferFunction).
 
 #include <cstdint>
 #include <glm/vec3.hpp>
@@ -21,13 +21,17 @@
 namespace sw::compositor {
 
 // Transfer-function table shared by every axis: `size` entries over v in [0, 1] (entry i is
-// v = i / (size - 1)) and one more, the transparent NaN entry, at index size. The resolution
-// follows the data (docs/performance.md, "tables sized to the data"): a uint16 or float
-// volume gets 65535 entries, so every uint16 value has its own; a uint8 volume gets
-// 255 * 16 + 1 = 4081, so every stored value is an exact entry (16 x) and an interpolated
-// value is rounded to 1/16 of a data step: |dv| <= 1 / (2 * 4080) = 1.2e-4, which moves a
-// sample's colour and opacity by at most that times the TF's slope. The 4081 entries (64 KiB)
-// stay in the second-level cache where 65535 (1 MiB) missed it on every sample.
+// v = i / (size - 1); indexOf rounds v (size - 1)) and one more, the transparent NaN entry, at
+// index size: size + 1 entries in all, every index a uint16. The resolution follows the data
+// (docs/shear-warp.md, "Table sizes"). A uint16 or float volume gets
+// kFullTableSize = 65535 entries, 65536 with the NaN entry (all that 16-bit indices address):
+// uint16 value x goes to entry round(x 65534 / 65535), its own for every x except 32767 and
+// 32768, which share entry 32767, and an interpolated value is rounded by at most
+// 1 / (2 * 65534) = 7.6e-6. A uint8 volume gets 255 * 16 + 1 = 4081 entries, so every stored
+// value is an exact entry (16 x) and an interpolated value is rounded to 1/16 of a data step:
+// |dv| <= 1 / (2 * 4080) = 1.2e-4, which moves a sample's colour and opacity by at most that
+// times the TF's slope. The 4082 entries of 16 bytes (64 KiB) stay in the second-level cache
+// where the 65536 (1 MiB) missed it on every sample.
 inline constexpr int kFullTableSize = 65535;
 // How far (per channel, colours in [0, 1]) an entry may lie from a multiple of the tint and
 // still count as one hue: a few float roundings of a TF built as multiples of one colour.
@@ -55,7 +59,7 @@ struct TfTable {
   int hueChannel = 0;
   TfTable(const volume::TransferFunction& tf, int size);
   uint16_t nanIndex() const { return static_cast<uint16_t>(size); }
-  // Index of a normalised value v in [0, 1] (NaN -> nanIndex()).
+  // Entry of a normalised value v: round(clamp(v, 0, 1) (size - 1)); NaN -> nanIndex().
   uint16_t indexOf(double v) const;
   bool anyVisible(uint16_t lo, uint16_t hi) const {
     return opaquePrefix[hi + 1u] > opaquePrefix[lo];
@@ -89,8 +93,6 @@ class ClassifiedVolume {
   }
 
   size_t memoryBytes() const;
-  int64_t visibleCells() const { return mVisibleCells; }
-  int64_t totalCells() const { return mTotalCells; }
 
  private:
   int64_t cellRow(int64_t k, int64_t j) const { return k * mCellRows + j; }
@@ -100,8 +102,6 @@ class ClassifiedVolume {
   std::vector<uint16_t> mSamples;
   std::vector<CellRun> mRuns;
   std::vector<uint64_t> mRowStart;
-  int64_t mVisibleCells = 0;
-  int64_t mTotalCells = 0;
 };
 
 }  // namespace sw::compositor

@@ -1,8 +1,11 @@
 #pragma once
 // One shear-warp frame from a camera, the way every program drives the renderer: camera
 // matrices, the view plan (one factorization or the pyramids), classification of any new
-// axis (timed as setup, apart from the frame), compositing of every part's rows on a pool of
-// threads, and the CPU warp. Buffers persist across frames so a frame loop allocates nothing.
+// axis (timed as setup, apart from the frame), compositing of every part's rows on a
+// persistent thread pool (core/thread_pool.h), and the CPU warp (screen_warp.h) on the same
+// pool. The images and the pool persist across frames (FrameBuffers), so once the sizes
+// settle a frame reallocates no pixel buffer and starts no thread; it still makes its small
+// per-frame containers (the plan, the task list, per-worker statistics).
 
 #include <memory>
 #include <vector>
@@ -27,7 +30,8 @@ struct FrameSettings {
 };
 
 // What a frame loop keeps from frame to frame: the images and the worker threads, so that
-// a frame allocates nothing and starts no thread.
+// a frame reuses their memory (an image grows only when a part's image or the screen does)
+// and starts no thread.
 struct FrameBuffers {
   std::vector<IntermediateImage> intermediate;  // one per plan part
   Image screen;

@@ -1,7 +1,7 @@
 #pragma once
 // The few collective operations a compositor group needs, behind an interface so that the
-// parallel compositor runs and is tested without mpirun: MpiCommunicator (the only code with
-// <mpi.h>) in sw-compositor, LocalCommunicator (threads of one process) in tests.
+// parallel compositor runs and is tested without mpirun: MpiCommunicator (the only library
+// code with <mpi.h>) in sw-compositor, LocalCommunicator (threads of one process) in tests.
 //
 // Rank 0 is the group's root: it holds the pipe's socket, receives every section and sends
 // the reply. Messages are byte ranges between ranks of one job, which runs one build of
@@ -32,7 +32,7 @@ class GroupCommunicator {
   virtual void send(int dest, int tag, const void* data, size_t bytes) = 0;
   virtual void receive(int source, int tag, void* data, size_t bytes) = 0;
   // Ends the whole job (MPI_Abort) after a fatal error on one rank, so no rank is left
-  // waiting in a collective (STYLE.md).
+  // waiting in a collective (docs/architecture.md, "Errors").
   [[noreturn]] virtual void abort(const std::string& why) = 0;
 
   // A byte string of a size the receiver does not know: its length, then its bytes.

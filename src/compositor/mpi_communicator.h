@@ -1,8 +1,9 @@
 #pragma once
 // GroupCommunicator over an MPI communicator (one pipe's group of compositors, split from
-// MPI_COMM_WORLD by sw-compositor). The only file with <mpi.h>; its own library target
-// (sw_compositor_mpi), so nothing else links MPI. MPI counts are int: transfers are cut into
-// pieces of at most 1 GiB.
+// MPI_COMM_WORLD by sw-compositor). The only library source with <mpi.h> (besides it, only
+// tools/sw-compositor/main.cpp includes it, to initialise MPI and split the world into
+// groups); its own library target (sw_compositor_mpi), so no other library links MPI. MPI
+// counts are int: transfers are cut into pieces of at most 1 GiB.
 
 #include "compositor/group_communicator.h"
 

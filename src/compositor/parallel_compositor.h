@@ -8,8 +8,9 @@
 //
 // Who sends what (tags in group_communicator.h), per frame, after the root's broadcast of the
 // partition: rank r > 0 sends, for each run of rows of its section in frame-row order, either
-// the rows (kTagSectionRows, full image width, float RGBA) or one blob (kTagSectionBlob);
-// then one kTagRankReport blob (its RankReport and the measured cost of each of its rows).
+// the rows (kTagSectionRows, full image width, floats in the image's layout: RGBA or
+// luminance-alpha) or one blob (kTagSectionBlob); then one kTagRankReport blob (its
+// RankReport and the measured cost of each of its rows).
 // The root receives ranks in order 1 .. n-1.
 //
 // compositeRows gives the same pixels for any row range, so every rank count and partition
@@ -96,6 +97,26 @@ class ParallelCompositor {
   void resetCosts() { mPreviousCost.clear(); }
 
  private:
+  // The stages of compositeFrame, in order, on mFrame. planParts: plan the view, classify
+  // any new axis, and the regions to composite; partitionRows: the root's partition,
+  // broadcast; prepareImages: size and tint the intermediate images; compositeSection: this
+  // rank's rows, returning each row's cost (ms); encodeSection: this rank's runs, with an
+  // encoder; sendSection (rank > 0): the section and the report to the root;
+  // gatherSections (root): every other rank's section and report, and the cost profile.
+  void planParts(const ViewSpec& view, const std::optional<PixelWindow>& screenWindow,
+                 const ParallelSettings& settings, RankReport& report);
+  void partitionRows(const FrameRows& rows, const ParallelSettings& settings);
+  void prepareImages(const CompositeOptions& options);
+  std::vector<double> compositeSection(const std::vector<RowRun>& mine,
+                                       const CompositeOptions& options, int blockRows,
+                                       RankReport& report);
+  void encodeSection(const std::vector<RowRun>& mine, const SectionEncoder& encoder,
+                     RankReport& report);
+  void sendSection(const std::vector<RowRun>& mine, bool encoded, RankReport& report,
+                   const std::vector<double>& costs);
+  void gatherSections(const FrameRows& rows, bool encoded, RankReport& report,
+                      std::vector<double> costs);
+
   GroupCommunicator& mCommunicator;
   ShearWarpRenderer& mRenderer;
   std::vector<IntermediateImage> mImages;

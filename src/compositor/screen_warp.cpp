@@ -105,6 +105,23 @@ inline void filterPixel(const float* __restrict c00, const float* __restrict c10
     for (int c = 0; c < 4; ++c) out[c] = empty[c];
 }
 
+// How many pixels, at most `limit`, share the anchor h (position (ua, va)): the block is
+// halved until its last pixel lies within kMaxOffsetPx of the anchor's position and its h.z
+// within [kMinDepthRatio, kMaxDepthRatio] of the anchor's, the bounds of the error derivation.
+[[gnu::always_inline]] inline int anchorBlock(const glm::dvec3& h, const glm::dvec3& step,
+                                              double ua, double va, int limit) {
+  int n = limit;
+  for (; n > 1; n = (n + 1) / 2) {
+    const glm::dvec3 last = h + step * static_cast<double>(n - 1);
+    const double ratio = last.z / h.z;
+    if (ratio >= kMinDepthRatio && ratio <= kMaxDepthRatio &&
+        std::abs(last.x / last.z - ua) <= kMaxOffsetPx &&
+        std::abs(last.y / last.z - va) <= kMaxOffsetPx)
+      break;
+  }
+  return n;
+}
+
 // Warps pixels [begin, end) of screen row py, all of whose rays belong to `part`, into row.
 //
 // Vectorisation: GCC 12's auto-vectoriser at -O3, checked with -fopt-info-vec-optimized and
@@ -146,15 +163,7 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
       row[px++] = empty;
       continue;
     }
-    int n = std::min(kAnchorPixels, end - px);
-    for (; n > 1; n = (n + 1) / 2) {
-      const glm::dvec3 last = h + step * static_cast<double>(n - 1);
-      const double ratio = last.z / h.z;
-      if (ratio >= kMinDepthRatio && ratio <= kMaxDepthRatio &&
-          std::abs(last.x / last.z - ua) <= kMaxOffsetPx &&
-          std::abs(last.y / last.z - va) <= kMaxOffsetPx)
-        break;
-    }
+    const int n = anchorBlock(h, step, ua, va, std::min(kAnchorPixels, end - px));
     const double gxa = ua - 0.5, gya = va - 0.5;
     const double baseX = std::floor(gxa), baseY = std::floor(gya);
     const int x0 = static_cast<int>(baseX), y0 = static_cast<int>(baseY);
@@ -419,20 +428,6 @@ int64_t warpRows(WarpJob& job, ThreadPool* pool) {
 }
 
 }  // namespace
-
-Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
-                   const glm::dvec3& background, ThreadPool* pool) {
-  Image out(width, height);
-  const PartSelector selector(nullptr, width, height);
-  WarpJob job;
-  job.parts[0] = {glm::inverse(f.screenFromIntermediate), &image};
-  job.partCount = 1;
-  job.selector = &selector;
-  job.background = glm::vec3(background);
-  job.out = &out;
-  warpRows(job, pool);
-  return out;
-}
 
 Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
                        int width, int height, const glm::dvec3& background, ThreadPool* pool) {

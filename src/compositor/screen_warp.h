@@ -55,13 +55,11 @@ inline double warpChannelErrorBound(double maxTexel, double background) {
                       (1.0 / 1048576.0) * (maxTexel > 1.0 ? maxTexel : 1.0));
 }
 
-// Inverse-mapping CPU warp: every screen pixel centre is mapped back through
-// f.screenFromIntermediate and the intermediate image sampled bilinearly at that point
-// (zero outside); the result is composited over `background`. pool: rows are spread over
-// its threads (nullptr: the calling thread only); the image does not depend on it.
-Image warpToScreen(const Factorization& f, const IntermediateImage& image, int width, int height,
-                   const glm::dvec3& background, ThreadPool* pool = nullptr);
-// The same for a split view: each screen pixel samples the part its ray belongs to.
+// Inverse-mapping CPU warp of a view plan: every screen pixel centre is mapped back through
+// the screenFromIntermediate of the part its ray belongs to and that part's intermediate image
+// sampled bilinearly at that point (zero outside); the result is composited over
+// `background`. pool: rows are spread over its threads (nullptr: the calling thread only);
+// the image does not depend on it.
 Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
                        int width, int height, const glm::dvec3& background,
                        ThreadPool* pool = nullptr);

@@ -128,6 +128,292 @@ glm::vec3 ShearWarpRenderer::intermediateTint(const CompositeOptions& options) c
                                                                      : glm::vec3(1.0f);
 }
 
+namespace {
+
+// Per pixel of a compositeRows range (row r, column x at r * width + x): its ray's opacity
+// correction, constant along the ray (the ray's world distance between slices over
+// d0 = min(s) / m, its bin table and offset from the bin's centre, opacity_tables.h), and the
+// opaque-pixel run links (Lacroute, pixel_links.h), `stride` = width + 1 per row, entry
+// `width` of each row its sentinel.
+struct RayTables {
+  const int32_t* rayBin;  // offset of the ray's bin table, -1: exponential
+  const float* rayDelta;  // e / c_b - 1
+  const float* rayExponent;
+  int* nextOpen;
+  size_t stride;
+};
+
+// Fills the ray tables of rows [first, first + rows) in `scratch`, which is kept per thread
+// across calls: every element is written here before it is read, so growing the vectors is
+// the only cost (no allocation or zeroing per call). The ray step's i component depends on u
+// alone and its j component on v alone, so the squared terms are tabulated per column and per
+// row; the sum and the rounding are those of rayLengthExponent, term for term, so both give
+// the same float.
+RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool opacityCorrection,
+                        const OpacityTables& opacity, int first, int rows, RowScratch& scratch) {
+  const int width = f.imageWidth;
+  const size_t stride = static_cast<size_t>(width) + 1;
+  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(width);
+  scratch.reserve(pixels, static_cast<size_t>(rows) * stride, static_cast<size_t>(width));
+  int32_t* rayBin = scratch.rayBin.data();
+  float* rayDelta = scratch.rayDelta.data();
+  float* rayExponent = scratch.rayExponent.data();
+  int* nextOpen = scratch.nextOpen.data();
+  const RayLengthTerms terms(f, spacing);
+  double* columnTerm = scratch.columnTerm.data();
+  for (int x = 0; x < width; ++x) columnTerm[x] = terms.column(x + 0.5);
+  int lastBin = -1;
+  int32_t lastOffset = -1;
+  for (int r = 0; r < rows; ++r) {
+    const double rowTerm = terms.row(first + r + 0.5);
+    for (int x = 0; x <= width; ++x)
+      nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
+    for (int x = 0; x < width; ++x) {
+      const float e = opacityCorrection ? terms.exponent(columnTerm[x], rowTerm) : 1.0f;
+      const int b = OpacityTables::binOf(e);
+      if (b != lastBin) {
+        lastBin = b;
+        lastOffset = opacity.offsetOf(b);
+      }
+      const size_t at =
+          static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x);
+      rayBin[at] = lastOffset;
+      rayDelta[at] = e / OpacityTables::centreOf(b) - 1.0f;
+      rayExponent[at] = e;
+    }
+  }
+  return {rayBin, rayDelta, rayExponent, nextOpen, stride};
+}
+
+// What every slice row of one compositeRows call shares. Luminance-alpha: one float of
+// intensity (the entry's colour in the hue channel, which for a grey table is red) and alpha
+// per pixel, accumulated exactly as RGBA accumulates that channel.
+struct RowsSetup {
+  const TfEntry* colours;
+  const OpacityEntry* bins;
+  float threshold;
+  bool bilinear, simd, grey, luminance;
+  int channels, hue;
+};
+
+// One slice of the stack: where its rows lie in the intermediate image and what its samples
+// weigh.
+struct SliceGeometry {
+  double kd;  // the slice index ks as a double
+  double w;   // 1 + shearW k: the slice's perspective divisor
+  int64_t kOriginal;
+  // The domain length this slice stands for, in slices: half the gap to each neighbour,
+  // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
+  float sliceWeight;
+  bool unitWeight;  // interior slices weigh exactly 1: their opacity comes from the bin tables
+  bool useSpans;
+  double a;             // pixels per voxel: q / w
+  double uOrigin;       // u of i = 0
+  double inverseScale;  // voxels per pixel: 1 / a
+  int64_t footprint;    // pixels of the whole slice row inside this image (RLE statistics)
+};
+
+[[gnu::always_inline]] inline SliceGeometry sliceGeometry(const Factorization& f, int64_t ks,
+                                                          bool simd) {
+  SliceGeometry g;
+  g.kd = static_cast<double>(ks);
+  g.w = 1.0 + f.shearW * g.kd;
+  g.kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
+  g.sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == f.nk - 1 ? 0.0 : 0.5));
+  g.unitWeight = g.sliceWeight == 1.0f;
+  g.useSpans = simd && g.unitWeight;
+  g.a = f.quality / g.w;
+  g.uOrigin = g.a * f.shearI * g.kd + f.offsetU;
+  g.inverseScale = g.w / f.quality;
+  g.footprint = std::max<int64_t>(
+      0, std::min<int64_t>(f.imageWidth - 1,
+                           floorToInt(g.a * static_cast<double>(f.ni - 1) + g.uOrigin - 0.5)) -
+             std::max<int64_t>(0, ceilToInt(g.uOrigin - 0.5)) + 1);
+  return g;
+}
+
+// The near plane restricted to the slice row at (jf, kd) is a bound on i: g0 + gi i >= 0.
+// Narrows [iLow, iHigh] to it; false when no i of the row is in front of the plane.
+[[gnu::always_inline]] inline bool nearPlaneBounds(const Factorization& f,
+                                                   const glm::dvec4& halfSpace, double jf,
+                                                   double kd, double& iLow, double& iHigh) {
+  const glm::dvec4 origin = f.indexFromPermuted * glm::dvec4(0.0, jf, kd, 1.0);
+  const double g0 = glm::dot(glm::dvec3(halfSpace), glm::dvec3(origin)) + halfSpace.w;
+  const double gi = glm::dot(glm::dvec3(halfSpace), glm::dvec3(f.indexFromPermuted[0]));
+  if (gi > 0.0) {
+    iLow = -g0 / gi;
+  } else if (gi < 0.0) {
+    iHigh = -g0 / gi;
+  } else if (g0 < 0.0) {
+    return false;
+  }
+  return true;
+}
+
+// The scalar loop's per-row state: copies of the kernel's SpanRow fields it reads (kept in
+// locals: SpanRow's address escapes to the kernel) and the slice's weight.
+struct ScalarRow {
+  float* out;
+  int* links;
+  const int32_t* rayBin;
+  const float* rayDelta;
+  const float* rayExponent;
+  const uint16_t* row0;
+  const uint16_t* row1;
+  float fy;
+  double uOrigin, inverseScale;
+  int64_t iLast;
+  float sliceWeight;
+  bool unitWeight;
+};
+
+// Composites pixel x of a cell run [iBegin, iEnd] the way span_kernel.h's oracle does: the
+// sample interpolated in double position, its table entry, its opacity from the ray's bin
+// (or the exponential) and front-to-back compositing; finished pixels are linked out.
+[[gnu::always_inline]] inline void compositeSample(const ScalarRow& row, const RowsSetup& setup,
+                                                   int x, double iBegin, double iEnd,
+                                                   int64_t& samples) {
+  float* pixel = row.out + static_cast<size_t>(x) * static_cast<size_t>(setup.channels);
+  float& pixelAlpha = pixel[setup.channels - 1];
+  const double iFloat = std::clamp((x + 0.5 - row.uOrigin) * row.inverseScale, iBegin, iEnd);
+  const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), row.iLast);
+  const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
+  const uint16_t* row0 = row.row0;
+  const uint16_t* row1 = row.row1;
+  uint16_t index;
+  if (setup.bilinear) {
+    const float top = static_cast<float>(row0[i0]) +
+                      fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
+    const float bottom = static_cast<float>(row1[i0]) +
+                         fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
+    index = static_cast<uint16_t>(top + row.fy * (bottom - top) + 0.5f);
+  } else {
+    const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
+    index = (row.fy < 0.5f ? row0 : row1)[ix];
+  }
+  ++samples;
+  const TfEntry& entry = setup.colours[index];
+  const float logT = entry.logTransparency;
+  if (logT == 0.0f) return;
+  const int32_t bin = row.rayBin[x];
+  const float alpha = row.unitWeight && bin >= 0
+                          ? 1.0f - transparencyFromBin(setup.bins[bin + index], row.rayDelta[x])
+                          : opacityFromLogTransparency(row.rayExponent[x] * row.sliceWeight * logT);
+  const float weight = (1.0f - pixelAlpha) * alpha;
+  if (setup.luminance) {
+    const int hue = setup.hue;
+    pixel[0] += weight * (hue == 0 ? entry.red : hue == 1 ? entry.green : entry.blue);
+  } else {
+    pixel[0] += weight * entry.red;
+    pixel[1] += weight * entry.green;
+    pixel[2] += weight * entry.blue;
+  }
+  pixelAlpha += weight;
+  if (pixelAlpha >= setup.threshold) row.links[x] = x + 1;
+}
+
+// Composites the open pixels x0 .. x1 of one cell run: eight at a time with the SIMD kernel
+// where the slice allows it, the rest (and whatever the kernel hands back) one by one.
+// Returns the pixels processed (the rest were skipped as opaque).
+[[gnu::always_inline]] inline int compositeRun(SpanRow& span, const ScalarRow& row,
+                                               const RowsSetup& setup, bool useSpans,
+                                               const CellRun& run, int x0, int x1, int width,
+                                               CompositeStats& local) {
+  int processed = 0;
+  span.iBegin = run.begin;
+  span.iEnd = run.end;
+  const double iBegin = static_cast<double>(run.begin), iEnd = static_cast<double>(run.end);
+  int* links = row.links;
+  for (int x = firstOpenAtOrAfter(links, x0); x <= x1; x = firstOpenAtOrAfter(links, x + 1)) {
+    if (useSpans) {
+      int64_t taken = 0;
+      x = compositeSpans(span, x, x1, width, taken);
+      processed += static_cast<int>(taken);
+      local.samples += taken;
+      local.spanSamples += taken;
+      if (x > x1) break;
+    }
+    ++processed;
+    compositeSample(row, setup, x, iBegin, iEnd, local.samples);
+  }
+  return processed;
+}
+
+// Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
+// and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
+// read.
+[[gnu::always_inline]] inline int64_t compositeSliceRow(
+    const Factorization& f, const CompositeOptions& options, const ClassifiedVolume& classified,
+    const SliceGeometry& slice, const RayTables& rays, const RowsSetup& setup, int first, int r,
+    IntermediateImage& image, CompositeStats& local) {
+  const int64_t ni = f.ni, nj = f.nj;
+  const int width = f.imageWidth;
+  const double v = first + r + 0.5;
+  const double jf = (v - f.offsetV) * slice.w / f.quality - f.shearJ * slice.kd;
+  if (jf < 0.0 || jf > static_cast<double>(nj - 1)) return 0;
+  const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(jf), nj - 2);
+  double iLow = -INFINITY, iHigh = INFINITY;
+  if (options.halfSpace && !nearPlaneBounds(f, *options.halfSpace, jf, slice.kd, iLow, iHigh))
+    return 0;
+  ++local.sliceRows;
+  const size_t rowAt = static_cast<size_t>(r) * static_cast<size_t>(width);
+  ScalarRow row;
+  row.out = image.rowData(first + r);
+  row.links = rays.nextOpen + static_cast<size_t>(r) * rays.stride;
+  row.rayBin = rays.rayBin + rowAt;
+  row.rayDelta = rays.rayDelta + rowAt;
+  row.rayExponent = rays.rayExponent + rowAt;
+  row.row0 = classified.row(slice.kOriginal, j0);
+  row.row1 = classified.row(slice.kOriginal, j0 + 1);
+  row.fy = static_cast<float>(jf - static_cast<double>(j0));
+  row.uOrigin = slice.uOrigin;
+  row.inverseScale = slice.inverseScale;
+  row.iLast = ni - 2;
+  row.sliceWeight = slice.sliceWeight;
+  row.unitWeight = slice.unitWeight;
+  SpanRow span{row.out,
+               row.links,
+               row.rayBin,
+               row.rayDelta,
+               row.row0,
+               row.row1,
+               row.fy,
+               row.uOrigin,
+               row.inverseScale,
+               0.0,
+               0.0,
+               row.iLast,
+               setup.colours,
+               setup.bins,
+               setup.threshold,
+               setup.grey || setup.luminance,
+               setup.luminance,
+               setup.hue};
+  int64_t visited = 0;
+  const CellRun* runsBegin = classified.runsBegin(slice.kOriginal, j0);
+  const CellRun* runsEnd = classified.runsEnd(slice.kOriginal, j0);
+  for (const CellRun* run = runsBegin; run != runsEnd; ++run) {
+    const double iBegin = std::max<double>(run->begin, iLow);
+    const double iEnd = std::min<double>(run->end, iHigh);
+    if (iBegin > iEnd) continue;
+    const int x0 =
+        static_cast<int>(std::max<int64_t>(0, ceilToInt(slice.a * iBegin + slice.uOrigin - 0.5)));
+    const int x1 = static_cast<int>(
+        std::min<int64_t>(width - 1, floorToInt(slice.a * iEnd + slice.uOrigin - 0.5)));
+    if (x0 > x1) continue;
+    ++local.runsVisited;
+    local.pixelsVisited += x1 - x0 + 1;
+    const int processed =
+        compositeRun(span, row, setup, slice.useSpans, *run, x0, x1, width, local);
+    visited += x1 - x0 + 1;
+    local.skippedOpaque += x1 - x0 + 1 - processed;
+  }
+  local.skippedByRle += std::max<int64_t>(0, slice.footprint - visited);
+  return runsEnd - runsBegin;
+}
+
+}  // namespace
+
 void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOptions& options,
                                       IntermediateImage& image, int first, int last,
                                       CompositeStats* stats) const {
@@ -138,219 +424,42 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   SW_CHECK(image.layout() == intermediateLayout(options));
   SW_CHECK(first >= 0 && first <= last && last <= f.imageHeight);
   CompositeStats local;
-  const TfTable& table = *mTable;
-  const int64_t ni = f.ni, nj = f.nj, nk = f.nk;
   // A one-sample axis leaves a flat domain (docs/rendering-contract.md): nothing to composite.
   const volume::Dims& dims = mVolume.dims();
-  if (dims.x < 2 || dims.y < 2 || dims.z < 2 || nk < 1) {
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2 || f.nk < 1) {
     if (stats) stats->add(local);
     return;
   }
-  const glm::dvec3& s = mVolume.spacing();
-  const int width = f.imageWidth;
   const int rows = last - first;
-  const size_t stride = static_cast<size_t>(width) + 1;
-  // Per pixel of the range: its ray's opacity correction (constant along a ray: the ray's
-  // world distance between slices over d0 = min(s) / m, its bin table and offset from the
-  // bin's centre, opacity_tables.h) and the opaque-pixel run links (Lacroute): nextOpen
-  // leads, through path-compressed links, to the first pixel at or after x that is not yet
-  // opaque, so finished pixels cost nothing in later slices; entry `width` of each row is
-  // its sentinel.
-  // Scratch kept per thread across calls: every element is written below before it is read,
-  // so growing the vectors is the only cost (no allocation or zeroing per call).
   thread_local RowScratch scratch;
-  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(width);
-  scratch.reserve(pixels, static_cast<size_t>(rows) * stride, static_cast<size_t>(width));
-  int32_t* rayBin = scratch.rayBin.data();    // offset of the ray's bin table, -1: exponential
-  float* rayDelta = scratch.rayDelta.data();  // e / c_b - 1
-  float* rayExponent = scratch.rayExponent.data();
-  int* nextOpen = scratch.nextOpen.data();
-  // The ray step's i component depends on u alone and its j component on v alone, so the
-  // squared terms are tabulated per column and per row; the sum and the rounding are those
-  // of rayLengthExponent, term for term, so both give the same float.
-  const RayLengthTerms terms(f, s);
-  double* columnTerm = scratch.columnTerm.data();
-  for (int x = 0; x < width; ++x) columnTerm[x] = terms.column(x + 0.5);
-  int lastBin = -1;
-  int32_t lastOffset = -1;
-  for (int r = 0; r < rows; ++r) {
-    const double rowTerm = terms.row(first + r + 0.5);
-    for (int x = 0; x <= width; ++x)
-      nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
-    for (int x = 0; x < width; ++x) {
-      const float e = options.opacityCorrection ? terms.exponent(columnTerm[x], rowTerm) : 1.0f;
-      const int b = OpacityTables::binOf(e);
-      if (b != lastBin) {
-        lastBin = b;
-        lastOffset = mOpacity->offsetOf(b);
-      }
-      const size_t at =
-          static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x);
-      rayBin[at] = lastOffset;
-      rayDelta[at] = e / OpacityTables::centreOf(b) - 1.0f;
-      rayExponent[at] = e;
-    }
-  }
-  const float threshold = options.earlyTermination;
-  const bool bilinear = options.interpolation == Interpolation::kBilinear;
+  const RayTables rays = fillRayTables(f, mVolume.spacing(), options.opacityCorrection, *mOpacity,
+                                       first, rows, scratch);
+  RowsSetup setup;
+  setup.colours = mTable->entries.data();
+  setup.bins = mOpacity->entries();
+  setup.threshold = options.earlyTermination;
+  setup.bilinear = options.interpolation == Interpolation::kBilinear;
+  setup.simd = options.simd && setup.bilinear && spanKernelAvailable();
+  setup.grey = mTable->grey;
+  setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
+  setup.channels = image.channels();
+  setup.hue = setup.luminance ? mTable->hueChannel : 0;
   int64_t runsRead = 0;
-  const bool simd = options.simd && bilinear && spanKernelAvailable();
-  const bool grey = table.grey;
-  // Luminance-alpha: one float of intensity (the entry's colour in the hue channel, which
-  // for a grey table is red) and alpha per pixel, accumulated exactly as RGBA accumulates
-  // that channel.
-  const bool luminance = image.layout() == PixelLayout::kLuminanceAlpha;
-  const int channels = image.channels();
-  const int hue = luminance ? table.hueChannel : 0;
-  const double q = f.quality;
-
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
   // the whole row range. Every pixel still meets its slices front to back, in the same
   // order and with the same arithmetic, so the image does not depend on the row range.
-  for (int64_t ks = 0; ks < nk; ++ks) {
-    const double kd = static_cast<double>(ks);
-    const double w = 1.0 + f.shearW * kd;
-    const int64_t kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
-    // The domain length this slice stands for, in slices: half the gap to each neighbour,
-    // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
-    const float sliceWeight =
-        static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == nk - 1 ? 0.0 : 0.5));
-    // Interior slices weigh exactly 1: their opacity comes from the bin tables.
-    const bool unitWeight = sliceWeight == 1.0f;
-    const bool useSpans = simd && unitWeight;
-    const double a = q / w;
-    const double uOrigin = a * f.shearI * kd + f.offsetU;  // u of i = 0
-    const double inverseScale = w / q;                     // voxels per pixel: 1 / a
-    // Footprint of the whole slice row inside this image, for the RLE statistics.
-    const int64_t footprint = std::max<int64_t>(
-        0,
-        std::min<int64_t>(width - 1, floorToInt(a * static_cast<double>(ni - 1) + uOrigin - 0.5)) -
-            std::max<int64_t>(0, ceilToInt(uOrigin - 0.5)) + 1);
-    for (int r = 0; r < rows; ++r) {
-      const double v = first + r + 0.5;
-      const double jf = (v - f.offsetV) * w / q - f.shearJ * kd;
-      if (jf < 0.0 || jf > static_cast<double>(nj - 1)) continue;
-      const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(jf), nj - 2);
-      const float fy = static_cast<float>(jf - static_cast<double>(j0));
-      const uint16_t* row0 = classified->row(kOriginal, j0);
-      const uint16_t* row1 = classified->row(kOriginal, j0 + 1);
-      // The near plane, restricted to this slice row, is a bound on i: g0 + gi i >= 0.
-      double iLow = -INFINITY, iHigh = INFINITY;
-      if (options.halfSpace) {
-        const glm::dvec4 n = *options.halfSpace;
-        const glm::dvec4 origin = f.indexFromPermuted * glm::dvec4(0.0, jf, kd, 1.0);
-        const double g0 = glm::dot(glm::dvec3(n), glm::dvec3(origin)) + n.w;
-        const double gi = glm::dot(glm::dvec3(n), glm::dvec3(f.indexFromPermuted[0]));
-        if (gi > 0.0) {
-          iLow = -g0 / gi;
-        } else if (gi < 0.0) {
-          iHigh = -g0 / gi;
-        } else if (g0 < 0.0) {
-          continue;
-        }
-      }
-      ++local.sliceRows;
-      float* out = image.rowData(first + r);
-      int* links = nextOpen + static_cast<size_t>(r) * stride;
-      const size_t rowAt = static_cast<size_t>(r) * static_cast<size_t>(width);
-      const float* rowExponent = rayExponent + rowAt;
-      SpanRow span{out,
-                   links,
-                   rayBin + rowAt,
-                   rayDelta + rowAt,
-                   row0,
-                   row1,
-                   fy,
-                   uOrigin,
-                   inverseScale,
-                   0.0,
-                   0.0,
-                   ni - 2,
-                   table.entries.data(),
-                   mOpacity->entries(),
-                   threshold,
-                   grey || luminance,
-                   luminance,
-                   hue};
-      const auto findOpen = [links](int x) { return firstOpenAtOrAfter(links, x); };
-      int64_t visited = 0;
-      const CellRun* runsEnd = classified->runsEnd(kOriginal, j0);
-      runsRead += runsEnd - classified->runsBegin(kOriginal, j0);
-      for (const CellRun* run = classified->runsBegin(kOriginal, j0); run != runsEnd; ++run) {
-        const double iBegin = std::max<double>(run->begin, iLow);
-        const double iEnd = std::min<double>(run->end, iHigh);
-        if (iBegin > iEnd) continue;
-        const int x0 =
-            static_cast<int>(std::max<int64_t>(0, ceilToInt(a * iBegin + uOrigin - 0.5)));
-        const int x1 =
-            static_cast<int>(std::min<int64_t>(width - 1, floorToInt(a * iEnd + uOrigin - 0.5)));
-        if (x0 > x1) continue;
-        ++local.runsVisited;
-        local.pixelsVisited += x1 - x0 + 1;
-        int processed = 0;
-        span.iBegin = run->begin;
-        span.iEnd = run->end;
-        for (int x = findOpen(x0); x <= x1; x = findOpen(x + 1)) {
-          if (useSpans) {
-            int64_t taken = 0;
-            x = compositeSpans(span, x, x1, width, taken);
-            processed += static_cast<int>(taken);
-            local.samples += taken;
-            local.spanSamples += taken;
-            if (x > x1) break;
-          }
-          ++processed;
-          float* pixel = out + static_cast<size_t>(x) * static_cast<size_t>(channels);
-          float& pixelAlpha = pixel[channels - 1];
-          const double iFloat =
-              std::clamp((x + 0.5 - uOrigin) * inverseScale, static_cast<double>(run->begin),
-                         static_cast<double>(run->end));
-          const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), ni - 2);
-          const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
-          uint16_t index;
-          if (bilinear) {
-            const float top =
-                static_cast<float>(row0[i0]) +
-                fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
-            const float bottom =
-                static_cast<float>(row1[i0]) +
-                fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
-            index = static_cast<uint16_t>(top + fy * (bottom - top) + 0.5f);
-          } else {
-            const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
-            index = (fy < 0.5f ? row0 : row1)[ix];
-          }
-          ++local.samples;
-          const TfEntry& entry = table.entries[index];
-          const float logT = entry.logTransparency;
-          if (logT == 0.0f) continue;
-          const int32_t bin = span.rayBin[x];
-          const float alpha =
-              unitWeight && bin >= 0
-                  ? 1.0f - transparencyFromBin(span.bins[bin + index], span.rayDelta[x])
-                  : opacityFromLogTransparency(rowExponent[x] * sliceWeight * logT);
-          const float weight = (1.0f - pixelAlpha) * alpha;
-          if (luminance) {
-            pixel[0] += weight * (hue == 0 ? entry.red : hue == 1 ? entry.green : entry.blue);
-          } else {
-            pixel[0] += weight * entry.red;
-            pixel[1] += weight * entry.green;
-            pixel[2] += weight * entry.blue;
-          }
-          pixelAlpha += weight;
-          if (pixelAlpha >= threshold) links[x] = x + 1;
-        }
-        visited += x1 - x0 + 1;
-        local.skippedOpaque += x1 - x0 + 1 - processed;
-      }
-      local.skippedByRle += std::max<int64_t>(0, footprint - visited);
-    }
+  for (int64_t ks = 0; ks < f.nk; ++ks) {
+    const SliceGeometry slice = sliceGeometry(f, ks, setup.simd);
+    for (int r = 0; r < rows; ++r)
+      runsRead +=
+          compositeSliceRow(f, options, *classified, slice, rays, setup, first, r, image, local);
   }
   // What the loop loaded from the classified volume: each slice row's two run offsets, its
   // run records, and per sample the corner values it interpolates.
-  local.bytesRead = local.sliceRows * 2 * static_cast<int64_t>(sizeof(uint64_t)) +
-                    runsRead * static_cast<int64_t>(sizeof(CellRun)) +
-                    local.samples * (bilinear ? 4 : 1) * static_cast<int64_t>(sizeof(uint16_t));
+  local.bytesRead =
+      local.sliceRows * 2 * static_cast<int64_t>(sizeof(uint64_t)) +
+      runsRead * static_cast<int64_t>(sizeof(CellRun)) +
+      local.samples * (setup.bilinear ? 4 : 1) * static_cast<int64_t>(sizeof(uint16_t));
   if (stats) stats->add(local);
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // Single-process perspective and parallel shear-warp (Lacroute & Levoy 1994; Schulze & Lang's
 // perspective form): slices are composited front to back into the sheared intermediate
-// image, then one 2D projective warp produces the screen image. This is the code the MPI
-// compositor distributes: compositeRows() composites any range of intermediate rows on its
-// own, reading only shared immutable state, so any partition gives a bit-identical image.
+// image, then one 2D projective warp (screen_warp.h, or the GL warp of pipes/) produces the
+// screen image. This is the code the MPI compositor distributes: compositeRows() composites
+// any range of intermediate rows on its own, reading only shared immutable state, so any
+// partition gives a bit-identical image.
 //
 // Per sample: bilinear (or nearest) interpolation of the scalar inside the slice at the
 // ray's sub-pixel position (post-classification, like the reference), the transfer function,

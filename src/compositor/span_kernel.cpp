@@ -72,33 +72,54 @@ struct LaneOrder<true> {
   static constexpr int kLane[8] = {0, 1, 4, 5, 2, 3, 6, 7};
 };
 
-template <bool kLuminance>
-__attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
-                                                                             int x, int last) {
-  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
-  const __m256i laneOrder = _mm256_setr_epi32(kLane[0], kLane[1], kLane[2], kLane[3], kLane[4],
-                                              kLane[5], kLane[6], kLane[7]);
-  // Lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
+// Eight (l, a) pairs at px to two 8-lane channels (lane order LaneOrder<true>), composited
+// with weight (1 - a) alpha on the active lanes, and back; the new alphas are left in `a`.
+// Inactive lanes get weight 0 and keep their two floats exactly.
+__attribute__((target("avx2,fma"), always_inline)) inline void compositeLuminance(
+    float* px, __m256 luminance, __m256 alpha, __m256i active, __m256& a) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 p03 = _mm256_loadu_ps(px), p47 = _mm256_loadu_ps(px + 8);
+  __m256 l = _mm256_shuffle_ps(p03, p47, 0x88);
+  a = _mm256_shuffle_ps(p03, p47, 0xDD);
+  const __m256 weight =
+      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
+  l = _mm256_fmadd_ps(weight, luminance, l);
+  a = _mm256_add_ps(a, weight);
+  _mm256_storeu_ps(px, _mm256_unpacklo_ps(l, a));
+  _mm256_storeu_ps(px + 8, _mm256_unpackhi_ps(l, a));
+}
+
+// The lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
+// Returns their bits (0: none), and -1 when an active ray has no bin table (it takes the
+// exponential: these pixels are the scalar loop's). Inactive lanes read bin 0, so that every
+// gather stays inside the tables.
+__attribute__((target("avx2,fma"), always_inline)) inline int activeLanes(
+    const SpanRow& row, int x, int last, __m256i laneOrder, __m256i& active, __m256i& binsInOrder) {
   const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(x), laneOrder);
   const __m256i links = _mm256_permutevar8x32_epi32(
       _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.links + x)), laneOrder);
-  const __m256i active = _mm256_and_si256(_mm256_cmpeq_epi32(links, pixel),
-                                          _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), pixel));
-  const unsigned activeBits =
-      static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(active)));
+  active = _mm256_and_si256(_mm256_cmpeq_epi32(links, pixel),
+                            _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), pixel));
+  const int activeBits = _mm256_movemask_ps(_mm256_castsi256_ps(active));
   if (activeBits == 0) return 0;
   const __m256i rayBins = _mm256_permutevar8x32_epi32(
       _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.rayBin + x)), laneOrder);
-  // An active ray without a bin table takes the exponential: leave these pixels to the
-  // scalar loop. Inactive lanes read bin 0 so that every gather stays inside the tables.
   const __m256i missing =
       _mm256_and_si256(active, _mm256_cmpgt_epi32(_mm256_setzero_si256(), rayBins));
   if (_mm256_movemask_ps(_mm256_castsi256_ps(missing)) != 0) return -1;
-  const __m256i binsInOrder = _mm256_and_si256(rayBins, active);
-  const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
+  binsInOrder = _mm256_and_si256(rayBins, active);
+  return activeBits;
+}
 
-  // Positions: the first pixel's i in double, split into a whole voxel ib and a fraction;
-  // the lanes step from the fraction in float, so no large number meets float rounding.
+// The 16-bit table index of every lane's sample. Positions: the first pixel's i in double,
+// split into a whole voxel ib and a fraction; the lanes step from the fraction in float, so no
+// large number meets float rounding. Corners: eight neighbouring pixels span at most 7 / q
+// voxels, so their samples usually lie among the 16 from ib on: one load per voxel row and
+// register permutes. Otherwise (strong minification) one 32-bit gather per row reads each
+// sample with its right neighbour.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256i sampleIndices(const SpanRow& row,
+                                                                                int x,
+                                                                                __m256i laneOrder) {
   const double first = std::clamp((x + 0.5 - row.uOrigin) * row.inverseScale, row.iBegin, row.iEnd);
   const double whole = std::floor(first);
   const int64_t ib = static_cast<int64_t>(whole);
@@ -111,10 +132,6 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   i0 = _mm256_min_epi32(i0, _mm256_set1_epi32(static_cast<int32_t>(row.iLast - ib)));
   const __m256 fx = _mm256_sub_ps(local, _mm256_cvtepi32_ps(i0));
 
-  // Corners. Eight neighbouring pixels span at most 7 / q voxels, so their samples usually
-  // lie among the 16 from ib on: one load per voxel row and register permutes. Otherwise
-  // (strong minification) one 32-bit gather per row reads each sample with its right
-  // neighbour.
   __m256 a0, b0, a1, b1;
   const double lastLocal = std::min(first - whole + 7.0 * row.inverseScale, row.iEnd - whole);
   if (lastLocal < 14.0) {
@@ -137,14 +154,16 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   const __m256 top = _mm256_fmadd_ps(fx, _mm256_sub_ps(b0, a0), a0);
   const __m256 bottom = _mm256_fmadd_ps(fx, _mm256_sub_ps(b1, a1), a1);
   const __m256 value = _mm256_fmadd_ps(_mm256_set1_ps(row.fy), _mm256_sub_ps(bottom, top), top);
-  const __m256i index = _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
+  return _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
+}
 
-  // Classification and opacity correction.
-  const float* colours = reinterpret_cast<const float*>(row.colours);
-  const __m256i colourAt = _mm256_slli_epi32(index, 2);
-  const __m256 red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
-  // Each bin entry (T0, L0) is one 64-bit gather; the two gathers take lanes (0, 1, 4, 5)
-  // and (2, 3, 6, 7) so that de-interleaving leaves T0 and L0 in lane order.
+// Opacity correction: 1 - T0 P(d L0) per lane (opacity_tables.h), each bin entry (T0, L0) one
+// 64-bit gather; the two gathers take lanes (0, 1, 4, 5) and (2, 3, 6, 7) so that
+// de-interleaving leaves T0 and L0 in lane order.
+__attribute__((target("avx2,fma"), always_inline)) inline __m256 binnedAlpha(const SpanRow& row,
+                                                                             __m256i index,
+                                                                             __m256i binsInOrder,
+                                                                             __m256 delta) {
   const long long* bins = reinterpret_cast<const long long*>(row.bins);
   const __m256i binAt = _mm256_permutevar8x32_epi32(_mm256_add_epi32(binsInOrder, index),
                                                     _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
@@ -158,30 +177,17 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   __m256 p = _mm256_fmadd_ps(xs, _mm256_set1_ps(1.0f / 6.0f), _mm256_set1_ps(0.5f));
   p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
   p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
+  return _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(t0, p));
+}
 
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 alpha = _mm256_sub_ps(one, _mm256_mul_ps(t0, p));
-  __m256 a;
-  if constexpr (kLuminance) {
-    // Eight (l, a) pairs to two 8-lane channels (lane order kLane), composite, and back;
-    // inactive lanes get weight 0 and keep their two floats exactly.
-    float* px = row.pixels + 2 * static_cast<int64_t>(x);
-    const __m256 p03 = _mm256_loadu_ps(px), p47 = _mm256_loadu_ps(px + 8);
-    __m256 l = _mm256_shuffle_ps(p03, p47, 0x88);
-    a = _mm256_shuffle_ps(p03, p47, 0xDD);
-    const __m256 weight =
-        _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
-    l = _mm256_fmadd_ps(weight, red, l);
-    a = _mm256_add_ps(a, weight);
-    _mm256_storeu_ps(px, _mm256_unpacklo_ps(l, a));
-    _mm256_storeu_ps(px + 8, _mm256_unpackhi_ps(l, a));
-  } else {
-    const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
-    const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
-    compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active, a);
-  }
-
-  // Early termination: finished pixels link to their right neighbour.
+// Early termination: active pixels whose alpha `a` reached the threshold link to their right
+// neighbour.
+template <bool kLuminance>
+__attribute__((target("avx2,fma"), always_inline)) inline void linkFinished(const SpanRow& row,
+                                                                            int x,
+                                                                            unsigned activeBits,
+                                                                            __m256 a) {
+  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
   unsigned finished = activeBits & static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(
                                        a, _mm256_set1_ps(row.threshold), _CMP_GE_OQ)));
   while (finished != 0) {
@@ -189,6 +195,36 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
     finished &= finished - 1;
     row.links[x + kLane[k]] = x + kLane[k] + 1;
   }
+}
+
+// Eight pixels from x: lanes, sample indices, classification, opacity, compositing and
+// early termination. Returns the pixels composited, or -1 to leave x to the scalar loop.
+template <bool kLuminance>
+__attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
+                                                                             int x, int last) {
+  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
+  const __m256i laneOrder = _mm256_setr_epi32(kLane[0], kLane[1], kLane[2], kLane[3], kLane[4],
+                                              kLane[5], kLane[6], kLane[7]);
+  __m256i active, binsInOrder;
+  const int lanes = activeLanes(row, x, last, laneOrder, active, binsInOrder);
+  if (lanes <= 0) return lanes;
+  const unsigned activeBits = static_cast<unsigned>(lanes);
+  const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
+  const __m256i index = sampleIndices(row, x, laneOrder);
+
+  const float* colours = reinterpret_cast<const float*>(row.colours);
+  const __m256i colourAt = _mm256_slli_epi32(index, 2);
+  const __m256 red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
+  const __m256 alpha = binnedAlpha(row, index, binsInOrder, delta);
+  __m256 a;
+  if constexpr (kLuminance) {
+    compositeLuminance(row.pixels + 2 * static_cast<int64_t>(x), red, alpha, active, a);
+  } else {
+    const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
+    const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
+    compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active, a);
+  }
+  linkFinished<kLuminance>(row, x, activeBits, a);
   return __builtin_popcount(activeBits);
 }
 

@@ -3,10 +3,11 @@
 // pixels of one slice row composited at once with AVX2 and FMA, chosen at run time where the
 // CPU has them (the build targets baseline x86-64, so the kernel is compiled for AVX2 on its
 // own, function by function). It does exactly what the scalar loop of
-// shear_warp_renderer.cpp does for each of the eight pixels (the scalar loop is its oracle):
-// the in-slice bilinear interpolation of the 16-bit table indices, the transfer function,
-// the binned opacity correction of opacity_tables.h and front-to-back compositing, with
-// pixels that reach the early-termination threshold linked out of later slices. Gathers are
+// shear_warp_renderer.cpp (compositeSample) does for each of the eight pixels (the scalar
+// loop is its oracle): the in-slice bilinear interpolation of the 16-bit table indices, the
+// transfer function, the binned opacity correction of opacity_tables.h and front-to-back
+// compositing, with pixels that reach the early-termination threshold linked out of later
+// slices. Gathers are
 // slow on the CPUs measured (perf put half the kernel's time behind the corner gathers), so
 // the corner samples come from one 16-sample load per voxel row and register permutes
 // whenever the eight pixels span fewer than 14 voxels (q >~ 0.5), and each bin entry

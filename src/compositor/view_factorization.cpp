@@ -15,8 +15,8 @@ namespace sw::compositor {
 
 namespace {
 
-// An eye farther than this many volume lengths is at infinity (parallel projection): beyond
-// it 1 + sW k differs from 1 by less than double precision resolves across the volume.
+// An eye whose index coordinates exceed this many voxels is at infinity (parallel projection):
+// beyond it 1 + sW k differs from 1 by less than double precision resolves across the volume.
 constexpr double kParallelDistance = 1e12;
 
 bool finiteMatrix(const glm::dmat4& m) {
@@ -143,11 +143,9 @@ struct SliceRange {
 // bilinear filter finds valid neighbours at the seams between pyramids.
 constexpr double kPyramidMargin = 2.0;
 
-Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing,
-                    const glm::dvec4& eyeIndex, const SliceRange& range, bool pyramid) {
-  Factorization f;
-  f.eyeIndex = eyeIndex;
-  f.perspective = eyeIndex.w != 0.0;
+// The permuted frame of a slice range: axes i, j, k and indexFromPermuted, (i, j, k, 1) ->
+// (x, y, z, 1) with x_c = base +- k.
+void setPermutedFrame(Factorization& f, const volume::Dims& dims, const SliceRange& range) {
   const int c = range.axis;
   const int ai = (c + 1) % 3, aj = (c + 2) % 3;
   f.principalAxis = c;
@@ -156,9 +154,6 @@ Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::
   f.ni = dims[ai];
   f.nj = dims[aj];
   f.nk = range.count;
-  f.pyramid = pyramid;
-
-  // indexFromPermuted: (i, j, k, 1) -> (x, y, z, 1), x_c = base +- k.
   glm::dmat4 indexFromPermuted(0.0);
   indexFromPermuted[0][ai] = 1.0;
   indexFromPermuted[1][aj] = 1.0;
@@ -166,65 +161,82 @@ Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::
   indexFromPermuted[3][c] = static_cast<double>(range.base);
   indexFromPermuted[3][3] = 1.0;
   f.indexFromPermuted = indexFromPermuted;
+}
 
-  // Eye in permuted homogeneous coordinates, then the shear that sends it to infinity
-  // along k: Ms * e = (0, 0, e_k, 0).
-  const glm::dvec4 e = glm::inverse(indexFromPermuted) * eyeIndex;
+// The eye in permuted homogeneous coordinates, then the shear that sends it to infinity
+// along k: Ms * e = (0, 0, e_k, 0); the quality and the lead-in that follow from the eye.
+void setShear(Factorization& f, const ViewInput& view, const volume::Dims& dims,
+              const SliceRange& range) {
+  const glm::dvec4 e = glm::inverse(f.indexFromPermuted) * f.eyeIndex;
   f.shearI = -e.x / e.z;
   f.shearJ = -e.y / e.z;
   f.shearW = -e.w / e.z;
   f.quality = view.quality;
-  if (f.perspective) {
-    SW_CHECK(e.z < 0.0);  // every slice of the range lies in front of the eye
-    const double front = -e.z;
-    const double far = front + static_cast<double>(range.count - 1);
-    // q pixels per voxel on the front slice; for an eye close to that slice (inside or at
-    // a face) that would starve every farther slice, so q holds instead at a reference
-    // distance of at least half the range's depth, which caps the front's magnification.
-    const double reference = std::max(front, 0.5 * far);
-    f.quality = view.quality * reference / front;
-    const bool startsAtDomainFace = range.reversed ? range.base == dims[c] - 1 : range.base == 0;
-    f.leadIn = startsAtDomainFace ? 0.0 : std::min(front, 1.0);
-  }
+  if (!f.perspective) return;
+  SW_CHECK(e.z < 0.0);  // every slice of the range lies in front of the eye
+  const double front = -e.z;
+  const double far = front + static_cast<double>(range.count - 1);
+  // q pixels per voxel on the front slice; for an eye close to that slice (inside or at
+  // a face) that would starve every farther slice, so q holds instead at a reference
+  // distance of at least half the range's depth, which caps the front's magnification.
+  const double reference = std::max(front, 0.5 * far);
+  f.quality = view.quality * reference / front;
+  const int c = range.axis;
+  const bool startsAtDomainFace = range.reversed ? range.base == dims[c] - 1 : range.base == 0;
+  f.leadIn = startsAtDomainFace ? 0.0 : std::min(front, 1.0);
+}
 
-  // Footprint: u(k) is monotone in k for fixed (i, j), so the 8 corners bound every slice.
-  const double kUpper = static_cast<double>(f.nk - 1);
+// The footprint of the sheared slices in intermediate pixels, [uMin, uMax] x [vMin, vMax]:
+// u(k) is monotone in k for fixed (i, j), so the 8 corners bound every slice.
+struct Footprint {
   double uMin = INFINITY, uMax = -INFINITY, vMin = INFINITY, vMax = -INFINITY;
+};
+
+Footprint footprintOf(const Factorization& f) {
+  const double kUpper = static_cast<double>(f.nk - 1);
+  Footprint r;
   for (int corner = 0; corner < 8; ++corner) {
     const double i = (corner & 1) ? static_cast<double>(f.ni - 1) : 0.0;
     const double j = (corner & 2) ? static_cast<double>(f.nj - 1) : 0.0;
     const double k = (corner & 4) ? kUpper : 0.0;
     const double a = f.sliceScale(k);
-    uMin = std::min(uMin, a * (i + f.shearI * k));
-    uMax = std::max(uMax, a * (i + f.shearI * k));
-    vMin = std::min(vMin, a * (j + f.shearJ * k));
-    vMax = std::max(vMax, a * (j + f.shearJ * k));
+    r.uMin = std::min(r.uMin, a * (i + f.shearI * k));
+    r.uMax = std::max(r.uMax, a * (i + f.shearI * k));
+    r.vMin = std::min(r.vMin, a * (j + f.shearJ * k));
+    r.vMax = std::max(r.vMax, a * (j + f.shearJ * k));
   }
-  if (pyramid) {
-    // The pyramid's own rays: per-slice steps with |di si| <= sk and |dj sj| <= sk. The step
-    // is affine in u: di = (u - tU) sW / q - sI, so the rays form a rectangle.
-    const double si = spacing[ai], sj = spacing[aj], sk = spacing[c];
-    const double scale = f.quality / f.shearW;
-    uMin = std::max(uMin, scale * (f.shearI - sk / si) - kPyramidMargin);
-    uMax = std::min(uMax, scale * (f.shearI + sk / si) + kPyramidMargin);
-    vMin = std::max(vMin, scale * (f.shearJ - sk / sj) - kPyramidMargin);
-    vMax = std::min(vMax, scale * (f.shearJ + sk / sj) + kPyramidMargin);
-    if (!(uMax > uMin && vMax > vMin)) {
-      f.imageWidth = f.imageHeight = 0;
-      return f;
-    }
-  }
-  // Half a pixel of margin on each side keeps every footprint pixel centre inside.
-  f.offsetU = 0.5 - uMin;
-  f.offsetV = 0.5 - vMin;
-  const double kMaxSide = 1 << 15;
-  if (!(uMax - uMin + 1.0 < kMaxSide && vMax - vMin + 1.0 < kMaxSide))
-    fail("view", "the intermediate image would exceed 32768 pixels per side; lower --quality");
-  f.imageWidth = static_cast<int>(std::ceil(uMax - uMin + 1.0));
-  f.imageHeight = static_cast<int>(std::ceil(vMax - vMin + 1.0));
+  return r;
+}
 
-  // Warp: clip = clipFromIndex * indexFromPermuted * G^-1 * (u w, v w, k, w), with
-  // G = image(q, t) * shear. Column k of the product vanishes in rows x, y, w.
+// A pyramid's footprint cut to its own rays: per-slice steps with |di si| <= sk and
+// |dj sj| <= sk. The step is affine in u: di = (u - tU) sW / q - sI, so the rays form a
+// rectangle. False when nothing of the footprint is left.
+bool clipToPyramid(const Factorization& f, const glm::dvec3& spacing, Footprint& r) {
+  const int c = f.principalAxis;
+  const double si = spacing[(c + 1) % 3], sj = spacing[(c + 2) % 3], sk = spacing[c];
+  const double scale = f.quality / f.shearW;
+  r.uMin = std::max(r.uMin, scale * (f.shearI - sk / si) - kPyramidMargin);
+  r.uMax = std::min(r.uMax, scale * (f.shearI + sk / si) + kPyramidMargin);
+  r.vMin = std::max(r.vMin, scale * (f.shearJ - sk / sj) - kPyramidMargin);
+  r.vMax = std::min(r.vMax, scale * (f.shearJ + sk / sj) + kPyramidMargin);
+  return r.uMax > r.uMin && r.vMax > r.vMin;
+}
+
+// The intermediate image around the footprint, with half a pixel of margin on each side so
+// that every footprint pixel centre lies inside.
+void setImage(Factorization& f, const Footprint& r) {
+  f.offsetU = 0.5 - r.uMin;
+  f.offsetV = 0.5 - r.vMin;
+  const double kMaxSide = 1 << 15;
+  if (!(r.uMax - r.uMin + 1.0 < kMaxSide && r.vMax - r.vMin + 1.0 < kMaxSide))
+    fail("view", "the intermediate image would exceed 32768 pixels per side; lower --quality");
+  f.imageWidth = static_cast<int>(std::ceil(r.uMax - r.uMin + 1.0));
+  f.imageHeight = static_cast<int>(std::ceil(r.vMax - r.vMin + 1.0));
+}
+
+// The warp: clip = clipFromIndex * indexFromPermuted * G^-1 * (u w, v w, k, w), with
+// G = image(q, t) * shear. Column k of the product vanishes in rows x, y, w.
+void setWarp(Factorization& f, const ViewInput& view) {
   glm::dmat4 shear(1.0);
   shear[2][0] = f.shearI;
   shear[2][1] = f.shearJ;
@@ -234,7 +246,7 @@ Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::
   image[3][0] = f.offsetU;
   image[3][1] = f.offsetV;
   const glm::dmat4 clipFromIntermediate4 =
-      view.clipFromIndex * indexFromPermuted * glm::inverse(image * shear);
+      view.clipFromIndex * f.indexFromPermuted * glm::inverse(image * shear);
   const int keep[3] = {0, 1, 3};
   glm::dmat3 clipFromIntermediate;
   for (int col = 0; col < 3; ++col)
@@ -248,6 +260,23 @@ Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::
   screenFromClip[2][1] = view.height / 2.0;
   screenFromClip[2][2] = 1.0;
   f.screenFromIntermediate = screenFromClip * clipFromIntermediate;
+}
+
+Factorization build(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing,
+                    const glm::dvec4& eyeIndex, const SliceRange& range, bool pyramid) {
+  Factorization f;
+  f.eyeIndex = eyeIndex;
+  f.perspective = eyeIndex.w != 0.0;
+  f.pyramid = pyramid;
+  setPermutedFrame(f, dims, range);
+  setShear(f, view, dims, range);
+  Footprint footprint = footprintOf(f);
+  if (pyramid && !clipToPyramid(f, spacing, footprint)) {
+    f.imageWidth = f.imageHeight = 0;
+    return f;
+  }
+  setImage(f, footprint);
+  setWarp(f, view);
   return f;
 }
 

@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -9,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/little_endian.h"
 
 namespace sw {
 
@@ -18,11 +20,8 @@ namespace {
 constexpr uint64_t kMaxPngPixels = uint64_t{1} << 28;
 
 void writeLittleEndianFloat(std::FILE* file, float value) {
-  uint32_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  const unsigned char bytes[4] = {
-      static_cast<unsigned char>(bits), static_cast<unsigned char>(bits >> 8),
-      static_cast<unsigned char>(bits >> 16), static_cast<unsigned char>(bits >> 24)};
+  unsigned char bytes[4];
+  storeLittleEndian(std::bit_cast<uint32_t>(value), bytes);
   std::fwrite(bytes, 1, 4, file);
 }
 

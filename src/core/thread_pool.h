@@ -7,8 +7,8 @@
 // run(tasks, fn) calls fn(task, worker) for every task in [0, tasks), spread over the
 // calling thread (worker 0) and the pool's threads (workers 1 .. threads - 1); tasks are
 // taken in increasing order from a shared counter, and run() returns when all are done.
-// fn must not throw (the per-frame path does not throw, STYLE.md); the pool is not re-entrant:
-// fn must not call run() on the same pool.
+// fn must not throw (the per-frame path does not throw, docs/architecture.md, "Errors"); the pool
+// is not re-entrant: fn must not call run() on the same pool.
 
 #include <condition_variable>
 #include <cstddef>

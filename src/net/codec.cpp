@@ -12,6 +12,7 @@
 
 #include "core/check.h"
 #include "core/error.h"
+#include "core/little_endian.h"
 #include "net/half_float.h"
 
 namespace sw::net {
@@ -20,10 +21,6 @@ namespace {
 using compositor::IntermediateImage;
 using compositor::PixelLayout;
 using compositor::PixelWindow;
-
-static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big,
-              "mixed-endian hosts are not supported");
-constexpr bool kLittleEndianHost = std::endian::native == std::endian::little;
 
 constexpr size_t kMaxVarintBytes = 10;  // ceil(64 / 7)
 constexpr int kZstdLevel = 1;
@@ -44,27 +41,6 @@ int64_t pixelCount(const PixelWindow& w) {
 std::string windowText(const PixelWindow& w) {
   return "[" + std::to_string(w.x0) + "," + std::to_string(w.x1) + ")x[" + std::to_string(w.y0) +
          "," + std::to_string(w.y1) + ")";
-}
-
-void storeLe32(uint32_t value, uint8_t* out) {
-  if constexpr (!kLittleEndianHost) value = __builtin_bswap32(value);
-  std::memcpy(out, &value, 4);
-}
-void storeLe16(uint16_t value, uint8_t* out) {
-  if constexpr (!kLittleEndianHost) value = __builtin_bswap16(value);
-  std::memcpy(out, &value, 2);
-}
-uint32_t loadLe32(const uint8_t* in) {
-  uint32_t value;
-  std::memcpy(&value, in, 4);
-  if constexpr (!kLittleEndianHost) value = __builtin_bswap32(value);
-  return value;
-}
-uint16_t loadLe16(const uint8_t* in) {
-  uint16_t value;
-  std::memcpy(&value, in, 2);
-  if constexpr (!kLittleEndianHost) value = __builtin_bswap16(value);
-  return value;
 }
 
 // E: bytes of one number (one channel of one pixel) on the wire.
@@ -102,9 +78,10 @@ void storeNumbers(const float* numbers, size_t count, PixelFormat format, uint8_
     return;
   }
   if (format == PixelFormat::kFloat32) {
-    for (size_t i = 0; i < count; ++i) storeLe32(bitsOf(numbers[i]), out + 4 * i);
+    for (size_t i = 0; i < count; ++i) storeLittleEndian<uint32_t>(bitsOf(numbers[i]), out + 4 * i);
   } else {
-    for (size_t i = 0; i < count; ++i) storeLe16(floatToHalfBits(numbers[i]), out + 2 * i);
+    for (size_t i = 0; i < count; ++i)
+      storeLittleEndian<uint16_t>(floatToHalfBits(numbers[i]), out + 2 * i);
   }
 }
 
@@ -114,9 +91,11 @@ void loadNumbers(const uint8_t* in, size_t count, PixelFormat format, float* num
     return;
   }
   if (format == PixelFormat::kFloat32) {
-    for (size_t i = 0; i < count; ++i) numbers[i] = std::bit_cast<float>(loadLe32(in + 4 * i));
+    for (size_t i = 0; i < count; ++i)
+      numbers[i] = std::bit_cast<float>(loadLittleEndian<uint32_t>(in + 4 * i));
   } else {
-    for (size_t i = 0; i < count; ++i) numbers[i] = halfBitsToFloat(loadLe16(in + 2 * i));
+    for (size_t i = 0; i < count; ++i)
+      numbers[i] = halfBitsToFloat(loadLittleEndian<uint16_t>(in + 2 * i));
   }
 }
 

@@ -14,7 +14,8 @@
 // (the image's row 0), each pixel as the image's C = channels() numbers in layout order:
 //   kRgba            C = 4: r, g, b, a
 //   kLuminanceAlpha  C = 2: l, a (the tint is not in the pixels: colour = tint * l)
-// Every number is little-endian whatever the host (byte swaps or shifts on a big-endian one):
+// Every number is little-endian whatever the host (core/little_endian.h; a byte swap on a
+// big-endian host, a plain copy of float32 on a little-endian one):
 //   kFloat32: C x IEEE binary32 = 4C bytes per pixel (16 RGBA, 8 luminance-alpha), lossless
 //             (bit-identical, -0.0, denormals and NaN payloads included).
 //   kFloat16: C x IEEE binary16 = 2C bytes per pixel (8 RGBA, 4 luminance-alpha), lossy:

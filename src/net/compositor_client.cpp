@@ -233,6 +233,8 @@ FrameStatus CompositorConnection::receiveFrame(ReceivedFrame& frame, int timeout
 
 void CompositorConnection::close() {
   if (!mSocket.valid()) return;
+  // Best effort, unchecked on purpose: the socket closes either way, and a group that misses
+  // the bye sees the connection close and exits the same.
   sendMessage(mSocket, MessageType::kBye, {}, 1000);
   mSocket.close();
 }

@@ -133,7 +133,11 @@ class GroupSession {
   // Root: tells the pipe why, closes, and tells the group to stop.
   int refuse(const std::string& reason) {
     log("closing the connection: " + reason);
-    sendMessage(*mSocket, MessageType::kError, encodeError(reason), 1000);
+    // Best effort: the connection may be what failed. The reason is logged either way.
+    std::string error;
+    if (sendMessage(*mSocket, MessageType::kError, encodeError(reason), 1000, &error) !=
+        IoStatus::kOk)
+      log("could not tell the pipe: " + error);
     mSocket->close();
     return quit(1);
   }
@@ -141,6 +145,8 @@ class GroupSession {
   // be carried out.
   void apply(Command command, const uint8_t* payload, size_t size);
   void frame(const FrameRequest& request, const Stopwatch& arrived);
+  // Root: the reply to a finished upload (a failure to send is kept in mSendError).
+  void sendVolumeReady();
   std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
                                     const Stopwatch& arrived);
 
@@ -162,6 +168,8 @@ class GroupSession {
   EncodedSegment mSegment;
   CodecScratch mScratch;
   std::vector<uint8_t> mReplyBuffer;
+  // Why the last reply or notice could not be sent: the pipe is gone, so the root stops.
+  std::string mSendError;
 };
 
 void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
@@ -334,15 +342,19 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
     mSender->push(std::move(payload));
   } else {
     std::string error;
-    sendMessage(*mSocket, MessageType::kFrameReply, payload, mOptions.sendTimeoutMs, &error);
+    const IoStatus s =
+        sendMessage(*mSocket, MessageType::kFrameReply, payload, mOptions.sendTimeoutMs, &error);
+    if (s != IoStatus::kOk)
+      mSendError = std::string("sending a frame reply: ") + ioStatusName(s) + " " + error;
     mReplyBuffer = std::move(payload);
   }
 }
 
 int GroupSession::runRoot() {
   for (;;) {
-    if (mSender && !mSender->error().empty()) {
-      log(mSender->error());
+    if (mSender && !mSender->error().empty()) mSendError = mSender->error();
+    if (!mSendError.empty()) {
+      log(mSendError);
       mSocket->close();
       return quit(1);
     }
@@ -408,15 +420,20 @@ int GroupSession::runRoot() {
       return refuse(e.what());
     }
     broadcast(command, message.payload);
-    if (command == Command::kVolumeEnd) {
-      VolumeReady ready{
-          mVolume->dims(),        mVolume->spacing(),
-          mVolume->type(),        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
-          mLoadClock.elapsedMs(), mVolume->info.note};
-      sendMessage(*mSocket, MessageType::kVolumeReady, encodeVolumeReady(ready),
-                  mOptions.sendTimeoutMs);
-    }
+    if (command == Command::kVolumeEnd) sendVolumeReady();
   }
+}
+
+void GroupSession::sendVolumeReady() {
+  VolumeReady ready{
+      mVolume->dims(),        mVolume->spacing(),
+      mVolume->type(),        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
+      mLoadClock.elapsedMs(), mVolume->info.note};
+  std::string error;
+  const IoStatus s = sendMessage(*mSocket, MessageType::kVolumeReady, encodeVolumeReady(ready),
+                                 mOptions.sendTimeoutMs, &error);
+  if (s != IoStatus::kOk)
+    mSendError = std::string("sending volume ready: ") + ioStatusName(s) + " " + error;
 }
 
 int GroupSession::runMember() {

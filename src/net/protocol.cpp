@@ -418,12 +418,6 @@ void writeSegment(WireWriter& w, const EncodedSegment& segment) {
   w.bytes(segment.bytes.data(), segment.bytes.size());
 }
 
-std::vector<uint8_t> segmentBytes(const EncodedSegment& segment) {
-  WireWriter w;
-  writeSegment(w, segment);
-  return w.take();
-}
-
 void writeFrameReplyTail(WireWriter& w, const FrameReply& m) {
   w.i64(static_cast<int64_t>(m.reports.size()));
   for (const compositor::RankReport& report : m.reports) writeReport(w, report);

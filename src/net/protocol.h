@@ -149,9 +149,10 @@ FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload);
 // the payload once, as they arrive.
 void writeFrameReplyHead(WireWriter& w, const FrameReply& m);  // id .. layout, part count
 void writePartHead(WireWriter& w, const EncodedPart& part, uint32_t segments);
-// A segment as it travels: window (4 x i32), u32 length, bytes. Ranks produce exactly this.
+// A segment as it travels: window (4 x i64), u32 length, bytes. With encoding on the ranks,
+// each rank's section encoder writes its runs in exactly this form, so that the root copies
+// them into the reply as they are.
 void writeSegment(WireWriter& w, const EncodedSegment& segment);
-std::vector<uint8_t> segmentBytes(const EncodedSegment& segment);
 void writeFrameReplyTail(WireWriter& w, const FrameReply& m);  // reports and timings
 std::vector<uint8_t> encodeFrameReply(const FrameReply& m);    // all of the above
 FrameReply decodeFrameReply(const std::vector<uint8_t>& payload);

@@ -5,11 +5,14 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/little_endian.h"
 
 namespace sw::net {
 
 void WireWriter::unsignedLe(uint64_t v, int count) {
-  for (int b = 0; b < count; ++b) mBytes.push_back(static_cast<uint8_t>(v >> (8 * b)));
+  uint8_t bytes[8];
+  storeLittleEndian(v, bytes);  // the low `count` bytes come first
+  mBytes.insert(mBytes.end(), bytes, bytes + count);
 }
 
 void WireWriter::f64(double v) { u64(std::bit_cast<uint64_t>(v)); }
@@ -44,24 +47,11 @@ const uint8_t* WireReader::take(const char* field, size_t count) {
 
 uint8_t WireReader::u8(const char* field) { return *take(field, 1); }
 
-uint16_t WireReader::u16(const char* field) {
-  const uint8_t* p = take(field, 2);
-  return static_cast<uint16_t>(p[0] | (p[1] << 8));
-}
+uint16_t WireReader::u16(const char* field) { return loadLittleEndian<uint16_t>(take(field, 2)); }
 
-uint32_t WireReader::u32(const char* field) {
-  const uint8_t* p = take(field, 4);
-  uint32_t v = 0;
-  for (int b = 3; b >= 0; --b) v = (v << 8) | p[b];
-  return v;
-}
+uint32_t WireReader::u32(const char* field) { return loadLittleEndian<uint32_t>(take(field, 4)); }
 
-uint64_t WireReader::u64(const char* field) {
-  const uint8_t* p = take(field, 8);
-  uint64_t v = 0;
-  for (int b = 7; b >= 0; --b) v = (v << 8) | p[b];
-  return v;
-}
+uint64_t WireReader::u64(const char* field) { return loadLittleEndian<uint64_t>(take(field, 8)); }
 
 double WireReader::f64(const char* field) { return std::bit_cast<double>(u64(field)); }
 

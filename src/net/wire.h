@@ -1,9 +1,10 @@
 #pragma once
-// Explicit byte order for everything on the wire: little-endian integers, IEEE-754 doubles
-// as their 64-bit patterns, strings and byte strings with a 32-bit length. The writer
-// appends to a byte vector; the reader walks a received payload and throws sw::Error naming
-// the field when a value is truncated, a length is beyond its bound, or bytes are left over,
-// so a malformed message is one clear error and never a read past the payload.
+// Explicit byte order for everything on the wire: little-endian integers
+// (core/little_endian.h), IEEE-754 doubles as their 64-bit patterns, strings and byte
+// strings with a 32-bit length. The writer appends to a byte vector; the reader walks a
+// received payload and throws sw::Error naming the field when a value is truncated, a length
+// is beyond its bound, or bytes are left over, so a malformed message is one clear error and
+// never a read past the payload.
 
 #include <cstdint>
 #include <string>

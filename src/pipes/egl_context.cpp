@@ -221,6 +221,107 @@ bool isSoftwareDevice(const ClientEgl& egl, EGLDeviceEXT device) {
   return hasWord(extensions, "EGL_MESA_device_software");
 }
 
+// A context opened on some platform's display, and what names it.
+struct Found {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  Opened opened;
+  EglPlatform platform = EglPlatform::kAuto;
+  int device = -1;
+  std::string label;  // "EGL device 0 of 2 (/dev/dri/card0)", "EGL surfaceless"
+};
+
+// The devices eglQueryDevicesEXT lists (empty, with the failure in `attempts`, when it fails).
+std::vector<EGLDeviceEXT> listDevices(const ClientEgl& egl, std::vector<std::string>& attempts) {
+  EGLint count = 0;
+  if (!egl.queryDevices(0, nullptr, &count)) {
+    attempts.push_back("device platform: " + eglFailure("eglQueryDevicesEXT"));
+    return {};
+  }
+  std::vector<EGLDeviceEXT> devices(static_cast<size_t>(std::max(0, count)));
+  if (count > 0 && !egl.queryDevices(count, devices.data(), &count)) {
+    attempts.push_back("device platform: " + eglFailure("eglQueryDevicesEXT"));
+    return {};
+  }
+  devices.resize(static_cast<size_t>(std::max(0, count)));
+  return devices;
+}
+
+// The devices to try, in order: the one asked for, else every device, hardware first
+// (glvnd lists every vendor's devices, and Mesa's software device can come before a GPU).
+std::vector<int> deviceOrder(const ClientEgl& egl, const std::vector<EGLDeviceEXT>& devices,
+                             const EglOptions& options, std::vector<std::string>& attempts) {
+  const int count = static_cast<int>(devices.size());
+  std::vector<int> order;
+  if (options.deviceIndex >= 0) {
+    if (options.deviceIndex < count)
+      order.push_back(options.deviceIndex);
+    else
+      attempts.push_back("device platform: device " + std::to_string(options.deviceIndex) +
+                         " asked for, " + std::to_string(count) + " listed");
+    return order;
+  }
+  for (int d = 0; d < count; ++d) order.push_back(d);
+  std::stable_partition(order.begin(), order.end(), [&](int d) {
+    return !isSoftwareDevice(egl, devices[static_cast<size_t>(d)]);
+  });
+  if (count == 0) attempts.push_back("device platform: eglQueryDevicesEXT lists no device");
+  return order;
+}
+
+// The first device (in deviceOrder) on which a context opens; every failure is appended to
+// `attempts`.
+std::optional<Found> tryDevicePlatform(const ClientEgl& egl, const EglOptions& options,
+                                       std::vector<std::string>& attempts) {
+  if (egl.getPlatformDisplay == nullptr || egl.queryDevices == nullptr ||
+      !hasWord(egl.extensions, "EGL_EXT_platform_device")) {
+    attempts.push_back(
+        "device platform: not offered (needs the client extensions EGL_EXT_platform_base, "
+        "EGL_EXT_platform_device and EGL_EXT_device_enumeration)");
+    return std::nullopt;
+  }
+  const std::vector<EGLDeviceEXT> devices = listDevices(egl, attempts);
+  const int count = static_cast<int>(devices.size());
+  for (const int d : deviceOrder(egl, devices, options, attempts)) {
+    const EGLDeviceEXT device = devices[static_cast<size_t>(d)];
+    const std::string name = deviceName(egl, device);
+    const std::string label = "EGL device " + std::to_string(d) + " of " + std::to_string(count) +
+                              (name.empty() ? "" : " (" + name + ")");
+    const EGLDisplay display = egl.getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
+    if (display == EGL_NO_DISPLAY) {
+      attempts.push_back(label + ": " + eglFailure("eglGetPlatformDisplayEXT"));
+      continue;
+    }
+    std::string error;
+    if (std::optional<Opened> opened = openContext(display, options, &error))
+      return Found{display, std::move(*opened), EglPlatform::kDevice, d, label};
+    attempts.push_back(label + ": " + error);
+  }
+  return std::nullopt;
+}
+
+// A context on Mesa's surfaceless platform, or nullopt with the failure in `attempts`.
+std::optional<Found> trySurfacelessPlatform(const ClientEgl& egl, const EglOptions& options,
+                                            std::vector<std::string>& attempts) {
+  if (egl.getPlatformDisplay == nullptr ||
+      !hasWord(egl.extensions, "EGL_MESA_platform_surfaceless")) {
+    attempts.push_back(
+        "surfaceless platform: not offered (needs the client extensions "
+        "EGL_EXT_platform_base and EGL_MESA_platform_surfaceless)");
+    return std::nullopt;
+  }
+  const EGLDisplay display =
+      egl.getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (display == EGL_NO_DISPLAY) {
+    attempts.push_back("surfaceless platform: " + eglFailure("eglGetPlatformDisplayEXT"));
+    return std::nullopt;
+  }
+  std::string error;
+  if (std::optional<Opened> opened = openContext(display, options, &error))
+    return Found{display, std::move(*opened), EglPlatform::kSurfaceless, -1, "EGL surfaceless"};
+  attempts.push_back("surfaceless platform: " + error);
+  return std::nullopt;
+}
+
 bool disabledByEnvironment() {
   const char* value = std::getenv(EglContext::kDisableEnvironment);
   return value != nullptr && value[0] != '\0' && std::strcmp(value, "0") != 0;
@@ -252,105 +353,36 @@ std::unique_ptr<EglContext> EglContext::tryCreate(const EglOptions& options, std
   }
   const ClientEgl egl = clientEgl();
   std::vector<std::string> attempts;
-  const auto finish = [&](EGLDisplay display, Opened opened, EglPlatform platform, int device,
-                          std::string platformDescription) {
-    std::unique_ptr<EglContext> result(new EglContext());
-    result->mHandles->display = display;
-    result->mHandles->context = opened.context;
-    result->mHandles->surface = opened.surface;
-    result->mPlatform = platform;
-    result->mDeviceIndex = device;
-    result->mWidth = options.width;
-    result->mHeight = options.height;
-    result->mPlatformDescription = std::move(platformDescription);
-    result->mEglVersion = std::move(opened.eglVersion);
-    result->mGlVendor = std::move(opened.gl.vendor);
-    result->mGlRenderer = std::move(opened.gl.renderer);
-    result->mGlVersion = std::move(opened.gl.version);
-    result->mGlExtensions = std::move(opened.gl.extensions);
-    result->mMaxTextureSize = opened.gl.maxTextureSize;
-    result->mDescription = result->mPlatformDescription + ", " + result->mGlVendor + " " +
-                           result->mGlRenderer + ", " + result->mGlVersion;
-    return result;
-  };
-
-  if (options.platform != EglPlatform::kSurfaceless) {
-    if (egl.getPlatformDisplay == nullptr || egl.queryDevices == nullptr ||
-        !hasWord(egl.extensions, "EGL_EXT_platform_device")) {
-      attempts.push_back(
-          "device platform: not offered (needs the client extensions EGL_EXT_platform_base, "
-          "EGL_EXT_platform_device and EGL_EXT_device_enumeration)");
-    } else {
-      EGLint count = 0;
-      std::vector<EGLDeviceEXT> devices;
-      if (!egl.queryDevices(0, nullptr, &count)) {
-        attempts.push_back("device platform: " + eglFailure("eglQueryDevicesEXT"));
-        count = 0;
-      }
-      devices.resize(static_cast<size_t>(std::max(0, count)));
-      if (count > 0 && !egl.queryDevices(count, devices.data(), &count)) {
-        attempts.push_back("device platform: " + eglFailure("eglQueryDevicesEXT"));
-        count = 0;
-      }
-      devices.resize(static_cast<size_t>(std::max(0, count)));
-      std::vector<int> order;
-      if (options.deviceIndex >= 0) {
-        if (options.deviceIndex < count)
-          order.push_back(options.deviceIndex);
-        else
-          attempts.push_back("device platform: device " + std::to_string(options.deviceIndex) +
-                             " asked for, " + std::to_string(count) + " listed");
-      } else {
-        for (int d = 0; d < count; ++d) order.push_back(d);
-        // Hardware first: glvnd lists every vendor's devices, and Mesa's software device can
-        // come before a GPU.
-        std::stable_partition(order.begin(), order.end(), [&](int d) {
-          return !isSoftwareDevice(egl, devices[static_cast<size_t>(d)]);
-        });
-      }
-      if (count == 0 && options.deviceIndex < 0)
-        attempts.push_back("device platform: eglQueryDevicesEXT lists no device");
-      for (const int d : order) {
-        const EGLDeviceEXT device = devices[static_cast<size_t>(d)];
-        const std::string name = deviceName(egl, device);
-        const std::string label = "EGL device " + std::to_string(d) + " of " +
-                                  std::to_string(count) + (name.empty() ? "" : " (" + name + ")");
-        const EGLDisplay display = egl.getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
-        if (display == EGL_NO_DISPLAY) {
-          attempts.push_back(label + ": " + eglFailure("eglGetPlatformDisplayEXT"));
-          continue;
-        }
-        std::string error;
-        if (std::optional<Opened> opened = openContext(display, options, &error))
-          return finish(display, std::move(*opened), EglPlatform::kDevice, d, label);
-        attempts.push_back(label + ": " + error);
-      }
-    }
+  std::optional<Found> found;
+  if (options.platform != EglPlatform::kSurfaceless)
+    found = tryDevicePlatform(egl, options, attempts);
+  if (!found && options.platform != EglPlatform::kDevice)
+    found = trySurfacelessPlatform(egl, options, attempts);
+  if (!found) {
+    why = std::string("no headless EGL context (platform ") + eglPlatformName(options.platform) +
+          "): ";
+    for (size_t a = 0; a < attempts.size(); ++a) why += (a ? "; " : "") + attempts[a];
+    return nullptr;
   }
-  if (options.platform != EglPlatform::kDevice) {
-    if (egl.getPlatformDisplay == nullptr ||
-        !hasWord(egl.extensions, "EGL_MESA_platform_surfaceless")) {
-      attempts.push_back(
-          "surfaceless platform: not offered (needs the client extensions "
-          "EGL_EXT_platform_base and EGL_MESA_platform_surfaceless)");
-    } else {
-      const EGLDisplay display =
-          egl.getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-      if (display == EGL_NO_DISPLAY) {
-        attempts.push_back("surfaceless platform: " + eglFailure("eglGetPlatformDisplayEXT"));
-      } else {
-        std::string error;
-        if (std::optional<Opened> opened = openContext(display, options, &error))
-          return finish(display, std::move(*opened), EglPlatform::kSurfaceless, -1,
-                        "EGL surfaceless");
-        attempts.push_back("surfaceless platform: " + error);
-      }
-    }
-  }
-  why =
-      std::string("no headless EGL context (platform ") + eglPlatformName(options.platform) + "): ";
-  for (size_t a = 0; a < attempts.size(); ++a) why += (a ? "; " : "") + attempts[a];
-  return nullptr;
+  std::unique_ptr<EglContext> result(new EglContext());
+  Opened& opened = found->opened;
+  result->mHandles->display = found->display;
+  result->mHandles->context = opened.context;
+  result->mHandles->surface = opened.surface;
+  result->mPlatform = found->platform;
+  result->mDeviceIndex = found->device;
+  result->mWidth = options.width;
+  result->mHeight = options.height;
+  result->mPlatformDescription = std::move(found->label);
+  result->mEglVersion = std::move(opened.eglVersion);
+  result->mGlVendor = std::move(opened.gl.vendor);
+  result->mGlRenderer = std::move(opened.gl.renderer);
+  result->mGlVersion = std::move(opened.gl.version);
+  result->mGlExtensions = std::move(opened.gl.extensions);
+  result->mMaxTextureSize = opened.gl.maxTextureSize;
+  result->mDescription = result->mPlatformDescription + ", " + result->mGlVendor + " " +
+                         result->mGlRenderer + ", " + result->mGlVersion;
+  return result;
 }
 
 std::unique_ptr<EglContext> EglContext::create(const EglOptions& options) {

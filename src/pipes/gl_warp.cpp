@@ -369,9 +369,35 @@ bool GlWarp::warp(const compositor::ViewPlan& plan,
   }
 
   Stopwatch clock;
+  std::vector<compositor::PixelWindow> windows;
+  if (!uploadParts(plan, images, valid, width, height, windows)) return failed();
+  if (mOptions.finishEachStage) glFinish();
+  mTimings.uploadMs = clock.elapsedMs();
+
+  clock.restart();
+  if (!ensureTarget(width, height)) return failed();
+  const glm::dvec2 reference = beginDraw(width, height, glm::vec3(empty));
+  const bool select = !(plan.single || plan.parts.size() == 1);
+  glUniform1i(mUniforms.select, select ? 1 : 0);
+  if (select) setSelection(plan, width, height, reference);
+  drawParts(plan, images, windows, translation(reference));
+  if (!check("glDrawArrays")) return failed();
+  if (mOptions.finishEachStage) glFinish();
+  mTimings.drawMs = clock.elapsedMs();
+
+  clock.restart();
+  if (!readBack(out)) return failed();
+  mTimings.readbackMs = clock.elapsedMs();
+  return true;
+}
+
+bool GlWarp::uploadParts(const compositor::ViewPlan& plan,
+                         const std::vector<compositor::IntermediateImage>& images,
+                         std::span<const compositor::PixelWindow> valid, int width, int height,
+                         std::vector<compositor::PixelWindow>& windows) {
   const size_t parts = plan.parts.size();
   const compositor::PixelWindow screen{0, 0, width, height};
-  std::vector<compositor::PixelWindow> windows(parts);
+  windows.assign(parts, compositor::PixelWindow{});
   for (size_t p = 0; p < parts; ++p) {
     const compositor::IntermediateImage& image = images[p];
     SW_CHECK_EQ(image.width(), plan.parts[p].imageWidth);
@@ -382,13 +408,12 @@ bool GlWarp::warp(const compositor::ViewPlan& plan,
     window = intersect(window, compositor::intermediateRegionFor(plan.parts[p], screen));
     windows[p] = window;
     if (window.empty()) continue;
-    if (!upload(p, image, window)) return failed();
+    if (!upload(p, image, window)) return false;
   }
-  if (mOptions.finishEachStage) glFinish();
-  mTimings.uploadMs = clock.elapsedMs();
+  return true;
+}
 
-  clock.restart();
-  if (!ensureTarget(width, height)) return failed();
+glm::dvec2 GlWarp::beginDraw(int width, int height, const glm::vec3& background) {
   glBindFramebuffer(GL_FRAMEBUFFER, mFramebuffer);
   glViewport(0, 0, width, height);
   glDisable(GL_BLEND);
@@ -397,46 +422,52 @@ bool GlWarp::warp(const compositor::ViewPlan& plan,
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);
-  glClearColor(empty.r, empty.g, empty.b, 0.0f);
+  glClearColor(background.r, background.g, background.b, 0.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   glUseProgram(mProgram);
   glBindVertexArray(mVertexArray);
   glActiveTexture(GL_TEXTURE0);
   glUniform1i(mUniforms.image, 0);
-  glUniform3f(mUniforms.background, empty.r, empty.g, empty.b);
+  glUniform3f(mUniforms.background, background.r, background.g, background.b);
   const glm::dvec2 reference(width / 2.0, height / 2.0);
   glUniform2f(mUniforms.pixelReference, static_cast<float>(reference.x),
               static_cast<float>(reference.y));
-  const glm::dmat3 fromOffset = translation(reference);
-  const bool select = !(plan.single || parts == 1);
-  glUniform1i(mUniforms.select, select ? 1 : 0);
-  if (select) {
-    // Screen point -> the clip point partForScreen unprojects (NDC depth 0.5) -> index space,
-    // homogeneous X; the ray direction is X.xyz / X.w - eye = (X.xyz - eye X.w) / X.w.
-    glm::dmat4 clipFromScreen(0.0);
-    clipFromScreen[0][0] = 2.0 / width;
-    clipFromScreen[1][1] = -2.0 / height;
-    clipFromScreen[3] = glm::dvec4(-1.0, 1.0, 0.5, 1.0);
-    glm::dmat4 offsetToScreen(1.0);
-    offsetToScreen[3] = glm::dvec4(reference, 0.0, 1.0);
-    const glm::dmat4 x = plan.indexFromClip * clipFromScreen * offsetToScreen;
-    const glm::dvec3 eye(plan.eyeIndex);
-    glm::dmat3 ray;
-    glm::dvec3 rayW;
-    const int columns[3] = {0, 1, 3};  // (dx, dy, 1)
-    for (int c = 0; c < 3; ++c) {
-      const glm::dvec4& column = x[columns[c]];
-      ray[c] = glm::dvec3(column) - eye * column.w;
-      rayW[c] = column.w;
-    }
-    const double rayWScale = std::max({std::abs(rayW.x), std::abs(rayW.y), std::abs(rayW.z)});
-    setMatrix(mUniforms.rayFromOffset, normalised(ray, maxAbs(ray)));
-    const glm::vec3 w(rayWScale > 0.0 ? rayW / rayWScale : rayW);
-    glUniform3f(mUniforms.rayWFromOffset, w.x, w.y, w.z);
-    const glm::vec3 spacing(plan.spacing);
-    glUniform3f(mUniforms.spacing, spacing.x, spacing.y, spacing.z);
+  return reference;
+}
+
+void GlWarp::setSelection(const compositor::ViewPlan& plan, int width, int height,
+                          const glm::dvec2& reference) {
+  // Screen point -> the clip point partForScreen unprojects (NDC depth 0.5) -> index space,
+  // homogeneous X; the ray direction is X.xyz / X.w - eye = (X.xyz - eye X.w) / X.w.
+  glm::dmat4 clipFromScreen(0.0);
+  clipFromScreen[0][0] = 2.0 / width;
+  clipFromScreen[1][1] = -2.0 / height;
+  clipFromScreen[3] = glm::dvec4(-1.0, 1.0, 0.5, 1.0);
+  glm::dmat4 offsetToScreen(1.0);
+  offsetToScreen[3] = glm::dvec4(reference, 0.0, 1.0);
+  const glm::dmat4 x = plan.indexFromClip * clipFromScreen * offsetToScreen;
+  const glm::dvec3 eye(plan.eyeIndex);
+  glm::dmat3 ray;
+  glm::dvec3 rayW;
+  const int columns[3] = {0, 1, 3};  // (dx, dy, 1)
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec4& column = x[columns[c]];
+    ray[c] = glm::dvec3(column) - eye * column.w;
+    rayW[c] = column.w;
   }
-  for (size_t p = 0; p < parts; ++p) {
+  const double rayWScale = std::max({std::abs(rayW.x), std::abs(rayW.y), std::abs(rayW.z)});
+  setMatrix(mUniforms.rayFromOffset, normalised(ray, maxAbs(ray)));
+  const glm::vec3 w(rayWScale > 0.0 ? rayW / rayWScale : rayW);
+  glUniform3f(mUniforms.rayWFromOffset, w.x, w.y, w.z);
+  const glm::vec3 spacing(plan.spacing);
+  glUniform3f(mUniforms.spacing, spacing.x, spacing.y, spacing.z);
+}
+
+void GlWarp::drawParts(const compositor::ViewPlan& plan,
+                       const std::vector<compositor::IntermediateImage>& images,
+                       const std::vector<compositor::PixelWindow>& windows,
+                       const glm::dmat3& fromOffset) {
+  for (size_t p = 0; p < plan.parts.size(); ++p) {
     const compositor::PixelWindow& window = windows[p];
     if (window.empty()) continue;  // all zero: its pixels stay background
     const compositor::Factorization& f = plan.parts[p];
@@ -457,27 +488,24 @@ bool GlWarp::warp(const compositor::ViewPlan& plan,
     glBindTexture(GL_TEXTURE_2D, mTextures[p].name);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
-  if (!check("glDrawArrays")) return failed();
-  if (mOptions.finishEachStage) glFinish();
-  mTimings.drawMs = clock.elapsedMs();
+}
 
-  clock.restart();
+bool GlWarp::readBack(Image& out) {
+  const int width = out.width(), height = out.height();
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   if (mFloatTarget) {
     glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, out.pixels().data());
-    if (!check("glReadPixels")) return failed();
-  } else {
-    mReadback8.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 4);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, mReadback8.data());
-    if (!check("glReadPixels")) return failed();
-    std::vector<glm::vec4>& pixels = out.pixels();
-    for (size_t i = 0; i < pixels.size(); ++i) {
-      const uint8_t* q = mReadback8.data() + 4 * i;
-      pixels[i] = glm::vec4(q[0], q[1], q[2], q[3]) / 255.0f;
-    }
+    return check("glReadPixels");
   }
-  mTimings.readbackMs = clock.elapsedMs();
+  mReadback8.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 4);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, mReadback8.data());
+  if (!check("glReadPixels")) return false;
+  std::vector<glm::vec4>& pixels = out.pixels();
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const uint8_t* q = mReadback8.data() + 4 * i;
+    pixels[i] = glm::vec4(q[0], q[1], q[2], q[3]) / 255.0f;
+  }
   return true;
 }
 

@@ -113,6 +113,23 @@ class GlWarp {
   bool upload(size_t part, const compositor::IntermediateImage& image,
               const compositor::PixelWindow& window);
   void deleteObjects() noexcept;
+  // The stages of warp(), in order. uploadParts: each part's visible window (windows[p],
+  // empty where nothing is visible) into its texture; beginDraw: the target bound and cleared
+  // to the background, the program's fixed uniforms set, returning the reference pixel the
+  // matrices are relative to; setSelection (split views only): the ray uniforms that pick
+  // each fragment's pyramid; drawParts: one triangle per part with a visible window;
+  // readBack: the target into `out` (false, with error(), when glReadPixels fails).
+  bool uploadParts(const compositor::ViewPlan& plan,
+                   const std::vector<compositor::IntermediateImage>& images,
+                   std::span<const compositor::PixelWindow> valid, int width, int height,
+                   std::vector<compositor::PixelWindow>& windows);
+  glm::dvec2 beginDraw(int width, int height, const glm::vec3& background);
+  void setSelection(const compositor::ViewPlan& plan, int width, int height,
+                    const glm::dvec2& reference);
+  void drawParts(const compositor::ViewPlan& plan,
+                 const std::vector<compositor::IntermediateImage>& images,
+                 const std::vector<compositor::PixelWindow>& windows, const glm::dmat3& fromOffset);
+  bool readBack(Image& out);
 
   EglContext& mContext;
   GlWarpOptions mOptions;

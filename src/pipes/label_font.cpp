@@ -13,6 +13,8 @@ using Glyph = std::array<uint8_t, kGlyphHeight>;
 
 constexpr Glyph kBox{0x1F, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1F};
 
+// Long: one case per glyph, a table that reads as the font it is; splitting it would only
+// scatter the alphabet.
 Glyph glyphOf(char c) {
   switch (std::toupper(static_cast<unsigned char>(c))) {
     case 'A':

@@ -137,112 +137,147 @@ VolumePlacement readVolume(const ConfigTable& root) {
   return volume;
 }
 
+// The first corner key and the first centre key a [[screen]] table has (nullptr: none);
+// exactly one of the two forms must be given.
+struct ScreenForm {
+  const char* firstCorner = nullptr;
+  const char* firstCentre = nullptr;
+};
+constexpr const char* kCornerKeys[] = {"lower_left", "lower_right", "upper_left"};
+constexpr const char* kCentreKeys[] = {"centre", "size", "heading", "pitch", "roll"};
+
+ScreenForm readScreenForm(const ConfigTable& table) {
+  ScreenForm form;
+  for (const char* key : kCornerKeys)
+    if (!form.firstCorner && table.has(key)) form.firstCorner = key;
+  for (const char* key : kCentreKeys)
+    if (!form.firstCentre && table.has(key)) form.firstCentre = key;
+  if (form.firstCorner && form.firstCentre)
+    table.failKey(form.firstCentre, std::string("the screen is given by corners (") +
+                                        form.firstCorner +
+                                        ") and by centre/size/heading/pitch/roll; give one of "
+                                        "the two");
+  if (!form.firstCorner && !form.firstCentre)
+    table.failKey("lower_left",
+                  "missing: a screen needs its corners lower_left, lower_right, upper_left, or a "
+                  "centre and a size (with optional heading, pitch, roll)");
+  return form;
+}
+
+// A [[screen]]'s optional wall subtable: the grid and, for a wall given by its centre, the
+// size of one tile.
+struct WallSpec {
+  std::optional<WallGrid> grid;
+  std::optional<glm::dvec2> tileSize;
+  std::optional<ConfigTable> table;
+};
+
+WallSpec readWall(const ConfigTable& table, bool byCorners) {
+  WallSpec wall;
+  if (!table.has("wall")) return wall;
+  wall.table = table.subtable("wall");
+  wall.table->allowOnly({"rows", "cols", "bezel", "tile_size"});
+  wall.grid = WallGrid{};
+  wall.grid->rows = static_cast<int>(wall.table->integer("rows", 1, kMaxWallTiles));
+  wall.grid->cols = static_cast<int>(wall.table->integer("cols", 1, kMaxWallTiles));
+  if (wall.table->has("bezel"))
+    wall.grid->bezel = wall.table->length("bezel", 0.0, kMaxBezel, "a bezel");
+  if (wall.table->has("tile_size")) {
+    if (byCorners)
+      wall.table->failKey("tile_size",
+                          "a wall given by its corners has its size already; tile_size goes "
+                          "with centre (and replaces size)");
+    wall.tileSize =
+        wall.table->lengthPair("tile_size", kMinScreenEdge, kMaxScreenEdge, "a tile edge");
+  }
+  return wall;
+}
+
+// A screen given by lower_left, lower_right and upper_left, checked to be a rectangle of a
+// plausible size.
+Screen readCornerScreen(const ConfigTable& table, const std::string& name) {
+  for (const char* key : kCornerKeys) table.require(key);
+  Screen screen = screenFromCorners(name, table.position("lower_left"),
+                                    table.position("lower_right"), table.position("upper_left"));
+  if (auto problem = rectangleProblem(screen)) {
+    const char* key = problem->find("lower_left -> lower_right has") != std::string::npos
+                          ? "lower_right"
+                          : "upper_left";
+    table.failKey(key,
+                  "the corners lower_left, lower_right, upper_left do not make a "
+                  "rectangle: " +
+                      *problem);
+  }
+  const double width = screen.width();
+  const double height = screen.height();
+  if (!(width >= kMinScreenEdge && width <= kMaxScreenEdge))
+    table.failKey("lower_right", "a screen width of " + detail::metresText(width) +
+                                     " is implausible (expected 0.01 m to 100 m); are the "
+                                     "units right? (units = \"" +
+                                     table.unit().name + "\")");
+  if (!(height >= kMinScreenEdge && height <= kMaxScreenEdge))
+    table.failKey("upper_left", "a screen height of " + detail::metresText(height) +
+                                    " is implausible (expected 0.01 m to 100 m); are the "
+                                    "units right? (units = \"" +
+                                    table.unit().name + "\")");
+  return screen;
+}
+
+// A screen given by its centre, its size (or a wall's tile size) and optional angles.
+Screen readCentreScreen(const ConfigTable& table, const std::string& name, const WallSpec& wall) {
+  table.require("centre");
+  glm::dvec2 size;
+  if (wall.tileSize) {
+    if (table.has("size"))
+      table.failKey("size",
+                    "give the wall's overall size or wall.tile_size, not both (the overall "
+                    "size follows from the tiles and bezels)");
+    size = {overallExtent(wall.tileSize->x, wall.grid->cols, wall.grid->bezel),
+            overallExtent(wall.tileSize->y, wall.grid->rows, wall.grid->bezel)};
+  } else {
+    size = table.lengthPair("size", kMinScreenEdge, kMaxScreenEdge, "a screen edge");
+  }
+  const AnglesDeg a = readAngles(table);
+  return screenFromCentre(name, table.position("centre"), size.x, size.y, a.heading, a.pitch,
+                          a.roll);
+}
+
+// Appends a wall's tiles, each an entry of its own that remembers the wall's table.
+void appendWallTiles(const ScreenEntry& entry, const WallSpec& wall, int tableIndex,
+                     std::vector<ScreenEntry>& entries) {
+  const WallGrid& grid = *wall.grid;
+  if (!tileSizeFits(entry.screen.width(), entry.screen.height(), grid))
+    wall.table->failKey("bezel", "bezels of " + detail::metresText(grid.bezel) +
+                                     " leave no room for the tiles of a " +
+                                     std::to_string(grid.rows) + " x " + std::to_string(grid.cols) +
+                                     " wall " + detail::metresText(entry.screen.width()) + " x " +
+                                     detail::metresText(entry.screen.height()));
+  for (Screen& tile : wallTiles(entry.screen, grid)) {
+    ScreenEntry tileEntry;
+    tileEntry.screen = std::move(tile);
+    tileEntry.table = entry.table;
+    tileEntry.corners = entry.corners;
+    tileEntry.wall = tableIndex;
+    entries.push_back(std::move(tileEntry));
+  }
+}
+
 // Reads one [[screen]] table, appending the screen or a wall's tiles.
 void readScreen(ConfigTable& table, int tableIndex, std::vector<ScreenEntry>& entries) {
   const std::string name = readName(table, "screen");
   table.allowOnly({"name", "lower_left", "lower_right", "upper_left", "centre", "size", "heading",
                    "pitch", "roll", "wall"});
-  const char* cornerKeys[] = {"lower_left", "lower_right", "upper_left"};
-  const char* centreKeys[] = {"centre", "size", "heading", "pitch", "roll"};
-  const char* firstCorner = nullptr;
-  const char* firstCentre = nullptr;
-  for (const char* key : cornerKeys)
-    if (!firstCorner && table.has(key)) firstCorner = key;
-  for (const char* key : centreKeys)
-    if (!firstCentre && table.has(key)) firstCentre = key;
-  if (firstCorner && firstCentre)
-    table.failKey(firstCentre, std::string("the screen is given by corners (") + firstCorner +
-                                   ") and by centre/size/heading/pitch/roll; give one of the two");
-  if (!firstCorner && !firstCentre)
-    table.failKey("lower_left",
-                  "missing: a screen needs its corners lower_left, lower_right, upper_left, or a "
-                  "centre and a size (with optional heading, pitch, roll)");
-
-  std::optional<WallGrid> grid;
-  std::optional<glm::dvec2> tileSize;
-  std::optional<ConfigTable> wallTable;
-  if (table.has("wall")) {
-    wallTable = table.subtable("wall");
-    wallTable->allowOnly({"rows", "cols", "bezel", "tile_size"});
-    grid = WallGrid{};
-    grid->rows = static_cast<int>(wallTable->integer("rows", 1, kMaxWallTiles));
-    grid->cols = static_cast<int>(wallTable->integer("cols", 1, kMaxWallTiles));
-    if (wallTable->has("bezel"))
-      grid->bezel = wallTable->length("bezel", 0.0, kMaxBezel, "a bezel");
-    if (wallTable->has("tile_size")) {
-      if (firstCorner)
-        wallTable->failKey("tile_size",
-                           "a wall given by its corners has its size already; tile_size goes "
-                           "with centre (and replaces size)");
-      tileSize = wallTable->lengthPair("tile_size", kMinScreenEdge, kMaxScreenEdge, "a tile edge");
-    }
-  }
-
+  const ScreenForm form = readScreenForm(table);
+  const WallSpec wall = readWall(table, form.firstCorner != nullptr);
   ScreenEntry entry;
   entry.table = &table;
-  if (firstCorner) {
-    entry.corners = true;
-    for (const char* key : cornerKeys) table.require(key);
-    entry.screen = screenFromCorners(name, table.position("lower_left"),
-                                     table.position("lower_right"), table.position("upper_left"));
-    if (auto problem = rectangleProblem(entry.screen)) {
-      const char* key = problem->find("lower_left -> lower_right has") != std::string::npos
-                            ? "lower_right"
-                            : "upper_left";
-      table.failKey(key,
-                    "the corners lower_left, lower_right, upper_left do not make a "
-                    "rectangle: " +
-                        *problem);
-    }
-    const double width = entry.screen.width();
-    const double height = entry.screen.height();
-    if (!(width >= kMinScreenEdge && width <= kMaxScreenEdge))
-      table.failKey("lower_right", "a screen width of " + detail::metresText(width) +
-                                       " is implausible (expected 0.01 m to 100 m); are the "
-                                       "units right? (units = \"" +
-                                       table.unit().name + "\")");
-    if (!(height >= kMinScreenEdge && height <= kMaxScreenEdge))
-      table.failKey("upper_left", "a screen height of " + detail::metresText(height) +
-                                      " is implausible (expected 0.01 m to 100 m); are the "
-                                      "units right? (units = \"" +
-                                      table.unit().name + "\")");
-  } else {
-    table.require("centre");
-    glm::dvec2 size;
-    if (tileSize) {
-      if (table.has("size"))
-        table.failKey("size",
-                      "give the wall's overall size or wall.tile_size, not both (the overall "
-                      "size follows from the tiles and bezels)");
-      size = {overallExtent(tileSize->x, grid->cols, grid->bezel),
-              overallExtent(tileSize->y, grid->rows, grid->bezel)};
-    } else {
-      size = table.lengthPair("size", kMinScreenEdge, kMaxScreenEdge, "a screen edge");
-    }
-    const AnglesDeg a = readAngles(table);
-    entry.screen = screenFromCentre(name, table.position("centre"), size.x, size.y, a.heading,
-                                    a.pitch, a.roll);
-  }
-
-  if (!grid) {
+  entry.corners = form.firstCorner != nullptr;
+  entry.screen =
+      entry.corners ? readCornerScreen(table, name) : readCentreScreen(table, name, wall);
+  if (wall.grid)
+    appendWallTiles(entry, wall, tableIndex, entries);
+  else
     entries.push_back(std::move(entry));
-    return;
-  }
-  if (!tileSizeFits(entry.screen.width(), entry.screen.height(), *grid))
-    wallTable->failKey("bezel", "bezels of " + detail::metresText(grid->bezel) +
-                                    " leave no room for the tiles of a " +
-                                    std::to_string(grid->rows) + " x " +
-                                    std::to_string(grid->cols) + " wall " +
-                                    detail::metresText(entry.screen.width()) + " x " +
-                                    detail::metresText(entry.screen.height()));
-  for (Screen& tile : wallTiles(entry.screen, *grid)) {
-    ScreenEntry tileEntry;
-    tileEntry.screen = std::move(tile);
-    tileEntry.table = &table;
-    tileEntry.corners = entry.corners;
-    tileEntry.wall = tableIndex;
-    entries.push_back(std::move(tileEntry));
-  }
 }
 
 void checkFacesObserver(const ScreenEntry& entry, const Observer& observer) {
@@ -314,6 +349,74 @@ std::string listNames(const std::vector<Screen>& screens) {
   return list;
 }
 
+toml::table parseToml(std::string_view text, const std::string& sourcePath) {
+  try {
+    return toml::parse(text, sourcePath);
+  } catch (const toml::parse_error& error) {
+    fail(sourcePath + ":" + std::to_string(error.source().begin.line),
+         "TOML syntax error (column " + std::to_string(error.source().begin.column) +
+             "): " + std::string(error.description()));
+  }
+}
+
+// Every screen (or tile) by name; a name used twice is an error at its second use.
+std::map<std::string, size_t> indexScreenNames(const std::vector<ScreenEntry>& entries) {
+  std::map<std::string, size_t> screenByName;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const ScreenEntry& entry = entries[i];
+    const auto [it, fresh] = screenByName.emplace(entry.screen.name, i);
+    if (!fresh)
+      entry.table->failKey("name", (entry.wall >= 0 ? "the tile name '" : "the name '") +
+                                       entry.screen.name + "' is already used by the screen at " +
+                                       lineText(*entries[it->second].table));
+  }
+  return screenByName;
+}
+
+// One [[pipe]] table: its name (unique, recorded in pipeByName), screen, eye, size and group.
+Pipe readPipe(ConfigTable& table, const std::map<std::string, size_t>& screenByName,
+              const std::vector<Screen>& screens,
+              std::map<std::string, const ConfigTable*>& pipeByName) {
+  Pipe pipe;
+  pipe.name = readName(table, "pipe");
+  table.allowOnly({"name", "screen", "eye", "size", "group"});
+  if (const auto [it, fresh] = pipeByName.emplace(pipe.name, &table); !fresh)
+    table.failKey("name", "the name '" + pipe.name + "' is already used by the pipe at " +
+                              lineText(*it->second));
+  pipe.screen = table.string("screen");
+  const auto screen = screenByName.find(pipe.screen);
+  if (screen == screenByName.end())
+    table.failKey("screen",
+                  "no screen is named '" + pipe.screen + "' (screens: " + listNames(screens) + ")");
+  pipe.screenIndex = screen->second;
+  const std::string eye = table.string("eye");
+  const auto parsedEye = eyeFromName(eye);
+  if (!parsedEye)
+    table.failKey("eye", "\"" + eye + "\" is not an eye; use \"left\", \"right\" or \"mono\"");
+  pipe.eye = *parsedEye;
+  const auto size = table.integerPair("size", 1, kMaxOutputSize);
+  pipe.width = static_cast<int>(size[0]);
+  pipe.height = static_cast<int>(size[1]);
+  pipe.group = table.has("group") ? static_cast<int>(table.integer("group", 0, kMaxGroup)) : 0;
+  pipe.outputFile = pipe.name + ".png";
+  return pipe;
+}
+
+// Compositor groups must be numbered 0 .. n - 1 without holes; returns n.
+int checkGroupNumbers(const std::map<int, const ConfigTable*>& firstPipeOfGroup) {
+  int expected = 0;
+  for (const auto& [group, table] : firstPipeOfGroup) {
+    if (group != expected)
+      table->failKey("group", "compositor groups must be numbered 0.." +
+                                  std::to_string(firstPipeOfGroup.size() - 1) +
+                                  " without holes, but no pipe has group " +
+                                  std::to_string(expected) + " and this one has " +
+                                  std::to_string(group));
+    ++expected;
+  }
+  return expected;
+}
+
 HeadPath readPath(const ConfigTable& root, const DisplayConfig& config,
                   const std::string& sourcePath) {
   if (!root.has("path")) return HeadPath::fixed(config.observer.head, config.volume);
@@ -365,15 +468,7 @@ HeadPath readPath(const ConfigTable& root, const DisplayConfig& config,
 }  // namespace
 
 DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourcePath) {
-  toml::table document;
-  try {
-    document = toml::parse(text, sourcePath);
-  } catch (const toml::parse_error& error) {
-    fail(sourcePath + ":" + std::to_string(error.source().begin.line),
-         "TOML syntax error (column " + std::to_string(error.source().begin.column) +
-             "): " + std::string(error.description()));
-  }
-
+  const toml::table document = parseToml(text, sourcePath);
   DisplayConfig config;
   config.sourcePath = sourcePath;
   const LengthUnit unit = readUnit(ConfigTable(document, sourcePath, "", LengthUnit{}));
@@ -388,15 +483,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   std::vector<ScreenEntry> entries;
   for (size_t i = 0; i < screenTables.size(); ++i)
     readScreen(screenTables[i], static_cast<int>(i), entries);
-  std::map<std::string, size_t> screenByName;
-  for (size_t i = 0; i < entries.size(); ++i) {
-    const ScreenEntry& entry = entries[i];
-    const auto [it, fresh] = screenByName.emplace(entry.screen.name, i);
-    if (!fresh)
-      entry.table->failKey("name", (entry.wall >= 0 ? "the tile name '" : "the name '") +
-                                       entry.screen.name + "' is already used by the screen at " +
-                                       lineText(*entries[it->second].table));
-  }
+  const std::map<std::string, size_t> screenByName = indexScreenNames(entries);
   for (const ScreenEntry& entry : entries) checkFacesObserver(entry, config.observer);
   checkSeams(entries);
   for (ScreenEntry& entry : entries) config.screens.push_back(entry.screen);
@@ -406,44 +493,13 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   std::map<std::string, const ConfigTable*> pipeByName;
   std::map<int, const ConfigTable*> firstPipeOfGroup;
   for (ConfigTable& table : pipeTables) {
-    Pipe pipe;
-    pipe.name = readName(table, "pipe");
-    table.allowOnly({"name", "screen", "eye", "size", "group"});
-    if (const auto [it, fresh] = pipeByName.emplace(pipe.name, &table); !fresh)
-      table.failKey("name", "the name '" + pipe.name + "' is already used by the pipe at " +
-                                lineText(*it->second));
-    pipe.screen = table.string("screen");
-    const auto screen = screenByName.find(pipe.screen);
-    if (screen == screenByName.end())
-      table.failKey("screen", "no screen is named '" + pipe.screen +
-                                  "' (screens: " + listNames(config.screens) + ")");
-    pipe.screenIndex = screen->second;
-    const std::string eye = table.string("eye");
-    const auto parsedEye = eyeFromName(eye);
-    if (!parsedEye)
-      table.failKey("eye", "\"" + eye + "\" is not an eye; use \"left\", \"right\" or \"mono\"");
-    pipe.eye = *parsedEye;
-    const auto size = table.integerPair("size", 1, kMaxOutputSize);
-    pipe.width = static_cast<int>(size[0]);
-    pipe.height = static_cast<int>(size[1]);
-    pipe.group = table.has("group") ? static_cast<int>(table.integer("group", 0, kMaxGroup)) : 0;
+    Pipe pipe = readPipe(table, screenByName, config.screens, pipeByName);
     firstPipeOfGroup.emplace(pipe.group, &table);
-    pipe.outputFile = pipe.name + ".png";
     config.pipes.push_back(std::move(pipe));
   }
   if (config.pipes.empty())
     root.failKey("pipe", "the configuration has no [[pipe]]: nothing would be displayed");
-  int expected = 0;
-  for (const auto& [group, table] : firstPipeOfGroup) {
-    if (group != expected)
-      table->failKey("group", "compositor groups must be numbered 0.." +
-                                  std::to_string(firstPipeOfGroup.size() - 1) +
-                                  " without holes, but no pipe has group " +
-                                  std::to_string(expected) + " and this one has " +
-                                  std::to_string(group));
-    ++expected;
-  }
-  config.groupCount = expected;
+  config.groupCount = checkGroupNumbers(firstPipeOfGroup);
   config.path = readPath(root, config, sourcePath);
   return config;
 }

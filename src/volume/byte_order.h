@@ -2,19 +2,18 @@
 // Byte order of stored samples and header fields. Files name their order (NRRD "endian:",
 // NIfTI's sizeof_hdr, the .den magic); samples are converted to the host order as they are
 // read, one fixed-width group at a time. Every access goes through memcpy, so neither the
-// file buffers nor header fields need to be aligned.
+// file buffers nor header fields need to be aligned. The swaps themselves are
+// core/little_endian.h's, shared with the formats shearwall writes.
 
 #include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
+#include "core/little_endian.h"
 #include "volume/load_options.h"
 
 namespace sw::volume {
-
-static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big,
-              "mixed-endian hosts are not supported");
 
 constexpr ByteOrder hostByteOrder() {
   return std::endian::native == std::endian::big ? ByteOrder::kBig : ByteOrder::kLittle;
@@ -23,10 +22,6 @@ constexpr ByteOrder hostByteOrder() {
 constexpr const char* byteOrderName(ByteOrder order) {
   return order == ByteOrder::kBig ? "big" : "little";
 }
-
-inline uint16_t byteSwap(uint16_t value) { return __builtin_bswap16(value); }
-inline uint32_t byteSwap(uint32_t value) { return __builtin_bswap32(value); }
-inline uint64_t byteSwap(uint64_t value) { return __builtin_bswap64(value); }
 
 // Reverses the bytes of each of `count` groups of `width` bytes (1, 2, 4 or 8) in place.
 inline void swapGroups(void* data, size_t count, size_t width) {

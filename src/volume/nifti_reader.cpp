@@ -138,29 +138,19 @@ std::string orientationText(const HeaderView& h) {
   return text + " (reported, not applied)";
 }
 
-}  // namespace
-
-VolumeDescription describeNifti(const std::string& path, const LoadOptions& options) {
-  const bool gzip = hasGzipMagic(path);
-  const std::vector<unsigned char> bytes = readPrefix(path, gzip, kHeaderBytes);
-  if (bytes.size() < kHeaderBytes)
-    fail(path, "truncated header: expected " + std::to_string(kHeaderBytes) +
-                   " bytes of NIfTI-1 header, found " + std::to_string(bytes.size()));
-
-  ByteOrder order = ByteOrder::kLittle;
+// The header's byte order, which sizeof_hdr == 348 decides.
+ByteOrder headerOrder(const std::vector<unsigned char>& bytes, const std::string& path) {
   const int32_t little = loadValue<int32_t>(bytes.data(), ByteOrder::kLittle);
   const int32_t big = loadValue<int32_t>(bytes.data(), ByteOrder::kBig);
-  if (big == static_cast<int32_t>(kHeaderBytes)) {
-    order = ByteOrder::kBig;
-  } else if (little != static_cast<int32_t>(kHeaderBytes)) {
-    if (little == kNifti2HeaderBytes || big == kNifti2HeaderBytes)
-      fail(path, "NIfTI-2 files (sizeof_hdr 540) are not supported; save it as NIfTI-1");
-    fail(path, "bad magic: not a NIfTI-1 file (sizeof_hdr is " + std::to_string(little) +
-                   ", expected 348)");
-  }
-  const HeaderView h(bytes.data(), order);
+  if (big == static_cast<int32_t>(kHeaderBytes)) return ByteOrder::kBig;
+  if (little == static_cast<int32_t>(kHeaderBytes)) return ByteOrder::kLittle;
+  if (little == kNifti2HeaderBytes || big == kNifti2HeaderBytes)
+    fail(path, "NIfTI-2 files (sizeof_hdr 540) are not supported; save it as NIfTI-1");
+  fail(path, "bad magic: not a NIfTI-1 file (sizeof_hdr is " + std::to_string(little) +
+                 ", expected 348)");
+}
 
-  const unsigned char* magic = bytes.data() + kMagic;
+void checkMagic(const unsigned char* magic, const std::string& path) {
   if (std::memcmp(magic, "ni1\0", 4) == 0)
     fail(path,
          "this is the header of a NIfTI-1 .hdr/.img pair (magic 'ni1'); use the "
@@ -170,11 +160,14 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
     fail(path, "bad magic '" + printableExcerpt(magic, 4) +
                    "': not a single-file NIfTI-1 image (expected 'n+1'; ANALYZE 7.5 is not "
                    "supported)");
+}
 
+// dim[0] (the rank, 1 to 7) and the sizes of the first three axes into dims; any further
+// axis must have size 1.
+int readDims(const HeaderView& h, const std::string& path, int64_t (&dims)[3]) {
   const int rank = h.i16(kDim);
   if (rank < 1 || rank > 7)
     fail(path, "dim[0] is " + std::to_string(rank) + ", expected 1 to 7 (a corrupt header?)");
-  int64_t dims[3] = {1, 1, 1};
   for (int i = 1; i <= rank; ++i) {
     const int size = h.i16(kDim + 2 * static_cast<size_t>(i));
     if (size < 1)
@@ -187,7 +180,10 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
                      std::to_string(size) + " (a time series or vector image?)");
     }
   }
+  return rank;
+}
 
+const Datatype& readDatatype(const HeaderView& h, const std::string& path) {
   const int code = h.i16(kDatatype);
   const Datatype* datatype = nullptr;
   for (const Datatype& candidate : kDatatypes)
@@ -197,7 +193,10 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
                    (datatype ? datatype->name : "unknown") +
                    "; supported: uint8, uint16, float32, and int8, int16, int32, uint32, "
                    "float64 converted to float32)");
+  return *datatype;
+}
 
+glm::dvec3 readSpacing(const HeaderView& h, const std::string& path, int rank) {
   double spacing[3] = {1.0, 1.0, 1.0};
   for (int i = 1; i <= 3; ++i) {
     const double pixdim = std::fabs(h.f32(kPixdim + 4 * static_cast<size_t>(i)));
@@ -208,13 +207,20 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
     // A missing axis (dim[0] < 3) keeps a valid slice thickness, else spacing 1.
     if (valid) spacing[i - 1] = pixdim;
   }
+  return glm::dvec3(spacing[0], spacing[1], spacing[2]);
+}
 
+double readVoxOffset(const HeaderView& h, const std::string& path) {
   const double voxOffset = h.f32(kVoxOffset);
   if (!(voxOffset >= kMinVoxOffset) || voxOffset > kMaxVoxOffset ||
       voxOffset != std::floor(voxOffset))
     fail(path,
          "vox_offset is " + number(voxOffset) + ", expected a whole number of bytes, at least 352");
+  return voxOffset;
+}
 
+// The spatial unit and a scaling that is not the identity, reported, never applied.
+std::string unitsAndScalingNote(const HeaderView& h, const std::vector<unsigned char>& bytes) {
   std::string note;
   const int units = bytes[kXyztUnits];
   if (const char* unit = spaceUnitName(units))
@@ -224,12 +230,31 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
   if (slope != 0.0 && (slope != 1.0 || inter != 0.0))
     appendClause(note,
                  "scl_slope " + number(slope) + ", scl_inter " + number(inter) + " (not applied)");
+  return note;
+}
+
+}  // namespace
+
+VolumeDescription describeNifti(const std::string& path, const LoadOptions& options) {
+  const bool gzip = hasGzipMagic(path);
+  const std::vector<unsigned char> bytes = readPrefix(path, gzip, kHeaderBytes);
+  if (bytes.size() < kHeaderBytes)
+    fail(path, "truncated header: expected " + std::to_string(kHeaderBytes) +
+                   " bytes of NIfTI-1 header, found " + std::to_string(bytes.size()));
+  const ByteOrder order = headerOrder(bytes, path);
+  const HeaderView h(bytes.data(), order);
+  checkMagic(bytes.data() + kMagic, path);
+  int64_t dims[3] = {1, 1, 1};
+  const int rank = readDims(h, path, dims);
+  const Datatype& datatype = readDatatype(h, path);
+  const glm::dvec3 spacing = readSpacing(h, path, rank);
+  const double voxOffset = readVoxOffset(h, path);
 
   SampleLayout layout;
-  layout.type = datatype->type;
+  layout.type = datatype.type;
   layout.order = order;
   layout.dims = Dims{dims[0], dims[1], dims[2]};
-  layout.spacing = glm::dvec3(spacing[0], spacing[1], spacing[2]);
+  layout.spacing = spacing;
   SampleSource source;
   source.path = path;
   source.gzip = gzip;
@@ -239,7 +264,8 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
     source.offset = static_cast<uint64_t>(voxOffset);
     source.exactSize = true;
   }
-  return describeSamples(path, "nifti", source, layout, options, orientationText(h), note);
+  return describeSamples(path, "nifti", source, layout, options, orientationText(h),
+                         unitsAndScalingNote(h, bytes));
 }
 
 Volume readNifti(const std::string& path, const LoadOptions& options) {

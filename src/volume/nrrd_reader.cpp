@@ -287,62 +287,46 @@ std::string at(const std::string& path, const Field& field, const char* name) {
   return path + ":" + std::to_string(field.line) + ": " + name;
 }
 
-}  // namespace
-
-VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options) {
-  const RawHeader header = scanHeader(path);
-
-  const Field& typeField = required(header, "type", path);
-  const StoredType type = parseType(typeField.value, path + ":" + std::to_string(typeField.line));
-
-  const Field& dimensionField = required(header, "dimension", path);
-  const int64_t dimension = parseInt(dimensionField.value, at(path, dimensionField, "dimension"));
-  if (dimension < 1 || dimension > 4)
-    fail(at(path, dimensionField, "dimension"),
-         "dimension " + std::to_string(dimension) +
-             " is not supported (1 to 3, or 4 when the first or last axis has size 1)");
-  const int axes = static_cast<int>(dimension);
-  const std::vector<int64_t> sizes = parseSizes(required(header, "sizes", path), path, axes);
-
-  const Field& encodingField = required(header, "encoding", path);
-  const std::string encoding = lowercase(encodingField.value);
-  if (encoding != "raw" && encoding != "gzip" && encoding != "gz")
-    fail(at(path, encodingField, "encoding"),
-         "unsupported encoding '" + encodingField.value + "' (supported: raw, gzip)");
-  const bool gzip = encoding != "raw";
-
-  ByteOrder order = hostByteOrder();
-  if (const Field* endian = optionalField(header, "endian")) {
-    const std::string value = lowercase(endian->value);
-    if (value == "little") {
-      order = ByteOrder::kLittle;
-    } else if (value == "big") {
-      order = ByteOrder::kBig;
-    } else {
-      fail(at(path, *endian, "endian"), "expected 'little' or 'big', got '" + endian->value + "'");
-    }
-  } else if (storedBytes(type) > 1) {
-    fail(path, std::string("missing 'endian' field (required for ") + storedTypeName(type) +
-                   " samples: little or big)");
+ByteOrder readByteOrder(const RawHeader& header, const std::string& path, StoredType type) {
+  const Field* endian = optionalField(header, "endian");
+  if (!endian) {
+    if (storedBytes(type) > 1)
+      fail(path, std::string("missing 'endian' field (required for ") + storedTypeName(type) +
+                     " samples: little or big)");
+    return hostByteOrder();
   }
+  const std::string value = lowercase(endian->value);
+  if (value == "little") return ByteOrder::kLittle;
+  if (value == "big") return ByteOrder::kBig;
+  fail(at(path, *endian, "endian"), "expected 'little' or 'big', got '" + endian->value + "'");
+}
 
-  // The axes that become x, y, z: a 4-D header must have a size-1 axis to drop.
+// The header's axes that become x, y, z: a 4-D header must have a size-1 axis to drop,
+// which `note` reports.
+std::vector<int> keptAxes(const RawHeader& header, const std::string& path,
+                          const std::vector<int64_t>& sizes, std::string& note) {
   std::vector<int> kept;
-  for (int axis = 0; axis < axes; ++axis) kept.push_back(axis);
-  std::string note;
-  if (axes == 4) {
-    if (sizes[3] == 1) {
-      kept.erase(kept.begin() + 3);
-    } else if (sizes[0] == 1) {
-      kept.erase(kept.begin());
-    } else {
-      fail(at(path, required(header, "sizes", path), "sizes"),
-           "a 4-D volume is supported only when its first or last axis has size 1");
-    }
-    appendClause(
-        note, "4-D header: axis " + std::to_string(sizes[3] == 1 ? 3 : 0) + " of size 1 dropped");
+  for (int axis = 0; axis < static_cast<int>(sizes.size()); ++axis) kept.push_back(axis);
+  if (sizes.size() != 4) return kept;
+  if (sizes[3] == 1) {
+    kept.erase(kept.begin() + 3);
+  } else if (sizes[0] == 1) {
+    kept.erase(kept.begin());
+  } else {
+    fail(at(path, required(header, "sizes", path), "sizes"),
+         "a 4-D volume is supported only when its first or last axis has size 1");
   }
+  appendClause(note,
+               "4-D header: axis " + std::to_string(sizes[3] == 1 ? 3 : 0) + " of size 1 dropped");
+  return kept;
+}
 
+// Dims and spacing of the kept axes, from "spacings" or "space directions" (not both); an
+// axis either leaves unknown gets 1, which `note` reports.
+void readGeometry(const RawHeader& header, const std::string& path,
+                  const std::vector<int64_t>& sizes, const std::vector<int>& kept,
+                  SampleLayout& layout, std::string& note) {
+  const int axes = static_cast<int>(sizes.size());
   const Field* spacingsField = optionalField(header, "spacings");
   const Field* directionsField = optionalField(header, "space directions");
   if (spacingsField && directionsField)
@@ -351,7 +335,6 @@ VolumeDescription describeNrrd(const std::string& path, const LoadOptions& optio
   AxisSpacings axisSpacings(static_cast<size_t>(axes));
   if (spacingsField) axisSpacings = parseSpacings(*spacingsField, path, axes);
   if (directionsField) axisSpacings = parseSpaceDirections(*directionsField, path, axes);
-
   int64_t dims[3] = {1, 1, 1};
   double spacing[3] = {1.0, 1.0, 1.0};
   for (size_t i = 0; i < kept.size(); ++i) {
@@ -363,61 +346,62 @@ VolumeDescription describeNrrd(const std::string& path, const LoadOptions& optio
       appendClause(note, "axis " + std::to_string(axis) + " has no spacing; 1 assumed");
     }
   }
-
-  std::string orientation;
-  for (const char* name : {"space", "space dimension", "space directions", "space origin"})
-    if (const Field* field = optionalField(header, name))
-      appendClause(orientation, std::string(name) + ": " + field->value);
-
-  int64_t byteSkip = 0;
-  if (const Field* field = optionalField(header, "byte skip")) {
-    byteSkip = parseSkip(*field, path, "byte skip", -1);
-    if (byteSkip == -1 && gzip)
-      fail(at(path, *field, "byte skip"),
-           "-1 (samples end at the end of the file) is allowed "
-           "only with raw encoding");
-  }
-  int64_t lineSkip = 0;
-  if (const Field* field = optionalField(header, "line skip"))
-    lineSkip = parseSkip(*field, path, "line skip", 0);
-
-  std::string dataPath = path;
-  uint64_t start = header.dataStart;
-  if (const Field* field = optionalField(header, "data file")) {
-    const std::string where = at(path, *field, "data file");
-    const auto parts = words(field->value);
-    if (parts.empty()) fail(where, "empty file name");
-    if (parts[0] == "LIST")
-      fail(where,
-           "the LIST form (samples split over several files) is not supported; "
-           "join the data into one file");
-    if (parts.size() > 1 && parts[0].find('%') != std::string_view::npos)
-      fail(where, "the format-string form ('" + field->value +
-                      "', samples split over several files) is not supported; "
-                      "join the data into one file");
-    const std::filesystem::path named(field->value);
-    dataPath = named.is_absolute() ? named.string()
-                                   : (std::filesystem::path(path).parent_path() / named).string();
-    std::error_code error;
-    if (!std::filesystem::exists(dataPath, error))
-      fail(path, "detached data file '" + dataPath + "' (named on line " +
-                     std::to_string(field->line) + ") does not exist");
-    start = 0;
-  } else if (!header.endedByBlankLine) {
-    fail(path,
-         "no blank line ends the header and there is no 'data file' field: where are "
-         "the samples?");
-  }
-
-  SampleLayout layout;
-  layout.type = type;
-  layout.order = order;
   layout.dims = Dims{dims[0], dims[1], dims[2]};
   layout.spacing = glm::dvec3(spacing[0], spacing[1], spacing[2]);
-  checkVolumeBudget(layout.dims, loadedType(type), options.memoryBudgetBytes, path);
-  const uint64_t sampleBytes = static_cast<uint64_t>(layout.dims.count()) * storedBytes(type);
+}
 
-  start += lineSkipBytes(dataPath, start, lineSkip, sampleBytes);
+// Where the samples are: the attached data after the header's blank line, or a detached
+// "data file" (relative to the header's folder); the LIST and format-string forms are refused.
+// Returns the data file's path and sets `start` to the byte the data starts at.
+std::string dataLocation(const RawHeader& header, const std::string& path, uint64_t& start) {
+  start = header.dataStart;
+  const Field* field = optionalField(header, "data file");
+  if (!field) {
+    if (!header.endedByBlankLine)
+      fail(path,
+           "no blank line ends the header and there is no 'data file' field: where are "
+           "the samples?");
+    return path;
+  }
+  const std::string where = at(path, *field, "data file");
+  const auto parts = words(field->value);
+  if (parts.empty()) fail(where, "empty file name");
+  if (parts[0] == "LIST")
+    fail(where,
+         "the LIST form (samples split over several files) is not supported; "
+         "join the data into one file");
+  if (parts.size() > 1 && parts[0].find('%') != std::string_view::npos)
+    fail(where, "the format-string form ('" + field->value +
+                    "', samples split over several files) is not supported; "
+                    "join the data into one file");
+  const std::filesystem::path named(field->value);
+  const std::string dataPath = named.is_absolute()
+                                   ? named.string()
+                                   : (std::filesystem::path(path).parent_path() / named).string();
+  std::error_code error;
+  if (!std::filesystem::exists(dataPath, error))
+    fail(path, "detached data file '" + dataPath + "' (named on line " +
+                   std::to_string(field->line) + ") does not exist");
+  start = 0;
+  return dataPath;
+}
+
+// "byte skip" (-1: the samples end at the end of the file, raw encoding only).
+int64_t readByteSkip(const RawHeader& header, const std::string& path, bool gzip) {
+  const Field* field = optionalField(header, "byte skip");
+  if (!field) return 0;
+  const int64_t byteSkip = parseSkip(*field, path, "byte skip", -1);
+  if (byteSkip == -1 && gzip)
+    fail(at(path, *field, "byte skip"),
+         "-1 (samples end at the end of the file) is allowed "
+         "only with raw encoding");
+  return byteSkip;
+}
+
+// The samples' place in the data file: after `start` (the header or the skipped lines) and
+// the byte skip, or the file's last sampleBytes bytes for byte skip -1.
+SampleSource sampleSource(const std::string& dataPath, bool gzip, uint64_t start, int64_t byteSkip,
+                          uint64_t sampleBytes) {
   SampleSource source;
   source.path = dataPath;
   source.gzip = gzip;
@@ -435,7 +419,52 @@ VolumeDescription describeNrrd(const std::string& path, const LoadOptions& optio
     source.offset = start + static_cast<uint64_t>(byteSkip);
     source.exactSize = true;
   }
+  return source;
+}
 
+}  // namespace
+
+VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options) {
+  const RawHeader header = scanHeader(path);
+
+  const Field& typeField = required(header, "type", path);
+  const StoredType type = parseType(typeField.value, path + ":" + std::to_string(typeField.line));
+  const Field& dimensionField = required(header, "dimension", path);
+  const int64_t dimension = parseInt(dimensionField.value, at(path, dimensionField, "dimension"));
+  if (dimension < 1 || dimension > 4)
+    fail(at(path, dimensionField, "dimension"),
+         "dimension " + std::to_string(dimension) +
+             " is not supported (1 to 3, or 4 when the first or last axis has size 1)");
+  const int axes = static_cast<int>(dimension);
+  const std::vector<int64_t> sizes = parseSizes(required(header, "sizes", path), path, axes);
+  const Field& encodingField = required(header, "encoding", path);
+  const std::string encoding = lowercase(encodingField.value);
+  if (encoding != "raw" && encoding != "gzip" && encoding != "gz")
+    fail(at(path, encodingField, "encoding"),
+         "unsupported encoding '" + encodingField.value + "' (supported: raw, gzip)");
+  const bool gzip = encoding != "raw";
+
+  SampleLayout layout;
+  layout.type = type;
+  layout.order = readByteOrder(header, path, type);
+  std::string note;
+  const std::vector<int> kept = keptAxes(header, path, sizes, note);
+  readGeometry(header, path, sizes, kept, layout, note);
+  std::string orientation;
+  for (const char* name : {"space", "space dimension", "space directions", "space origin"})
+    if (const Field* field = optionalField(header, name))
+      appendClause(orientation, std::string(name) + ": " + field->value);
+  const int64_t byteSkip = readByteSkip(header, path, gzip);
+  int64_t lineSkip = 0;
+  if (const Field* field = optionalField(header, "line skip"))
+    lineSkip = parseSkip(*field, path, "line skip", 0);
+  uint64_t start = 0;
+  const std::string dataPath = dataLocation(header, path, start);
+
+  checkVolumeBudget(layout.dims, loadedType(type), options.memoryBudgetBytes, path);
+  const uint64_t sampleBytes = static_cast<uint64_t>(layout.dims.count()) * storedBytes(type);
+  start += lineSkipBytes(dataPath, start, lineSkip, sampleBytes);
+  const SampleSource source = sampleSource(dataPath, gzip, start, byteSkip, sampleBytes);
   return describeSamples(path, "nrrd", source, layout, options, orientation, note);
 }
 

@@ -6,8 +6,8 @@ is a name followed by a parameter list (not a control statement, class, namespac
 or initializer). Comments and literals are blanked first; preprocessor lines are ignored.
 Its length runs from the first line of its signature to its closing brace.
 
-A long function may stay long when the line just above its signature carries the comment
-`// Long:` followed by the reason; such functions are listed as excused, not as failures.
+A long function may stay long when the comment just above its signature has a line that
+starts `// Long:` and gives the reason; such functions are listed as excused, not failures.
 
   function_lengths.py [--limit N] [--check] PATH...   (directories are searched for .cpp/.h)
 
@@ -84,6 +84,16 @@ def function_name(head):
     return name.group(1)
 
 
+def excused(lines, first):
+    """Whether the comment block just above line `first` (1-based) has a `// Long:` line."""
+    k = first - 2
+    while k >= 0 and lines[k].strip().startswith("//"):
+        if lines[k].strip().startswith("// Long:"):
+            return True
+        k -= 1
+    return False
+
+
 def functions(path):
     """(lines, first line, name, excused) of each function body in the file."""
     raw = path.read_text(errors="replace")
@@ -101,8 +111,7 @@ def functions(path):
             if stack:
                 name, first, _ = stack.pop()
                 if name:
-                    above = lines[first - 2].strip() if first >= 2 else ""
-                    found.append((line - first + 1, first, name, above.startswith("// Long:")))
+                    found.append((line - first + 1, first, name, excused(lines, first)))
             head = []
         elif ch == ";":
             head = []

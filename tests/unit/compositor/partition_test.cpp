@@ -1,10 +1,10 @@
-// "Distributed equals serial" for the shear-warp compositor (STYLE.md): compositeRows()
-// reads only shared immutable state and writes only the rows it is given, so compositing
-// the intermediate rows in any partition into ranges, in any order, from any number of
-// threads must give the image of one call over all rows bit for bit (shear_warp_renderer.h;
-// the MPI compositor relies on it). The oracle is that single call; the tolerance is zero
-// (memcmp of the float pixels), and the statistics must add up to the single call's, since
-// every counter is per row.
+// "Distributed equals serial" for the shear-warp compositor (docs/architecture.md, "Distributed
+// equals serial"): compositeRows() reads only shared immutable state and writes only the rows it is
+// given, so compositing the intermediate rows in any partition into ranges, in any order, from any
+// number of threads must give the image of one call over all rows bit for bit
+// (shear_warp_renderer.h; the MPI compositor relies on it). The oracle is that single call; the
+// tolerance is zero (memcmp of the float pixels), and the statistics must add up to the single
+// call's, since every counter is per row.
 
 #include <gtest/gtest.h>
 

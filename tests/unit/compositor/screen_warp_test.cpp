@@ -402,25 +402,22 @@ TEST(ScreenWarp, BitIdenticalForAnyThreadCount) {
   }
 }
 
-// warpToScreen (one factorization) is the single-part case of warpPlanToScreen, and every
-// pixel of a reused image is rewritten.
-TEST(ScreenWarp, SingleFactorizationAndReusedImages) {
+// Every pixel of a reused image is rewritten: warping into an image full of NaN gives the
+// bits of a freshly allocated one (the oracle), and an empty intermediate image leaves the
+// background everywhere.
+TEST(ScreenWarp, ReusedImagesAreRewritten) {
   const std::vector<View> all = views();
   const View& single = all[0];
   const ViewPlan plan = planOf(single);
   ASSERT_EQ(plan.parts.size(), 1u);
   const std::vector<IntermediateImage> images = patternedImages(plan, 9u);
   const glm::dvec3 background(0.5, 0.25, 0.125);
-  const Image a =
-      compositor::warpToScreen(plan.parts[0], images[0], single.width, single.height, background);
   const Image b =
       compositor::warpPlanToScreen(plan, images, single.width, single.height, background);
-  EXPECT_TRUE(sameBits(a, b));
   Image reused(single.width, single.height);
   std::fill(reused.pixels().begin(), reused.pixels().end(), glm::vec4(NAN));
   compositor::warpPlanToScreen(plan, images, background, reused);
   EXPECT_TRUE(sameBits(reused, b));
-  // An empty intermediate image leaves the background everywhere.
   std::vector<IntermediateImage> empty(1);
   ViewPlan emptyPlan = plan;
   EXPECT_EQ(compositor::warpPlanToScreen(emptyPlan, empty, background, reused), 0);
