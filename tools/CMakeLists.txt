@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(sw-render)
 add_subdirectory(sw-compare)
 add_subdirectory(sw-bench)

@@ -4,12 +4,14 @@
 
 namespace sw {
 
+bool isTerminal(std::FILE* stream) { return stream && ::isatty(::fileno(stream)) == 1; }
+
 Progress::Progress(std::string label, uint64_t total, std::FILE* stream, uint64_t minBytes,
                    bool force)
     : mLabel(std::move(label)),
       mTotal(total),
       mStream(stream),
-      mActive(total > 0 && total >= minBytes && (force || ::isatty(::fileno(stream)) == 1)) {}
+      mActive(total > 0 && total >= minBytes && (force || isTerminal(stream))) {}
 
 Progress::~Progress() { finish(); }
 

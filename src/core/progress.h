@@ -9,9 +9,14 @@
 
 namespace sw {
 
+// Whether `stream` is a terminal: the one test every progress line in shearwall passes before
+// it prints (a pipe, a file or a CI log never gets one).
+bool isTerminal(std::FILE* stream);
+
 class Progress {
  public:
-  // Reports only if total >= minBytes and `stream` is a terminal (or force is set, for tests).
+  // Reports only if total >= minBytes and isTerminal(stream) (or force is set: tests that
+  // check the text itself).
   Progress(std::string label, uint64_t total, std::FILE* stream = stderr,
            uint64_t minBytes = uint64_t{16} << 20, bool force = false);
   ~Progress();

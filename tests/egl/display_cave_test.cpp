@@ -18,6 +18,8 @@
 //    part, the same ray resampled along another axis (gl_warp_test's seam budget).
 //    Measured (llvmpipe, 128x128): max difference 1 step on 1 pixel of 16384 in 2 of the
 //    8 powerwall pipes, 0 on the CAVE; no pixel over the step.
+// The display writes its PNGs with --png-alpha, so they keep alpha = accumulated opacity as
+// sw-render's do (by default they are opaque, for people) and compare channel for channel.
 // Pipes the display culls (the check report's test uses the unit cube, the display the
 // volume's own box, so a pipe can be "sees_volume" and still culled) must show the
 // background, and sw-render must draw nothing there either: culling may not change a pixel.
@@ -88,12 +90,13 @@ class DisplayMatchesSwRender : public ::testing::TestWithParam<const char*> {
     const std::string stats = scratch.file("stats.json");
     const std::string common = std::string("--volume ") + kEngineVolume + " --tf '" + kEngineTf +
                                "' --background " + background;
-    const ToolRun display = runTool(
-        scratch, "display", tool("sw-display"),
-        "--config '" + config + "' " + common + " --launch local --frames 1 --path fixed" +
-            " --pipe-size " + std::to_string(kSize) + "x" + std::to_string(kSize) + " --warp " +
-            (warp == Warp::kGl ? "gl" : "cpu") + " --out '" + out + "' --stats '" + stats + "'",
-        120);
+    const ToolRun display =
+        runTool(scratch, "display", tool("sw-display"),
+                "--config '" + config + "' " + common + " --launch local --frames 1 --path fixed" +
+                    " --pipe-size " + std::to_string(kSize) + "x" + std::to_string(kSize) +
+                    " --warp " + (warp == Warp::kGl ? "gl" : "cpu") + " --png-alpha --out '" + out +
+                    "' --stats '" + stats + "'",
+                120);
     ASSERT_EQ(display.status, 0) << describe(display);
     std::printf("  sw-display %s, --warp %s: %.1f s\n", GetParam(),
                 warp == Warp::kGl ? "gl" : "cpu", display.seconds);

@@ -1,6 +1,6 @@
 // sw-display's command line: its user-facing errors and its check report.
 //
-// Oracle for the errors (config/README.md "Validation", STYLE.md "Errors"): a bad
+// Oracle for the errors (config/README.md "Validation", docs/architecture.md "Errors"): a bad
 // configuration file or a bad flag is a user-fixable error: exit status 1, nothing on stdout,
 // exactly one line on stderr, "sw-display: ...". A configuration error names the file as it
 // was given, the line (checked against the line of the file that holds the offending key or
@@ -10,9 +10,11 @@
 // Oracle for the check report: config/README.md's table of the shipped configurations (1, 2,
 // 8, 8 and 10 pipes), and the report's own promises: valid JSON, one entry per pipe with its
 // image file f0000/<pipe>.png and the sw-render view of its size.
+// The shared flags and the PNGs' alpha: see the tests' own comments.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -154,6 +156,84 @@ TEST(DisplayCli, BadFlagsGiveOneClearLineBeforeAnythingStarts) {
   const ToolRun size = runTool(scratch, "pipe-size-value", tool("sw-display"),
                                "--config '" + config + "' " + volume + " --pipe-size 0x5", 60);
   EXPECT_NE(size.err.find("0x5"), std::string::npos) << size.err;
+}
+
+// The flags sw-display shares with the other tools (tools/common/render_flags.h,
+// volume_flags.h) refuse a bad value with the module's own line, the line every other tool
+// gives (tests/unit/tools/shared_flags_cli_test.cpp), before any compositor starts.
+TEST(DisplayCli, SharedFlagsAreRefusedAsEveryToolRefusesThem) {
+  const ScratchDir scratch;
+  const std::string config = shippedConfig("desktop-stereo.toml");
+  const std::string out = scratch.file("out");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--quality 17", "--quality: expected intermediate pixels per voxel in (0, 16], got '17'"},
+      {"--interp cubic", "--interp: expected nearest or bilinear, got 'cubic'"},
+      {"--early-termination 0", "--early-termination: expected an opacity in (0, 1], got '0'"},
+      {"--opacity-correction true", "--opacity-correction: expected on or off, got 'true'"},
+      {"--background 0,0,2",
+       "--background: expected R,G,B with each channel in [0, 1], got '0,0,2'"},
+      {"--codec gzip",
+       "--codec: expected raw, rle-image, rle-window, lz4-window or zstd-window, got 'gzip'"},
+      {"--format float64", "--format: expected float32 or float16, got 'float64'"},
+      {"--partition random", "--partition: expected equal or cost, got 'random'"},
+      {"--tf ramp --tf-file /etc/hostname", "--tf-file: give either --tf or --tf-file, not both"},
+      {"--memory-budget 0", "--memory-budget: expected a number of GiB in (0, 1000000), got '0'"},
+      {"--raw-type int7", "--raw-type: expected uint8, uint16 or float32, got 'int7'"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const ToolRun run = runTool(scratch, "shared", tool("sw-display"),
+                                "--config '" + config + "' --volume " + kEngineVolume +
+                                    " --launch local " + args + " --out '" + out + "'",
+                                60);
+    expectOneLineError(run);
+    EXPECT_EQ(run.err, "sw-display: " + message + "\n");
+    EXPECT_FALSE(fs::exists(out + "/compositors-group0.log")) << "a compositor job was started";
+  }
+  // The words the other tools take are taken here too.
+  const ToolRun on = runTool(
+      scratch, "on", tool("sw-display"),
+      "--config '" + config + "' --volume " + kEngineVolume + " --opacity-correction off --check",
+      60);
+  EXPECT_EQ(on.status, 0) << describe(on);
+}
+
+// Pipe PNGs are opaque by default, what the screen showed, and the montage is labelled and
+// opaque; --png-alpha keeps alpha = accumulated opacity in both. Oracle: the engine does not
+// cover the whole pipe, so with alpha kept some pixels have alpha 0, and without none has
+// alpha below 255.
+TEST(DisplayCli, PngsAreOpaqueUnlessPngAlpha) {
+  const ScratchDir scratch;
+  const std::string config = shippedConfig("desktop-mono.toml");
+  const nlohmann::json check = checkJson(scratch, config);
+  ASSERT_EQ(check.at("pipes").size(), 1u);
+  const std::string file = check.at("pipes").at(0).at("file").get<std::string>();
+  const auto minAlpha = [](const Image8& image) {
+    uint8_t lowest = 255;
+    for (size_t i = 3; i < image.rgba.size(); i += 4) lowest = std::min(lowest, image.rgba[i]);
+    return lowest;
+  };
+  for (const bool alpha : {false, true}) {
+    SCOPED_TRACE(alpha ? "--png-alpha" : "default");
+    const std::string out = scratch.file(alpha ? "alpha" : "opaque");
+    const ToolRun run = runTool(scratch, alpha ? "alpha" : "opaque", tool("sw-display"),
+                                "--config '" + config + "' --volume " + kEngineVolume +
+                                    " --launch local --warp cpu --frames 1 --path fixed"
+                                    " --pipe-size 64x48 --out '" +
+                                    out + "'" + (alpha ? " --png-alpha" : ""),
+                                120);
+    ASSERT_EQ(run.status, 0) << describe(run);
+    const Image8 pipe = readPng8(out + "/" + file);
+    const Image8 montage = readPng8(out + "/f0000/montage-mono.png");
+    EXPECT_GT(coveredPixels(pipe), 0) << "the engine is not in view";
+    if (alpha) {
+      EXPECT_EQ(minAlpha(pipe), 0);
+      EXPECT_EQ(minAlpha(montage), 0);
+    } else {
+      EXPECT_EQ(minAlpha(pipe), 255);
+      EXPECT_EQ(minAlpha(montage), 255);
+    }
+  }
 }
 
 TEST(DisplayCli, CheckJsonOfTheShippedConfigs) {

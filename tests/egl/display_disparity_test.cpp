@@ -9,10 +9,11 @@
 // and at the same height. Converted to pixels with the pipe's pixels per metre; each eye's own
 // position follows from docs/rendering-contract.md's pixel centres (pixel px covers x = LL + (px +
 // 0.5) w/W). Measure: the alpha-weighted centroid of each pipe's PNG (8-bit alpha; the background
-// has alpha 0 exactly). Tolerance, per eye and for the disparity: 0.25 px for the renderer's
-// resampling (two linear resamplings, the slices into the intermediate image and the warp, which
-// keep a smooth blob's centroid up to a small fraction of a pixel), plus the centroid's sampling
-// error, the worst case of every alpha's 8-bit rounding (0.5/255) pulling the same way,
+// has alpha 0 exactly; --png-alpha keeps it in the PNGs). Tolerance, per eye and for the disparity:
+// 0.25 px for the renderer's resampling (two linear resamplings, the slices into the intermediate
+// image and the warp, which keep a smooth blob's centroid up to a small fraction of a pixel), plus
+// the centroid's sampling error, the worst case of every alpha's 8-bit rounding (0.5/255) pulling
+// the same way,
 //   sum |x - c| * 0.5/255 / sum alpha,
 // plus the perspective bias: a ball's image is centred on the projection of its centre only
 // to first order; its silhouette spans d tan(t - r) .. d tan(t + r) (t the angle of the
@@ -145,7 +146,7 @@ TEST_P(DisplayDisparity, LeftAndRightDifferByThePredictedDisparity) {
   const ToolRun display =
       runTool(scratch, "display", tool("sw-display"),
               "--config '" + config + "' --volume synthetic:sphere --tf 0:0:0:0:0,1:1:1:1:0.03" +
-                  " --launch local --frames 1 --path fixed --out '" + out + "'",
+                  " --launch local --frames 1 --path fixed --png-alpha --out '" + out + "'",
               120);
   ASSERT_EQ(display.status, 0) << describe(display);
 

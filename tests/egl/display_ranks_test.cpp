@@ -12,6 +12,7 @@
 // any 8-bit channel of any pixel, is a bug (tests/mpi/compositor_mpi_test.cpp pins the same
 // at the intermediate image; this test adds the display side: the request, the screen window,
 // the warp, the PNG). At 3 ranks both partition modes run: cost (the default) and equal.
+// The PNGs keep alpha (--png-alpha): the coverage count below reads it.
 
 #include <gtest/gtest.h>
 
@@ -39,13 +40,14 @@ std::vector<Image8> runDisplay(const ScratchDir& scratch, const RanksCase& c,
                                const std::string& flags) {
   const std::string out = scratch.file(tag);
   const std::string stats = scratch.file(tag + ".json");
-  const ToolRun run = runTool(
-      scratch, tag, tool("sw-display"),
-      "--config '" + shippedConfig(c.config) + "' --volume " + kEngineVolume + " --tf '" +
-          kEngineTf + "' --launch local --frames " + std::to_string(c.frames) +
-          " --path rotation --pipe-size " + std::to_string(c.width) + "x" +
-          std::to_string(c.height) + " " + flags + " --out '" + out + "' --stats '" + stats + "'",
-      120);
+  const ToolRun run =
+      runTool(scratch, tag, tool("sw-display"),
+              "--config '" + shippedConfig(c.config) + "' --volume " + kEngineVolume + " --tf '" +
+                  kEngineTf + "' --launch local --frames " + std::to_string(c.frames) +
+                  " --path rotation --pipe-size " + std::to_string(c.width) + "x" +
+                  std::to_string(c.height) + " " + flags + " --png-alpha --out '" + out +
+                  "' --stats '" + stats + "'",
+              120);
   EXPECT_EQ(run.status, 0) << describe(run);
   std::printf("  %-24s %-34s %.1f s\n", c.config, flags.c_str(), run.seconds);
   std::vector<Image8> images;

@@ -15,7 +15,7 @@ target_link_libraries(sw_volpack_peer PUBLIC sw_volume sw_core ${VOLPACK_LIBRARY
 sw_set_warnings(sw_volpack_peer)
 
 add_executable(sw-volpack-bench volpack_peer_main.cpp)
-target_link_libraries(sw-volpack-bench PRIVATE sw_volpack_peer sw_volume sw_core CLI11::CLI11
+target_link_libraries(sw-volpack-bench PRIVATE sw_tool_flags sw_volpack_peer sw_volume sw_core CLI11::CLI11
                                                nlohmann_json::nlohmann_json)
 sw_set_warnings(sw-volpack-bench)
 
@@ -28,6 +28,6 @@ add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cp
                         xvfb_server.cpp child_process.cpp)
 target_compile_definitions(sw-bench
                            PRIVATE SW_BENCH_VTK_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
-target_link_libraries(sw-bench PRIVATE sw_volpack_peer sw_compositor sw_reference sw_volume sw_core
+target_link_libraries(sw-bench PRIVATE sw_tool_flags sw_volpack_peer sw_compositor sw_reference sw_volume sw_core
                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
 sw_set_warnings(sw-bench)

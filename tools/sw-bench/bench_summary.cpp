@@ -44,9 +44,8 @@ std::string text(const nlohmann::json& r, const char* key) {
   return r.contains(key) && r[key].is_string() ? r[key].get<std::string>() : "";
 }
 
-}  // namespace
-
-void printSummary(const nlohmann::json& r, std::FILE* out) {
+// The run's settings, threads and the order each frame visits the renderers.
+void printSettings(const nlohmann::json& r, std::FILE* out) {
   const auto& dims = r["dims"];
   std::fprintf(out, "sw-bench: %s (%dx%dx%d), tf %s (%s), %dx%d, %d frames %s deg apart\n",
                text(r, "volume").c_str(), dims[0].get<int>(), dims[1].get<int>(),
@@ -79,6 +78,12 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
     }
   }
   std::fprintf(out, "\nframe order: %s, interleaved per frame\n", order.c_str());
+}
+
+// Median milliseconds per frame and stage, each renderer a row.
+void printTimes(const nlohmann::json& r, std::FILE* out) {
+  const nlohmann::json& vtk = r["vtk"];
+  const bool vtkRan = vtk["ran"].get<bool>();
   std::fprintf(out, "\nmedian ms per frame         %8s %10s %8s %9s\n", "plan", "composite", "warp",
                "frame");
   stageRow(out, "shear-warp perspective", r["perspective_median_ms"]);
@@ -97,7 +102,9 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
   std::fprintf(out,
                "  (frame = median of whole frames, plan + composite + warp of one frame; "
                "VolPack and VTK: their whole render)\n");
+}
 
+void printRatios(const nlohmann::json& r, std::FILE* out) {
   std::fprintf(out, "\nratios (medians, same run)\n");
   ratioRow(out, r, "ratio_perspective_frame_to_volpack_luminance",
            "perspective frame / VolPack luminance");
@@ -113,7 +120,9 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
            "perspective composite / VolPack RGB");
   ratioRow(out, r, "ratio_parallel_composite_to_volpack_rgb", "parallel composite / VolPack RGB");
   ratioRow(out, r, "ratio_vtk_to_perspective_frame", "VTK / shear-warp perspective frame");
+}
 
+void printCostModel(const nlohmann::json& r, std::FILE* out) {
   std::fprintf(out, "\ncost model (median per frame)      %14s %14s\n", "perspective", "parallel");
   costRow(out, r, "composite_ns_per_sample", "composite ns / sample", 2);
   costRow(out, r, "composite_ns_per_pixel_slice", "composite ns / pixel-slice visited", 2);
@@ -126,7 +135,10 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
   costRow(out, r, "samples_skipped_opaque", "skipped opaque", 0);
   costRow(out, r, "samples_skipped_rle", "skipped by RLE", 0);
   costRow(out, r, "warped_pixels", "warped pixels", 0);
+}
 
+// One-off classification times and the PSNR of the reference frames.
+void printSetupAndAccuracy(const nlohmann::json& r, std::FILE* out) {
   std::fprintf(out,
                "\nsetup ms: classify perspective axes %s, parallel axes %s, VolPack "
                "luminance %s, RGB %s\n",
@@ -151,22 +163,38 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
     }
     std::fprintf(out, "\n");
   }
-  if (vtkRan) {
-    std::fprintf(out,
-                 "vtk: VTK %s %s, %d of %d frames, warm-up %s ms, step %s voxel (%s world), "
-                 "opacity unit distance %s world; frame 0 PSNR %s dB vs reference, %s dB vs "
-                 "shear-warp\n",
-                 text(vtk, "vtk_version").c_str(), text(vtk, "mapper").c_str(),
-                 vtk["frames_rendered"].get<int>(), r["frames"].get<int>(),
-                 number(vtk["warmup_ms"], 1).c_str(),
-                 number(vtk["sample_distance_voxels"], 2).c_str(),
-                 number(vtk["sample_distance_world"], 5).c_str(),
-                 number(vtk["opacity_unit_distance_world"], 5).c_str(),
-                 number(vtk["psnr_frame0_vs_reference"], 1).c_str(),
-                 number(vtk["psnr_frame0_vs_shearwarp_perspective"], 1).c_str());
-    if (vtk.contains("failure"))
-      std::fprintf(out, "vtk peer stopped: %s\n", text(vtk, "failure").c_str());
-  }
+}
+
+// VTK's peer, when it ran: its configuration and its frame 0 against the others.
+void printVtk(const nlohmann::json& r, std::FILE* out) {
+  const nlohmann::json& vtk = r["vtk"];
+  const bool vtkRan = vtk["ran"].get<bool>();
+  if (!vtkRan) return;
+  std::fprintf(out,
+               "vtk: VTK %s %s, %d of %d frames, warm-up %s ms, step %s voxel (%s world), "
+               "opacity unit distance %s world; frame 0 PSNR %s dB vs reference, %s dB vs "
+               "shear-warp\n",
+               text(vtk, "vtk_version").c_str(), text(vtk, "mapper").c_str(),
+               vtk["frames_rendered"].get<int>(), r["frames"].get<int>(),
+               number(vtk["warmup_ms"], 1).c_str(),
+               number(vtk["sample_distance_voxels"], 2).c_str(),
+               number(vtk["sample_distance_world"], 5).c_str(),
+               number(vtk["opacity_unit_distance_world"], 5).c_str(),
+               number(vtk["psnr_frame0_vs_reference"], 1).c_str(),
+               number(vtk["psnr_frame0_vs_shearwarp_perspective"], 1).c_str());
+  if (vtk.contains("failure"))
+    std::fprintf(out, "vtk peer stopped: %s\n", text(vtk, "failure").c_str());
+}
+
+}  // namespace
+
+void printSummary(const nlohmann::json& r, std::FILE* out) {
+  printSettings(r, out);
+  printTimes(r, out);
+  printRatios(r, out);
+  printCostModel(r, out);
+  printSetupAndAccuracy(r, out);
+  printVtk(r, out);
 }
 
 }  // namespace sw::bench

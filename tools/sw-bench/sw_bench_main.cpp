@@ -27,6 +27,8 @@
 
 #include "bench_support.h"
 #include "cli_support.h"
+#include "common/render_flags.h"
+#include "common/volume_flags.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/shear_warp_renderer.h"
 #include "core/atomic_file.h"
@@ -41,7 +43,6 @@
 #include "sw-bench/shear_warp_series.h"
 #include "sw-bench/volpack_peer.h"
 #include "sw-bench/vtk_peer.h"
-#include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
 
 namespace {
@@ -53,18 +54,16 @@ using sw::tools::median;
 using sw::tools::ratioOrNull;
 
 struct Settings {
-  std::string volume = "synthetic:engine";
-  std::string tf = "ramp";
+  sw::tools::VolumeChoices volume;
+  // quality, shading, luminance, threads (default 1; 0: all cores); VolPack's maximum ray
+  // opacity is the early termination.
+  sw::tools::RenderChoices render;
   int width = 512, height = 512;
   int frames = 90;
   double stepDeg = 2.0;
   double distance = 2.8;  // volume lengths (the volume's longest edge is 1 world unit)
   double fovyDeg = 30.0;
   double orthoHeight = 1.5;
-  double quality = 1.0;
-  double earlyTermination = 0.99;
-  bool luminance = true;    // luminance-alpha intermediate images for a one-hue TF
-  int threads = 1;          // 0: all cores
   int referenceEvery = 10;  // 0: no reference frames
   bool volpack = true;
   bool vtk = false;
@@ -101,7 +100,7 @@ VolPackColumn makeVolPack(const Settings& s, const sw::volume::Volume& volume,
     return column;
   }
   swb::VolPackOptions options;
-  options.maxRayOpacity = s.earlyTermination;
+  options.maxRayOpacity = s.render.earlyTermination;
   options.orthoHeight = s.orthoHeight;
   options.grey = grey;
   try {
@@ -129,7 +128,7 @@ VtkColumn makeVtk(const Settings& s, const sw::volume::Volume& volume,
     column.skipped = "not asked for (--vtk)";
     return column;
   }
-  column.threadsAsked = resolveThreads(s.vtkThreads >= 0 ? s.vtkThreads : s.threads);
+  column.threadsAsked = resolveThreads(s.vtkThreads >= 0 ? s.vtkThreads : s.render.threads);
   swb::VtkPeerOptions options;
   options.python = s.vtkPython;
   options.threads = column.threadsAsked;
@@ -179,14 +178,11 @@ struct Bench {
 
   Bench(const Settings& settings, const sw::volume::Volume& v,
         const sw::volume::TransferFunction& t)
-      : s(settings), volume(v), tf(t), renderer(v, t) {
-    frameSettings.width = s.width;
-    frameSettings.height = s.height;
-    frameSettings.quality = s.quality;
-    frameSettings.options.earlyTermination = static_cast<float>(s.earlyTermination);
-    frameSettings.options.luminance = s.luminance;
-    frameSettings.threads = s.threads;
-  }
+      : s(settings),
+        volume(v),
+        tf(t),
+        renderer(v, t),
+        frameSettings(s.render.frameSettings(s.width, s.height)) {}
 };
 
 // Reference ray casts of this frame (perspective, and parallel where VolPack ran) and the
@@ -295,6 +291,19 @@ nlohmann::json vtkJson(const Bench& b) {
   return j;
 }
 
+// The reference frames' PSNR, when there were any (--reference-every 0: none).
+void addAccuracyJson(const Bench& b, nlohmann::json& r) {
+  const Accuracy& a = b.accuracy;
+  if (a.psnr.empty()) return;
+  r["reference_frames"] = a.psnr.size();
+  r["reference_median_ms"] = median(a.referenceMs);
+  r["psnr_shearwarp_vs_reference"] = {{"median", median(a.psnr)},
+                                      {"min", *std::min_element(a.psnr.begin(), a.psnr.end())},
+                                      {"median_masked", median(a.psnrMasked)}};
+  r["psnr_volpack_parallel_vs_reference"] = psnrJson(b.rgb.psnr);
+  r["psnr_volpack_luminance_parallel_vs_reference"] = psnrJson(b.luminance.psnr);
+}
+
 nlohmann::json resultJson(const Bench& b) {
   const Settings& s = b.s;
   const double perspectiveFrame = b.perspective.frameMedianMs();
@@ -313,7 +322,7 @@ nlohmann::json resultJson(const Bench& b) {
   if (b.vtk.peer) order.push_back("vtk");
 
   nlohmann::json r = {
-      {"volume", s.volume},
+      {"volume", s.volume.spec},
       {"dims", {b.volume.dims().x, b.volume.dims().y, b.volume.dims().z}},
       {"transfer_function", b.tf.text()},
       {"transfer_function_grey", swb::isGreyTransferFunction(b.tf)},
@@ -323,12 +332,12 @@ nlohmann::json resultJson(const Bench& b) {
       {"eye_distance", s.distance},
       {"fovy_deg", s.fovyDeg},
       {"ortho_height", s.orthoHeight},
-      {"quality", s.quality},
-      {"early_termination", s.earlyTermination},
+      {"quality", s.render.quality},
+      {"early_termination", s.render.earlyTermination},
       {"intermediate_layout",
        sw::compositor::pixelLayoutName(b.renderer.intermediateLayout(b.frameSettings.options))},
-      {"threads", s.threads},
-      {"threads_used", resolveThreads(s.threads)},
+      {"threads", s.render.threads},
+      {"threads_used", resolveThreads(s.render.threads)},
       {"frame_order", order},
       {"setup_ms",
        {{"classify_perspective_axes", b.setupPerspectiveMs},
@@ -365,22 +374,13 @@ nlohmann::json resultJson(const Bench& b) {
         {"vtk", b.vtk.ms}}}};
   if (!b.luminance.peer) r["volpack_luminance_skipped"] = b.luminance.skipped;
   if (!b.rgb.peer) r["volpack_rgb_skipped"] = b.rgb.skipped;
-  const Accuracy& a = b.accuracy;
-  if (!a.psnr.empty()) {
-    r["reference_frames"] = a.psnr.size();
-    r["reference_median_ms"] = median(a.referenceMs);
-    r["psnr_shearwarp_vs_reference"] = {{"median", median(a.psnr)},
-                                        {"min", *std::min_element(a.psnr.begin(), a.psnr.end())},
-                                        {"median_masked", median(a.psnrMasked)}};
-    r["psnr_volpack_parallel_vs_reference"] = psnrJson(b.rgb.psnr);
-    r["psnr_volpack_luminance_parallel_vs_reference"] = psnrJson(b.luminance.psnr);
-  }
+  addAccuracyJson(b, r);
   return r;
 }
 
 int run(const Settings& s) {
-  const sw::volume::Volume volume = sw::volume::loadVolume(s.volume, {});
-  const sw::volume::TransferFunction tf = sw::volume::TransferFunction::parse(s.tf);
+  const sw::volume::Volume volume = sw::volume::loadVolume(s.volume.spec, s.volume.load);
+  const sw::volume::TransferFunction& tf = s.render.transferFunction;
   Bench b(s, volume, tf);
   b.luminance = makeVolPack(s, volume, tf, true);
   b.rgb = makeVolPack(s, volume, tf, false);
@@ -421,23 +421,23 @@ int main(int argc, char** argv) {
       "median ms per frame and stage, ratios and cost model"};
   std::string size = "512x512";
   bool noVolpack = false;
-  app.add_option("--volume", s.volume, "volume (default synthetic:engine)");
-  app.add_option("--tf", s.tf, "transfer function (default ramp)");
+  sw::tools::VolumeFlags volumeFlags;
+  // One thread: VolPack has one, and the ratios compare like with like.
+  sw::tools::RenderFlags renderFlags({.quality = 1.0, .threads = 1});
+  volumeFlags.add(app, "synthetic:engine", false);
+  renderFlags.addTransferFunction(app);
+  renderFlags.addQuality(app);
+  renderFlags.addShading(app);
+  renderFlags.addLuminance(app);
+  renderFlags.addThreads(app);
   app.add_option("--size", size, "output WxH (default 512x512)");
   app.add_option("--frames", s.frames, "frames (default 90)");
   app.add_option("--step-deg", s.stepDeg, "degrees per frame about the vertical axis (default 2)");
   app.add_option("--distance", s.distance, "eye distance in volume lengths (default 2.8)");
   app.add_option("--fovy", s.fovyDeg, "vertical field of view (default 30)");
   app.add_option("--ortho", s.orthoHeight, "parallel view height (default 1.5)");
-  app.add_option("--quality", s.quality, "intermediate pixels per voxel (default 1)");
-  app.add_option("--early-termination", s.earlyTermination, "(default 0.99, also VolPack's)");
-  app.add_option("--threads", s.threads,
-                 "shear-warp compositing threads (default 1; 0: all cores); VolPack has one");
   app.add_option("--reference-every", s.referenceEvery,
                  "ray cast every Nth frame for the PSNR (default 10; 0: none)");
-  std::string luminance = "auto";
-  app.add_option("--luminance", luminance,
-                 "luminance-alpha intermediate images for a one-hue TF: auto (default) | off");
   app.add_flag("--no-volpack", noVolpack, "skip VolPack");
   app.add_flag("--vtk", s.vtk,
                "also VTK's fixed-point CPU ray caster (python3-vtk9 and Xvfb; skipped with a "
@@ -451,16 +451,14 @@ int main(int argc, char** argv) {
   app.add_option("--frames-dir", s.framesDir, "write the reference frames' images here");
   if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-bench")) return *status;
   try {
+    s.volume = volumeFlags.resolve();
+    s.render = renderFlags.resolve();
     int64_t w = 0, h = 0;
     sw::parseSize2(size, "--size", 16384, w, h);
     s.width = static_cast<int>(w);
     s.height = static_cast<int>(h);
     s.volpack = !noVolpack;
-    if (luminance != "auto" && luminance != "off")
-      sw::fail("--luminance", "expected auto or off, got '" + luminance + "'");
-    s.luminance = luminance == "auto";
     if (s.frames < 1) sw::fail("--frames", "at least one frame");
-    if (s.threads < 0) sw::fail("--threads", "must be 0 (all cores) or a positive count");
     if (s.vtkThreads < -1) sw::fail("--vtk-threads", "must be 0 (all cores) or a positive count");
     if (!(s.vtkSampleDistance > 0.0 && std::isfinite(s.vtkSampleDistance)))
       sw::fail("--vtk-sample-distance", "a positive number of voxels");

@@ -39,10 +39,15 @@ bool isGreyTransferFunction(const volume::TransferFunction& tf) {
   return true;
 }
 
-VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFunction& tf,
-                         const VolPackOptions& options)
-    : mOptions(options) {
-  const sw::Stopwatch setupClock;
+namespace {
+
+int64_t rawVoxelBytes(const volume::Dims& dims) {
+  return dims.count() * static_cast<int64_t>(sizeof(uint16_t));
+}
+
+// What VolPack cannot take, refused before a context exists.
+void checkPeerInputs(const volume::Volume& volume, const volume::TransferFunction& tf,
+                     const VolPackOptions& options) {
   if (volume.type() != volume::SampleType::kUint8) {
     fail("VolPackPeer",
          std::string("VolPack's lookup tables are indexed by 8-bit samples; got a ") +
@@ -55,7 +60,7 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
                               std::to_string(VP_MAX_VOLUME_DIM) + "], VolPack's compiled-in limit");
     }
   }
-  const int64_t rawBytes = dims.count() * static_cast<int64_t>(sizeof(uint16_t));
+  const int64_t rawBytes = rawVoxelBytes(dims);
   if (rawBytes > INT_MAX) {
     fail("VolPackPeer", "volume " + volume::dimsText(dims) +
                             " needs more voxel bytes than VolPack's int sizes can hold");
@@ -75,11 +80,37 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
          "point); drop the grey option for " +
              tf.text());
   }
+}
+
+}  // namespace
+
+VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFunction& tf,
+                         const VolPackOptions& options)
+    : mOptions(options) {
+  const sw::Stopwatch setupClock;
+  checkPeerInputs(volume, tf, options);
   mColorChannels = options.grey ? 1 : 3;
 
   mContext = vpCreateContext();
   if (mContext == nullptr) fail("VolPackPeer", "vpCreateContext failed (out of memory?)");
+  setVoxels(volume);
+  setTables(tf);
+  setModel(volume);
+  const sw::Stopwatch classifyClock;
+  check(vpClassifyVolume(mContext), "vpClassifyVolume");
+  mClassifyMs = classifyClock.elapsedMs();
 
+  int sizeX = 0, sizeY = 0, sizeZ = 0;
+  check(vpGeti(mContext, VP_VIEW_X_SIZE, &sizeX), "vpGeti(VP_VIEW_X_SIZE)");
+  check(vpGeti(mContext, VP_VIEW_Y_SIZE, &sizeY), "vpGeti(VP_VIEW_Y_SIZE)");
+  check(vpGeti(mContext, VP_VIEW_Z_SIZE, &sizeZ), "vpGeti(VP_VIEW_Z_SIZE)");
+  mClassifiedBytes = static_cast<int64_t>(sizeX) + sizeY + sizeZ;
+  mSetupMs = setupClock.elapsedMs();
+}
+
+// One 16-bit field per voxel holding the uint8 sample.
+void VolPackPeer::setVoxels(const volume::Volume& volume) {
+  const volume::Dims& dims = volume.dims();
   const int nx = static_cast<int>(dims.x), ny = static_cast<int>(dims.y),
             nz = static_cast<int>(dims.z);
   const uint8_t* samples = volume.samples<uint8_t>();
@@ -90,10 +121,14 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
   // classified volume) and as the single classification parameter.
   check(vpSetVoxelSize(mContext, kVoxelBytes, 1, 1, 1), "vpSetVoxelSize");
   check(vpSetVoxelField(mContext, 0, kVoxelBytes, 0, kFieldMax), "vpSetVoxelField");
-  check(vpSetRawVoxels(mContext, mVoxels.data(), static_cast<int>(rawBytes), kVoxelBytes,
+  check(vpSetRawVoxels(mContext, mVoxels.data(), static_cast<int>(rawVoxelBytes(dims)), kVoxelBytes,
                        kVoxelBytes * nx, kVoxelBytes * nx * ny),
         "vpSetRawVoxels");
+}
 
+// The TF as VolPack's opacity table and lookup shader, and the opacity thresholds.
+void VolPackPeer::setTables(const volume::TransferFunction& tf) {
+  const VolPackOptions& options = mOptions;
   mOpacityTable.resize(kTableEntries);
   mColorTable.resize(static_cast<size_t>(kTableEntries * mColorChannels));
   for (int x = 0; x < kTableEntries; ++x) {
@@ -116,7 +151,10 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
         "vpSetd(VP_MIN_VOXEL_OPACITY)");
   check(vpSetd(mContext, VP_MAX_RAY_OPACITY, options.maxRayOpacity), "vpSetd(VP_MAX_RAY_OPACITY)");
   check(vpEnable(mContext, VP_DEPTH_CUE, 0), "vpEnable(VP_DEPTH_CUE)");
+}
 
+void VolPackPeer::setModel(const volume::Volume& volume) {
+  const volume::Dims& dims = volume.dims();
   // worldFromObject: VolPack's object frame has voxel index i at (i - n/2) / N; the contract
   // has its centre at (i + 0.5 - n/2) * s / m.
   const double maxCount = static_cast<double>(std::max({dims.x, dims.y, dims.z}));
@@ -128,17 +166,6 @@ VolPackPeer::VolPackPeer(const volume::Volume& volume, const volume::TransferFun
   toVolPack(worldFromObject, model);
   check(vpCurrentMatrix(mContext, VP_MODEL), "vpCurrentMatrix(VP_MODEL)");
   check(vpSetMatrix(mContext, model), "vpSetMatrix(VP_MODEL)");
-
-  const sw::Stopwatch classifyClock;
-  check(vpClassifyVolume(mContext), "vpClassifyVolume");
-  mClassifyMs = classifyClock.elapsedMs();
-
-  int sizeX = 0, sizeY = 0, sizeZ = 0;
-  check(vpGeti(mContext, VP_VIEW_X_SIZE, &sizeX), "vpGeti(VP_VIEW_X_SIZE)");
-  check(vpGeti(mContext, VP_VIEW_Y_SIZE, &sizeY), "vpGeti(VP_VIEW_Y_SIZE)");
-  check(vpGeti(mContext, VP_VIEW_Z_SIZE, &sizeZ), "vpGeti(VP_VIEW_Z_SIZE)");
-  mClassifiedBytes = static_cast<int64_t>(sizeX) + sizeY + sizeZ;
-  mSetupMs = setupClock.elapsedMs();
 }
 
 VolPackPeer::~VolPackPeer() {
@@ -168,6 +195,26 @@ VolPackFrame VolPackPeer::render(const glm::dmat4& eyeFromWorld, int width, int 
     fail("VolPackPeer", "image size " + std::to_string(width) + "x" + std::to_string(height) +
                             " outside [1, " + std::to_string(kMaxImageEdge) + "] per edge");
   }
+  setImage(width, height);
+  setView(eyeFromWorld, width, height);
+  VolPackFrame frame;
+  const sw::Stopwatch renderClock;
+  const unsigned result = vpRenderClassifiedVolume(mContext);
+  frame.renderMs = renderClock.elapsedMs();
+  check(result, "vpRenderClassifiedVolume");
+
+  check(vpGeti(mContext, VP_VIEW_AXIS, &frame.principalAxis), "vpGeti(VP_VIEW_AXIS)");
+  check(vpGeti(mContext, VP_INTERMEDIATE_WIDTH, &frame.intermediateWidth),
+        "vpGeti(VP_INTERMEDIATE_WIDTH)");
+  check(vpGeti(mContext, VP_INTERMEDIATE_HEIGHT, &frame.intermediateHeight),
+        "vpGeti(VP_INTERMEDIATE_HEIGHT)");
+
+  frame.image = readImage(width, height);
+  return frame;
+}
+
+// VolPack's output buffer, kept while the size stays.
+void VolPackPeer::setImage(int width, int height) {
   const int bytesPerPixel = mColorChannels == 1 ? 2 : 4;
   if (width != mImageWidth || height != mImageHeight) {
     mPixels.assign(static_cast<size_t>(width) * static_cast<size_t>(height) *
@@ -179,7 +226,9 @@ VolPackFrame VolPackPeer::render(const glm::dmat4& eyeFromWorld, int width, int 
   check(vpSetImage(mContext, mPixels.data(), width, height, width * bytesPerPixel,
                    mColorChannels == 1 ? VP_LUMINANCEA : VP_RGBA),
         "vpSetImage");
+}
 
+void VolPackPeer::setView(const glm::dmat4& eyeFromWorld, int width, int height) {
   // The view: the caller's rigid eyeFromWorld without its depth translation (which cannot
   // change a parallel image), so that the volume stays within sqrt(3)/2 of eye z = 0.
   glm::dmat4 view = eyeFromWorld;
@@ -214,27 +263,19 @@ VolPackFrame VolPackPeer::render(const glm::dmat4& eyeFromWorld, int width, int 
   check(vpCurrentMatrix(mContext, VP_PROJECT), "vpCurrentMatrix(VP_PROJECT)");
   check(vpSetMatrix(mContext, projection), "vpSetMatrix(VP_PROJECT)");
   check(vpCurrentMatrix(mContext, VP_MODEL), "vpCurrentMatrix(VP_MODEL)");
+}
 
-  VolPackFrame frame;
-  const sw::Stopwatch renderClock;
-  const unsigned result = vpRenderClassifiedVolume(mContext);
-  frame.renderMs = renderClock.elapsedMs();
-  check(result, "vpRenderClassifiedVolume");
-
-  check(vpGeti(mContext, VP_VIEW_AXIS, &frame.principalAxis), "vpGeti(VP_VIEW_AXIS)");
-  check(vpGeti(mContext, VP_INTERMEDIATE_WIDTH, &frame.intermediateWidth),
-        "vpGeti(VP_INTERMEDIATE_WIDTH)");
-  check(vpGeti(mContext, VP_INTERMEDIATE_HEIGHT, &frame.intermediateHeight),
-        "vpGeti(VP_INTERMEDIATE_HEIGHT)");
-
-  frame.image = Image(width, height);
+// VolPack's image (rows from the bottom, 8-bit) as ours (row 0 at the top, 0..1).
+Image VolPackPeer::readImage(int width, int height) const {
+  const int bytesPerPixel = mColorChannels == 1 ? 2 : 4;
+  Image image(width, height);
   const size_t scanBytes = static_cast<size_t>(width) * static_cast<size_t>(bytesPerPixel);
   for (int row = 0; row < height; ++row) {
     const unsigned char* source = mPixels.data() + static_cast<size_t>(row) * scanBytes;
     const int y = height - 1 - row;
     for (int x = 0; x < width; ++x) {
       const unsigned char* p = source + static_cast<size_t>(x) * static_cast<size_t>(bytesPerPixel);
-      glm::vec4& out = frame.image.at(x, y);
+      glm::vec4& out = image.at(x, y);
       if (mColorChannels == 1) {
         const float grey = static_cast<float>(p[0]) / 255.0f;
         out = glm::vec4(grey, grey, grey, static_cast<float>(p[1]) / 255.0f);
@@ -245,7 +286,7 @@ VolPackFrame VolPackPeer::render(const glm::dmat4& eyeFromWorld, int width, int 
       }
     }
   }
-  return frame;
+  return image;
 }
 
 }  // namespace sw::bench

@@ -106,6 +106,14 @@ class VolPackPeer {
 
  private:
   void check(unsigned result, const char* call) const;
+  // The constructor's stages, in its order.
+  void setVoxels(const volume::Volume& volume);
+  void setTables(const volume::TransferFunction& tf);
+  void setModel(const volume::Volume& volume);
+  // render()'s stages.
+  void setImage(int width, int height);
+  void setView(const glm::dmat4& eyeFromWorld, int width, int height);
+  Image readImage(int width, int height) const;
 
   _vp_context* mContext = nullptr;
   VolPackOptions mOptions;

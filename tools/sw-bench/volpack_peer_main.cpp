@@ -17,12 +17,13 @@
 
 #include "bench_support.h"
 #include "cli_support.h"
+#include "common/render_flags.h"
+#include "common/volume_flags.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/parse.h"
 #include "core/stopwatch.h"
 #include "sw-bench/volpack_peer.h"
-#include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
 
 namespace {
@@ -30,9 +31,8 @@ namespace {
 using sw::tools::median;
 
 struct BenchSettings {
-  std::string volume = "synthetic:engine";
-  std::string tfSpec = "ramp";
-  std::string tfFile;
+  sw::tools::VolumeChoices volume;
+  sw::tools::RenderChoices render;  // the transfer function alone
   std::string size = "512x512";
   int frames = 90;
   double stepDeg = 2.0;
@@ -51,12 +51,10 @@ int run(const BenchSettings& settings) {
   }
 
   const sw::Stopwatch loadClock;
-  const sw::volume::TransferFunction tf =
-      settings.tfFile.empty() ? sw::volume::TransferFunction::parse(settings.tfSpec)
-                              : sw::volume::TransferFunction::fromFile(settings.tfFile);
-  sw::volume::LoadOptions loadOptions;
+  const sw::volume::TransferFunction& tf = settings.render.transferFunction;
+  sw::volume::LoadOptions loadOptions = settings.volume.load;
   loadOptions.progress = false;
-  const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume, loadOptions);
+  const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume.spec, loadOptions);
   const double loadMs = loadClock.elapsedMs();
 
   sw::bench::VolPackPeer peer(volume, tf, settings.peer);
@@ -122,11 +120,11 @@ int main(int argc, char** argv) {
   CLI::App app{
       "sw-volpack-bench: VolPack's vpRenderClassifiedVolume on a rotation about the "
       "vertical axis (parallel views, one thread); JSON on stdout."};
-  app.add_option("--volume", settings.volume,
-                 "PATH or synthetic:NAME[:NXxNYxNZ], uint8 only (default synthetic:engine)");
-  app.add_option("--tf", settings.tfSpec,
-                 "transfer function: ramp or v:r:g:b:a,... (default ramp)");
-  app.add_option("--tf-file", settings.tfFile, "transfer function file, one v:r:g:b:a per line");
+  // The volume must be uint8 (VolPack's classifier takes 8-bit samples).
+  sw::tools::VolumeFlags volumeFlags;
+  sw::tools::RenderFlags renderFlags;
+  volumeFlags.add(app, "synthetic:engine", false);
+  renderFlags.addTransferFunction(app);
   app.add_option("--size", settings.size, "image WxH (default 512x512)");
   app.add_option("--frames", settings.frames, "frames on the path (default 90)");
   app.add_option("--step-deg", settings.stepDeg, "degrees between frames (default 2)");
@@ -145,6 +143,8 @@ int main(int argc, char** argv) {
     return *status;
   settings.peer.roundOpacity = !truncateOpacity;
   try {
+    settings.volume = volumeFlags.resolve();
+    settings.render = renderFlags.resolve();
     return run(settings);
   } catch (const sw::Error& e) {
     std::fprintf(stderr, "sw-volpack-bench: %s\n", e.what());

@@ -71,6 +71,43 @@ void writeRaw(const volume::Volume& volume, const std::string& path) {
     fail(path, "could not write the whole volume (disk full?)");
 }
 
+// The script's command line: the volume file written for it, its geometry, the TF and the
+// benchmark path.
+std::vector<std::string> scriptArguments(const std::string& python, const std::string& script,
+                                         const std::string& raw, const volume::Volume& volume,
+                                         const volume::TransferFunction& tf,
+                                         const VtkPeerOptions& options) {
+  const glm::dvec3 s = volume.spacing();
+  const volume::Dims& d = volume.dims();
+  return {python,
+          script,
+          "--serve",
+          "--volume",
+          raw,
+          "--dims",
+          std::to_string(d.x) + "," + std::to_string(d.y) + "," + std::to_string(d.z),
+          "--spacing",
+          triple(s.x, s.y, s.z),
+          "--type",
+          volume::sampleTypeName(volume.type()),
+          "--scalar-range",
+          scalarRange(volume),
+          "--tf",
+          tf.text(),
+          "--size",
+          std::to_string(options.width) + "x" + std::to_string(options.height),
+          "--fovy",
+          std::to_string(options.fovyDeg),
+          "--distance",
+          std::to_string(options.distance),
+          "--step-deg",
+          std::to_string(options.stepDeg),
+          "--threads",
+          std::to_string(options.threads),
+          "--sample-distance-voxels",
+          std::to_string(options.sampleDistanceVoxels)};
+}
+
 }  // namespace
 
 std::unique_ptr<VtkPeer> VtkPeer::start(const volume::Volume& volume,
@@ -106,36 +143,8 @@ std::unique_ptr<VtkPeer> VtkPeer::start(const volume::Volume& volume,
     writeRaw(volume, raw);
     peer->mX = std::make_unique<XvfbServer>(options.width, options.height,
                                             peer->mFolder->file("xvfb.log"), 15.0);
-    const glm::dvec3 s = volume.spacing();
-    const volume::Dims& d = volume.dims();
     ChildOptions child;
-    child.argv = {*python,
-                  script,
-                  "--serve",
-                  "--volume",
-                  raw,
-                  "--dims",
-                  std::to_string(d.x) + "," + std::to_string(d.y) + "," + std::to_string(d.z),
-                  "--spacing",
-                  triple(s.x, s.y, s.z),
-                  "--type",
-                  volume::sampleTypeName(volume.type()),
-                  "--scalar-range",
-                  scalarRange(volume),
-                  "--tf",
-                  tf.text(),
-                  "--size",
-                  std::to_string(options.width) + "x" + std::to_string(options.height),
-                  "--fovy",
-                  std::to_string(options.fovyDeg),
-                  "--distance",
-                  std::to_string(options.distance),
-                  "--step-deg",
-                  std::to_string(options.stepDeg),
-                  "--threads",
-                  std::to_string(options.threads),
-                  "--sample-distance-voxels",
-                  std::to_string(options.sampleDistanceVoxels)};
+    child.argv = scriptArguments(*python, script, raw, volume, tf, options);
     child.env = {"DISPLAY=" + peer->mX->display()};
     child.pipeStdin = true;
     child.pipeStdout = true;

@@ -29,6 +29,9 @@
 
 #include "bench_support.h"
 #include "cli_support.h"
+#include "common/flag_grammar.h"
+#include "common/render_flags.h"
+#include "common/volume_flags.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
@@ -40,7 +43,6 @@
 #include "net/compositor_client.h"
 #include "net/local_launch.h"
 #include "net/session_token.h"
-#include "volume/transfer_function.h"
 #include "volume/volume_description.h"
 #include "volume/volume_loader.h"
 
@@ -50,8 +52,8 @@ namespace swc = sw::compositor;
 namespace swn = sw::net;
 
 struct Settings {
-  std::string volume = "synthetic:engine";
-  std::string tf = "ramp";
+  sw::tools::VolumeChoices volume;
+  sw::tools::RenderChoices render;  // tf, quality, codec and format
   std::vector<int> ranks{1, 2, 3, 4};
   std::vector<std::string> partitions{"equal", "cost"};
   int frames = 90;
@@ -59,9 +61,6 @@ struct Settings {
   double distance = 2.8;
   double fovyDeg = 30.0;
   int size = 512;
-  double quality = 4.0;  // engine 256^3-class volumes: a ~1024x1024 intermediate image
-  std::string codec = "rle-window";
-  std::string format = "float32";
   bool encodeOnRanks = true;
   int pipeline = 1;
   std::string mca;
@@ -114,11 +113,7 @@ struct Group {
 };
 
 void setParameters(Group& g, const Settings& s, swc::PartitionMode partition) {
-  swn::RenderParameters p;
-  p.transferFunction = sw::volume::TransferFunction::parse(s.tf).text();
-  p.quality = s.quality;
-  p.codec = *swn::parseCodec(s.codec);
-  p.pixelFormat = *swn::parsePixelFormat(s.format);
+  swn::RenderParameters p = s.render.renderParameters();
   p.partition = partition;
   p.encodeOnRanks = s.encodeOnRanks;
   p.pipelineDepth = s.pipeline;
@@ -167,8 +162,7 @@ void runRotation(std::vector<Group>& groups, const Settings& s,
   std::unique_ptr<swc::ShearWarpRenderer> serial;
   swc::FrameBuffers serialBuffers;
   if (serialVolume)
-    serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume,
-                                                      sw::volume::TransferFunction::parse(s.tf));
+    serial = std::make_unique<swc::ShearWarpRenderer>(*serialVolume, s.render.transferFunction);
   sw::Image screen(s.size, s.size);
   const int total = s.frames + 1;
   std::vector<int> sent(groups.size(), 0);
@@ -195,7 +189,7 @@ void runRotation(std::vector<Group>& groups, const Settings& s,
       if (serial) {
         swc::FrameSettings fs;
         fs.width = fs.height = s.size;
-        fs.quality = s.quality;
+        fs.quality = s.render.quality;
         swc::renderFrame(*serial, rotationCamera(s, f), fs, serialBuffers);
         bool same = serialBuffers.intermediate.size() == g.frame.images.size();
         for (size_t i = 0; same && i < g.frame.images.size(); ++i)
@@ -221,13 +215,18 @@ void printRow(const std::string& label, const Series& s) {
               median(s.decode), median(s.warp), median(s.frame), median(s.bytes) / 1024.0);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Parsed and checked settings; nullopt with `exit` set after --help or a bad flag.
+std::optional<Settings> parseSettings(int argc, char** argv, int& exit) {
   CLI::App app{"sw-compositor-bench: per-stage times of the MPI compositor on the paper's path"};
   Settings s;
-  app.add_option("--volume", s.volume, "volume file or synthetic:NAME (default synthetic:engine)");
-  app.add_option("--tf", s.tf, "transfer function (default ramp)");
+  sw::tools::VolumeFlags volumeFlags;
+  // Quality 4: a ~1024^2 intermediate image for the engine's 256^3-class volumes.
+  sw::tools::RenderFlags renderFlags({.quality = 4.0});
+  volumeFlags.add(app, "synthetic:engine", false);
+  renderFlags.addTransferFunction(app);
+  renderFlags.addQuality(app);
+  renderFlags.addCodec(app);
+  std::string encode = "ranks";
   app.add_option("--ranks", s.ranks, "rank counts to run (default 1,2,3,4)")->delimiter(',');
   app.add_option("--partition", s.partitions, "equal and/or cost (default both)")->delimiter(',');
   app.add_option("--frames", s.frames, "frames of the rotation (default 90)")
@@ -235,13 +234,8 @@ int main(int argc, char** argv) {
   app.add_option("--step", s.stepDeg, "degrees between frames (default 2)");
   app.add_option("--size", s.size, "screen pixels, square (default 512)")
       ->check(CLI::Range(1, 16384));
-  app.add_option("--quality", s.quality,
-                 "intermediate pixels per voxel (default 4: ~1024^2 for a 256^3 volume)")
-      ->check(CLI::Range(0.01, 16.0));
-  app.add_option("--codec", s.codec, "raw, rle-image, rle-window, lz4-window, zstd-window");
-  app.add_option("--format", s.format, "float32 or float16");
-  app.add_option("--encode", s.encodeOnRanks,
-                 "true: each rank encodes its section; false: the root encodes");
+  app.add_option("--encode", encode,
+                 "ranks: each rank encodes its section (default); root: the root encodes");
   app.add_option("--pipeline", s.pipeline, "frame requests in flight (default 1)")
       ->check(CLI::Range(1, 8));
   app.add_option("--mca", s.mca, "extra mpirun MCA pair, e.g. 'btl tcp,self'");
@@ -252,139 +246,185 @@ int main(int argc, char** argv) {
   app.add_flag("--check", s.check, "compare every frame with the single-process renderer");
   app.add_option("--out-dir", s.outDir, "write every warped frame as PNG here");
   app.add_option("--json", s.json, "write the results as JSON");
-  if (const std::optional<int> exit =
-          sw::tools::parseOrExit(app, argc, argv, "sw-compositor-bench"))
-    return *exit;
+  if (const std::optional<int> status =
+          sw::tools::parseOrExit(app, argc, argv, "sw-compositor-bench")) {
+    exit = *status;
+    return std::nullopt;
+  }
+  s.volume = volumeFlags.resolve();
+  s.render = renderFlags.resolve();
+  s.encodeOnRanks = sw::tools::oneOf(encode, "--encode", {"ranks", "root"}) == 0;
+  for (const std::string& p : s.partitions) sw::tools::parsePartition(p, "--partition");
+  if (!s.mca.empty() && sw::split(s.mca, ' ').size() != 2)
+    sw::fail("--mca", "expected 'NAME VALUE', got '" + s.mca + "'");
+  return s;
+}
+
+void printHeader(const Settings& s) {
+  const sw::volume::VolumeDescription description =
+      sw::volume::describeVolume(s.volume.spec, s.volume.load);
+  std::printf(
+      "volume %s %s, %d frames of %.1f deg, %dx%d screen, q %.2f, codec %s %s, encode on %s, "
+      "pipeline %d\n",
+      s.volume.spec.c_str(), sw::volume::dimsText(description.dims).c_str(), s.frames, s.stepDeg,
+      s.size, s.size, s.render.quality, swn::codecName(s.render.codec),
+      swn::pixelFormatName(s.render.pixelFormat), s.encodeOnRanks ? "ranks" : "root", s.pipeline);
+  std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition", "comp.max",
+              "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode", "warp",
+              "frame", "KiB");
+}
+
+// One group per rank count, each started here through mpirun, or one group started by hand
+// (--listen). `tokenFile` is where the printed command reads the token.
+std::vector<Group> startGroups(const Settings& s, const swn::SessionToken& token,
+                               std::vector<std::unique_ptr<swn::TcpListener>>& listeners,
+                               std::string& tokenFile) {
+  std::vector<Group> groups;
+  const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
+  for (int ranks : rankCounts) {
+    listeners.push_back(
+        std::make_unique<swn::TcpListener>(std::max(0, s.listenPort), s.listenAddress));
+    Group g;
+    g.ranks = ranks;
+    if (s.listenPort < 0) {
+      std::vector<std::string> mpirun{"-np", std::to_string(ranks)};
+      if (!s.mca.empty()) {
+        const std::vector<std::string_view> pair = sw::split(s.mca, ' ');
+        mpirun.insert(mpirun.end(), {"--mca", std::string(pair[0]), std::string(pair[1])});
+      }
+      const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + "-" +
+                              std::to_string(ranks) + ".log";
+      g.job = std::make_unique<swn::MpiJob>(
+          mpirun, swn::compositorProgram(),
+          std::vector<std::string>{"--connect",
+                                   "127.0.0.1:" + std::to_string(listeners.back()->port())},
+          token.text(), log);
+    } else {
+      tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
+      token.writeFile(tokenFile);
+      std::printf(
+          "waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
+          "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
+          listeners.back()->port(), tokenFile.c_str(), listeners.back()->port());
+      std::fflush(stdout);
+    }
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
+void connectGroups(std::vector<Group>& groups, const Settings& s, const swn::SessionToken& token,
+                   std::vector<std::unique_ptr<swn::TcpListener>>& listeners,
+                   const std::string& tokenFile) {
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    swn::ConnectionOptions options;
+    options.handshakeTimeoutMs = s.listenPort >= 0 ? 600000 : 60000;
+    groups[gi].link = std::make_unique<swn::CompositorConnection>(
+        swn::CompositorConnection::accept(*listeners[gi], token, options));
+    groups[gi].ranks = groups[gi].link->group().groupSize;
+  }
+  // Connected: the token has done its work and leaves no file behind.
+  if (!tokenFile.empty()) std::filesystem::remove(tokenFile);
+}
+
+// The rotation with one partition mode on every group; one row per group, printed and added
+// to `results` with the speed-ups over the one-rank group.
+void runPartition(std::vector<Group>& groups, const Settings& s,
+                  const sw::volume::Volume* serialVolume, const std::string& name,
+                  const std::vector<double>& uploadMs, nlohmann::json& results) {
+  const swc::PartitionMode mode = sw::tools::parsePartition(name, "--partition");
+  for (Group& g : groups) setParameters(g, s, mode);
+  runRotation(groups, s, serialVolume, name);
+  std::optional<double> oneRank;
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const Group& g = groups[gi];
+    printRow(std::to_string(g.ranks) + "/" + name, g.series);
+    if (s.check)
+      std::printf("%-16s %d of %d frames differ from the single-process image\n", "",
+                  g.series.mismatches, s.frames + 1);
+    nlohmann::json row = summary(g.series);
+    row["ranks"] = g.ranks;
+    row["partition"] = name;
+    row["upload_ms"] = uploadMs[gi];
+    if (g.ranks == 1) oneRank = median(g.series.compositeMax);
+    if (oneRank && median(g.series.compositeMax) > 0.0) {
+      row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
+      // The same over the whole run: total time of the slowest rank, frame by frame.
+      double one = 0.0;
+      for (const nlohmann::json& r : results)
+        if (r["ranks"] == 1 && r["partition"] == name) one = r["composite_total_ms"].get<double>();
+      if (g.ranks == 1) one = g.series.sumMax;
+      row["composite_speedup_run"] = g.series.sumMax > 0.0 ? one / g.series.sumMax : 0.0;
+    }
+    row["composite_total_ms"] = g.series.sumMax;
+    results.push_back(row);
+  }
+}
+
+void printSpeedups(const nlohmann::json& results) {
+  std::printf("\n");
+  for (const nlohmann::json& row : results)
+    if (row.contains("composite_speedup"))
+      std::printf(
+          "%d ranks %-5s composite speed-up over 1 rank %.2fx median (%.2fx over the run), "
+          "imbalance median %.3f (run %.3f, worst frame %.3f)\n",
+          row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
+          row["composite_speedup"].get<double>(), row["composite_speedup_run"].get<double>(),
+          row["imbalance_median"].get<double>(), row["imbalance_run"].get<double>(),
+          row["imbalance_max"].get<double>());
+}
+
+void writeJson(const Settings& s, const nlohmann::json& results) {
+  const nlohmann::json out = {{"volume", s.volume.spec},
+                              {"frames", s.frames},
+                              {"size", s.size},
+                              {"quality", s.render.quality},
+                              {"codec", swn::codecName(s.render.codec)},
+                              {"format", swn::pixelFormatName(s.render.pixelFormat)},
+                              {"encode_on_ranks", s.encodeOnRanks},
+                              {"pipeline", s.pipeline},
+                              {"results", results}};
+  sw::writeFileAtomically(s.json,
+                          [&](std::FILE* f) { std::fputs((out.dump(2) + "\n").c_str(), f); });
+}
+
+int run(const Settings& s) {
+  std::optional<sw::volume::Volume> serialVolume;
+  if (s.check) serialVolume = sw::volume::loadVolume(s.volume.spec, s.volume.load);
+  printHeader(s);
+  const swn::SessionToken token = swn::SessionToken::generate();
+  std::vector<std::unique_ptr<swn::TcpListener>> listeners;
+  std::string tokenFile;
+  std::vector<Group> groups = startGroups(s, token, listeners, tokenFile);
+  connectGroups(groups, s, token, listeners, tokenFile);
+  std::vector<double> uploadMs;
+  for (Group& g : groups) {
+    const sw::Stopwatch uploadClock;
+    g.link->uploadVolume(s.volume.spec, s.volume.load);
+    uploadMs.push_back(uploadClock.elapsedMs());
+  }
+  nlohmann::json results = nlohmann::json::array();
+  for (const std::string& name : s.partitions)
+    runPartition(groups, s, serialVolume ? &*serialVolume : nullptr, name, uploadMs, results);
+  for (Group& g : groups) g.link->close();
+  for (Group& g : groups)
+    if (g.job && !g.job->wait(30000))
+      std::fprintf(stderr, "a compositor job did not exit; killed\n");
+  printSpeedups(results);
+  if (!s.json.empty()) writeJson(s, results);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
   try {
-    if (!swn::parseCodec(s.codec)) sw::fail("--codec", "unknown codec '" + s.codec + "'");
-    if (!swn::parsePixelFormat(s.format))
-      sw::fail("--format", "unknown pixel format '" + s.format + "'");
-    for (const std::string& p : s.partitions)
-      if (p != "equal" && p != "cost") sw::fail("--partition", "'" + p + "' is not equal or cost");
-    std::optional<sw::volume::Volume> serialVolume;
-    if (s.check) serialVolume = sw::volume::loadVolume(s.volume, {});
-    const sw::volume::VolumeDescription description = sw::volume::describeVolume(s.volume, {});
-    std::printf(
-        "volume %s %s, %d frames of %.1f deg, %dx%d screen, q %.2f, codec %s %s, encode on %s, "
-        "pipeline %d\n",
-        s.volume.c_str(), sw::volume::dimsText(description.dims).c_str(), s.frames, s.stepDeg,
-        s.size, s.size, s.quality, s.codec.c_str(), s.format.c_str(),
-        s.encodeOnRanks ? "ranks" : "root", s.pipeline);
-    std::printf("%-16s %8s %8s %6s %7s %7s %7s %8s %7s %7s %8s %9s\n", "ranks/partition",
-                "comp.max", "comp.avg", "imbal", "wait", "gather", "encode", "transfer", "decode",
-                "warp", "frame", "KiB");
-    nlohmann::json results = nlohmann::json::array();
-    const sw::net::SessionToken token = swn::SessionToken::generate();
-    std::vector<Group> groups;
-    std::vector<std::unique_ptr<swn::TcpListener>> listeners;
-    std::string tokenFile;
-    const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
-    for (int ranks : rankCounts) {
-      listeners.push_back(
-          std::make_unique<swn::TcpListener>(std::max(0, s.listenPort), s.listenAddress));
-      Group g;
-      g.ranks = ranks;
-      if (s.listenPort < 0) {
-        std::vector<std::string> mpirun{"-np", std::to_string(ranks)};
-        if (!s.mca.empty()) {
-          const std::vector<std::string_view> pair = sw::split(s.mca, ' ');
-          if (pair.size() != 2) sw::fail("--mca", "expected 'NAME VALUE'");
-          mpirun.insert(mpirun.end(), {"--mca", std::string(pair[0]), std::string(pair[1])});
-        }
-        const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + "-" +
-                                std::to_string(ranks) + ".log";
-        g.job = std::make_unique<swn::MpiJob>(
-            mpirun, swn::compositorProgram(),
-            std::vector<std::string>{"--connect",
-                                     "127.0.0.1:" + std::to_string(listeners.back()->port())},
-            token.text(), log);
-      } else {
-        tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
-        token.writeFile(tokenFile);
-        std::printf(
-            "waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
-            "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
-            listeners.back()->port(), tokenFile.c_str(), listeners.back()->port());
-        std::fflush(stdout);
-      }
-      groups.push_back(std::move(g));
-    }
-    for (size_t gi = 0; gi < groups.size(); ++gi) {
-      swn::ConnectionOptions options;
-      options.handshakeTimeoutMs = s.listenPort >= 0 ? 600000 : 60000;
-      groups[gi].link = std::make_unique<swn::CompositorConnection>(
-          swn::CompositorConnection::accept(*listeners[gi], token, options));
-      groups[gi].ranks = groups[gi].link->group().groupSize;
-    }
-    // Connected: the token has done its work and leaves no file behind.
-    if (!tokenFile.empty()) std::filesystem::remove(tokenFile);
-    std::vector<double> uploadMs;
-    for (Group& g : groups) {
-      const sw::Stopwatch uploadClock;
-      g.link->uploadVolume(s.volume, {});
-      uploadMs.push_back(uploadClock.elapsedMs());
-    }
-    for (const std::string& name : s.partitions) {
-      const swc::PartitionMode mode =
-          name == "cost" ? swc::PartitionMode::kCost : swc::PartitionMode::kEqual;
-      for (Group& g : groups) setParameters(g, s, mode);
-      runRotation(groups, s, serialVolume ? &*serialVolume : nullptr, name);
-      std::optional<double> oneRank;
-      for (size_t gi = 0; gi < groups.size(); ++gi) {
-        const Group& g = groups[gi];
-        printRow(std::to_string(g.ranks) + "/" + name, g.series);
-        if (s.check)
-          std::printf("%-16s %d of %d frames differ from the single-process image\n", "",
-                      g.series.mismatches, s.frames + 1);
-        nlohmann::json row = summary(g.series);
-        row["ranks"] = g.ranks;
-        row["partition"] = name;
-        row["upload_ms"] = uploadMs[gi];
-        if (g.ranks == 1) oneRank = median(g.series.compositeMax);
-        if (oneRank && median(g.series.compositeMax) > 0.0) {
-          row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
-          // The same over the whole run: total time of the slowest rank, frame by frame.
-          double one = 0.0;
-          for (const nlohmann::json& r : results)
-            if (r["ranks"] == 1 && r["partition"] == name)
-              one = r["composite_total_ms"].get<double>();
-          if (g.ranks == 1) one = g.series.sumMax;
-          row["composite_speedup_run"] = g.series.sumMax > 0.0 ? one / g.series.sumMax : 0.0;
-        }
-        row["composite_total_ms"] = g.series.sumMax;
-        results.push_back(row);
-      }
-    }
-    for (Group& g : groups) g.link->close();
-    for (Group& g : groups)
-      if (g.job && !g.job->wait(30000))
-        std::fprintf(stderr, "a compositor job did not exit; killed\n");
-    std::printf("\n");
-    for (const nlohmann::json& row : results)
-      if (row.contains("composite_speedup"))
-        std::printf(
-            "%d ranks %-5s composite speed-up over 1 rank %.2fx median (%.2fx over the run), "
-            "imbalance median %.3f (run %.3f, worst frame %.3f)\n",
-            row["ranks"].get<int>(), row["partition"].get<std::string>().c_str(),
-            row["composite_speedup"].get<double>(), row["composite_speedup_run"].get<double>(),
-            row["imbalance_median"].get<double>(), row["imbalance_run"].get<double>(),
-            row["imbalance_max"].get<double>());
-    if (!s.json.empty()) {
-      nlohmann::json out = {{"volume", s.volume},
-                            {"frames", s.frames},
-                            {"size", s.size},
-                            {"quality", s.quality},
-                            {"codec", s.codec},
-                            {"format", s.format},
-                            {"encode_on_ranks", s.encodeOnRanks},
-                            {"pipeline", s.pipeline},
-                            {"results", results}};
-      sw::writeFileAtomically(s.json,
-                              [&](std::FILE* f) { std::fputs((out.dump(2) + "\n").c_str(), f); });
-    }
+    int exit = 0;
+    const std::optional<Settings> settings = parseSettings(argc, argv, exit);
+    if (!settings) return exit;
+    return run(*settings);
   } catch (const sw::Error& e) {
     std::fprintf(stderr, "sw-compositor-bench: %s\n", e.what());
     return 1;
   }
-  return 0;
 }

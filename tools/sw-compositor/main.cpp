@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "common/volume_flags.h"
 #include "compositor/mpi_communicator.h"
 #include "core/error.h"
 #include "core/parse.h"
@@ -26,18 +27,34 @@
 #include "net/session_token.h"
 #include "net/socket.h"
 #include "sw-compositor/group_layout.h"
-#include "volume/memory_budget.h"
 
 namespace {
 
 constexpr const char* kProgram = "sw-compositor";
 
+// Only the main thread calls MPI (the root's reply thread writes to its socket alone).
+constexpr int kRequiredThreadLevel = MPI_THREAD_FUNNELED;
+
 struct Options {
   std::string connect;
   std::string listen;
-  double memoryBudgetGib = 0.0;
   int timeoutMs = 30000;
 };
+
+const char* threadLevelName(int level) {
+  switch (level) {
+    case MPI_THREAD_SINGLE:
+      return "MPI_THREAD_SINGLE";
+    case MPI_THREAD_FUNNELED:
+      return "MPI_THREAD_FUNNELED";
+    case MPI_THREAD_SERIALIZED:
+      return "MPI_THREAD_SERIALIZED";
+    case MPI_THREAD_MULTIPLE:
+      return "MPI_THREAD_MULTIPLE";
+    default:
+      return "an unknown thread level";
+  }
+}
 
 std::vector<sw::net::Endpoint> endpointsOf(const std::string& list, const std::string& flag,
                                            bool listening) {
@@ -53,9 +70,11 @@ std::vector<sw::net::Endpoint> endpointsOf(const std::string& list, const std::s
   return endpoints;
 }
 
+// Shown to the display in the handshake, for its messages; a host without a name says so
+// rather than failing the job.
 std::string hostName() {
   char name[256] = {};
-  ::gethostname(name, sizeof name - 1);
+  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "unnamed-host";
   return name;
 }
 
@@ -96,45 +115,75 @@ sw::net::TcpSocket openPipe(const Options& options, const sw::net::Endpoint& end
   std::abort();  // not reached: abort() ends the job
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Parses the command line, the same on every rank, before MPI starts: nullopt after --help
+// or a bad flag, with `exit` the status each rank exits with.
+std::optional<Options> parseOptions(int argc, char** argv,
+                                    std::vector<sw::net::Endpoint>& endpoints,
+                                    sw::net::ServerOptions& server, int& exit) {
   CLI::App app{"sw-compositor: parallel shear-warp compositing over MPI, one group per pipe"};
   Options options;
+  sw::tools::VolumeFlags volumeFlags;
   app.add_option("--connect", options.connect,
                  "HOST:PORT[,HOST:PORT...]: the pipes to dial, one group of ranks each");
   app.add_option("--listen", options.listen,
                  "[ADDR:]PORT[,...]: wait for the pipes to dial instead (loopback unless ADDR)");
-  app.add_option("--memory-budget", options.memoryBudgetGib,
-                 "largest volume per rank, GiB (default 3/4 of RAM)")
-      ->check(CLI::PositiveNumber);
+  volumeFlags.addMemoryBudget(app, "largest volume per rank, GiB (default 3/4 of RAM)");
   app.add_option("--timeout-ms", options.timeoutMs, "handshake and message timeout")
       ->check(CLI::Range(100, 3600000));
-  // Parse errors are the same on every rank: each exits without starting MPI.
-  if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
-    return *exit;
-  if (options.connect.empty() == options.listen.empty()) {
-    std::fprintf(stderr, "%s: give exactly one of --connect and --listen (see --help)\n", kProgram);
-    return 1;
+  if (const std::optional<int> status = sw::tools::parseOrExit(app, argc, argv, kProgram)) {
+    exit = *status;
+    return std::nullopt;
   }
-  std::vector<sw::net::Endpoint> endpoints;
-  sw::net::ServerOptions server;
+  exit = 1;
   try {
+    if (options.connect.empty() == options.listen.empty())
+      sw::fail("--connect", "give exactly one of --connect and --listen (see --help)");
     endpoints = options.listen.empty() ? endpointsOf(options.connect, "--connect", false)
                                        : endpointsOf(options.listen, "--listen", true);
-    if (options.memoryBudgetGib > 0.0)
-      server.memoryBudgetBytes = static_cast<uint64_t>(options.memoryBudgetGib * 1073741824.0);
+    const sw::tools::VolumeChoices volume = volumeFlags.resolve();
+    if (volume.memoryBudgetGiven) server.memoryBudgetBytes = volume.load.memoryBudgetBytes;
   } catch (const sw::Error& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return 1;
+    return std::nullopt;
   }
   server.messageTimeoutMs = options.timeoutMs;
+  return options;
+}
 
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+// MPI_Init_thread, and the thread level it gave checked against the one the server needs: a
+// library built without thread support fails here, with what it gave, and not in a frame.
+bool startMpi(int& argc, char**& argv) {
+  int provided = MPI_THREAD_SINGLE;
+  const int code = MPI_Init_thread(&argc, &argv, kRequiredThreadLevel, &provided);
+  if (code != MPI_SUCCESS) {
+    std::fprintf(stderr, "%s: MPI_Init_thread failed with error %d\n", kProgram, code);
+    return false;
+  }
+  if (provided >= kRequiredThreadLevel) return true;
+  int worldRank = 0;
+  sw::compositor::checkMpi(MPI_Comm_rank(MPI_COMM_WORLD, &worldRank), "MPI_Comm_rank");
+  if (worldRank == 0)
+    std::fprintf(stderr,
+                 "%s: MPI_Init_thread: %s required, the MPI library provides %s (use an MPI "
+                 "built with thread support)\n",
+                 kProgram, threadLevelName(kRequiredThreadLevel), threadLevelName(provided));
+  MPI_Finalize();
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<sw::net::Endpoint> endpoints;
+  sw::net::ServerOptions server;
+  int exit = 0;
+  // Parse errors are the same on every rank: each exits without starting MPI.
+  const std::optional<Options> options = parseOptions(argc, argv, endpoints, server, exit);
+  if (!options) return exit;
+  if (!startMpi(argc, argv)) return 1;
   int worldRank = 0, worldSize = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &worldRank);
-  MPI_Comm_size(MPI_COMM_WORLD, &worldSize);
+  sw::compositor::checkMpi(MPI_Comm_rank(MPI_COMM_WORLD, &worldRank), "MPI_Comm_rank");
+  sw::compositor::checkMpi(MPI_Comm_size(MPI_COMM_WORLD, &worldSize), "MPI_Comm_size");
   const int groups = static_cast<int>(endpoints.size());
   if (groups > worldSize) {
     if (worldRank == 0)
@@ -153,10 +202,10 @@ int main(int argc, char** argv) {
     server.name = std::string(kProgram) + " group " + std::to_string(slot.group);
     std::optional<sw::net::TcpSocket> socket;
     if (group.rank() == 0)
-      socket = openPipe(options, endpoints[static_cast<size_t>(slot.group)], slot, groups, group);
+      socket = openPipe(*options, endpoints[static_cast<size_t>(slot.group)], slot, groups, group);
     status = sw::net::serveGroup(group, socket ? &*socket : nullptr, server);
   }
-  MPI_Comm_free(&groupComm);
+  sw::compositor::checkMpi(MPI_Comm_free(&groupComm), "MPI_Comm_free");
   MPI_Finalize();
   return status;
 }

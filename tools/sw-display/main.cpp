@@ -29,6 +29,9 @@
 
 #include "bench_support.h"
 #include "cli_support.h"
+#include "common/flag_grammar.h"
+#include "common/render_flags.h"
+#include "common/volume_flags.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -46,7 +49,6 @@
 #include "stereo/off_axis_camera.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
-#include "volume/transfer_function.h"
 #include "volume/volume_description.h"
 
 namespace {
@@ -62,23 +64,15 @@ struct Options {
   std::string config;
   bool check = false;
   bool json = false;
-  std::string volume;
-  int frames = 0;  // 0: the path's own length
+  sw::tools::VolumeChoices volume;  // spec empty: none given
+  sw::tools::RenderChoices render;  // the shared rendering flags (tools/common/render_flags.h)
+  int frames = 0;                   // 0: the path's own length
   std::string path;
   int ranksPerPipe = 1;
   std::string pipeSize;
   std::string out;
+  bool pngAlpha = false;  // PNGs keep alpha = accumulated opacity (for comparisons)
   std::string launch;
-  std::string tf = "ramp";
-  std::string tfFile;
-  double quality = 1.0;
-  std::string interp = "bilinear";
-  double earlyTermination = 0.99;
-  bool opacityCorrection = true;
-  std::string background = "0,0,0";
-  std::string codec = "rle-window";
-  std::string format = "float32";
-  std::string partition = "cost";
   std::string warp = "auto";
   std::string listenAddress = "127.0.0.1";
   int port = 0;
@@ -95,9 +89,10 @@ std::string frameFolder(int frame) {
 
 // The box of voxel centres in the world frame of docs/rendering-contract.md (half extents): what
 // culling tests against. Without a volume, the unit cube (the largest any volume can be).
-glm::dvec3 halfDomainOf(const std::string& spec) {
-  if (spec.empty()) return glm::dvec3(0.5);
-  const sw::volume::VolumeDescription volume = sw::volume::describeVolume(spec, {});
+glm::dvec3 halfDomainOf(const sw::tools::VolumeChoices& choices) {
+  if (choices.spec.empty()) return glm::dvec3(0.5);
+  const sw::volume::VolumeDescription volume =
+      sw::volume::describeVolume(choices.spec, choices.load);
   const glm::dvec3 extent =
       glm::dvec3(volume.dims.x, volume.dims.y, volume.dims.z) * volume.spacing;
   const double longest = std::max({extent.x, extent.y, extent.z});
@@ -166,40 +161,25 @@ sws::HeadPath pathFor(const sws::DisplayConfig& config, const Options& o) {
 
 using sw::tools::median;
 
-int runDisplay(sws::DisplayConfig config, const Options& o) {
-  // Everything that can be wrong with the flags is checked before any process starts.
+// What the run needs, from flags checked before any process starts.
+struct Plan {
   swn::RenderParameters parameters;
-  parameters.transferFunction =
-      (o.tfFile.empty() ? sw::volume::TransferFunction::parse(o.tf)
-                        : sw::volume::TransferFunction::fromFile(o.tfFile))
-          .text();
-  if (!(o.quality > 0.0 && o.quality <= 16.0)) sw::fail("--quality", "must be in (0, 16]");
-  parameters.quality = o.quality;
-  if (o.interp != "bilinear" && o.interp != "nearest") sw::fail("--interp", "bilinear or nearest");
-  parameters.interpolation = o.interp == "nearest" ? sw::compositor::Interpolation::kNearest
-                                                   : sw::compositor::Interpolation::kBilinear;
-  if (!(o.earlyTermination > 0.0 && o.earlyTermination <= 1.0))
-    sw::fail("--early-termination", "must be in (0, 1]");
-  parameters.earlyTermination = o.earlyTermination;
-  parameters.opacityCorrection = o.opacityCorrection;
-  const auto codec = swn::parseCodec(o.codec);
-  if (!codec) sw::fail("--codec", "unknown codec '" + o.codec + "'");
-  parameters.codec = *codec;
-  const auto format = swn::parsePixelFormat(o.format);
-  if (!format) sw::fail("--format", "unknown pixel format '" + o.format + "'");
-  parameters.pixelFormat = *format;
-  if (o.partition != "equal" && o.partition != "cost") sw::fail("--partition", "equal or cost");
-  parameters.partition = o.partition == "cost" ? sw::compositor::PartitionMode::kCost
-                                               : sw::compositor::PartitionMode::kEqual;
-  glm::dvec3 background = sw::parseVec3(o.background, "--background");
-  for (int c = 0; c < 3; ++c)
-    if (!(background[c] >= 0.0 && background[c] <= 1.0))
-      sw::fail("--background", "each channel in [0, 1]");
-  const swp::WarpBackend backend = o.warp == "gl"    ? swp::WarpBackend::kGl
-                                   : o.warp == "cpu" ? swp::WarpBackend::kCpu
-                                                     : swp::WarpBackend::kAuto;
-  if (o.warp != "gl" && o.warp != "cpu" && o.warp != "auto") sw::fail("--warp", "auto, gl or cpu");
-  if (!o.launch.empty() && o.launch != "local") sw::fail("--launch", "only 'local' is known");
+  swp::WarpBackend backend = swp::WarpBackend::kAuto;
+  sws::HeadPath path;
+  int frames = 1;
+  sw::volume::VolumeDescription volume;
+  glm::dvec3 halfDomain{0.5};
+};
+
+// Everything that can be wrong with the flags is checked here, before any process starts.
+Plan planRun(sws::DisplayConfig& config, const Options& o) {
+  Plan plan;
+  plan.parameters = o.render.renderParameters();
+  const size_t warp = sw::tools::oneOf(o.warp, "--warp", {"auto", "gl", "cpu"});
+  plan.backend = warp == 1   ? swp::WarpBackend::kGl
+                 : warp == 2 ? swp::WarpBackend::kCpu
+                             : swp::WarpBackend::kAuto;
+  if (!o.launch.empty()) sw::tools::oneOf(o.launch, "--launch", {"local"});
   if (o.ranksPerPipe < 1 || o.ranksPerPipe > 256) sw::fail("--ranks-per-pipe", "must be 1..256");
   if (!o.pipeSize.empty()) {
     int64_t w = 0, h = 0;
@@ -209,53 +189,73 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
       p.height = static_cast<int>(h);
     }
   }
-  const sws::HeadPath path = pathFor(config, o);
-  const int frames =
-      o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, path.frameCount()));
-  const sw::volume::VolumeDescription volume = sw::volume::describeVolume(o.volume, {});
-  const glm::dvec3 halfDomain = halfDomainOf(o.volume);
-  // Only once every input has been checked, so a bad flag or volume leaves no folder behind.
-  if (!o.out.empty()) fs::create_directories(o.out);
+  plan.path = pathFor(config, o);
+  plan.frames =
+      o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, plan.path.frameCount()));
+  plan.volume = sw::volume::describeVolume(o.volume.spec, o.volume.load);
+  plan.halfDomain = halfDomainOf(o.volume);
+  return plan;
+}
 
-  // One listener per pipe; one MPI job per group, with one endpoint per pipe of the group.
-  const swn::SessionToken token = swn::SessionToken::generate();
+// The display's side of the compositor groups: one listener per pipe, and with --launch local
+// one MPI job per group with one endpoint per pipe of the group.
+struct Compositors {
+  swn::SessionToken token = swn::SessionToken::generate();
   std::vector<std::unique_ptr<swn::TcpListener>> listeners;
-  for (size_t p = 0; p < config.pipes.size(); ++p)
-    listeners.push_back(std::make_unique<swn::TcpListener>(
-        o.port > 0 ? o.port + static_cast<int>(p) : 0, o.listenAddress));
   std::vector<std::unique_ptr<swn::MpiJob>> jobs;
-  std::string tokenFile;
+  std::string tokenFile;  // without --launch: where the printed commands read the token
+};
+
+// "HOST:PORT,..." of the pipes of group g.
+std::string groupEndpoints(const sws::DisplayConfig& config, const Compositors& c, int g,
+                           const Options& o, int& pipes) {
+  std::string endpoints;
+  pipes = 0;
+  for (size_t p = 0; p < config.pipes.size(); ++p) {
+    if (config.pipes[p].group != g) continue;
+    const std::string host = o.listenAddress == "0.0.0.0" ? "HOST" : o.listenAddress;
+    endpoints +=
+        (endpoints.empty() ? "" : ",") + host + ":" + std::to_string(c.listeners[p]->port());
+    ++pipes;
+  }
+  return endpoints;
+}
+
+// Starts each group here (--launch local) or prints the command that starts it elsewhere.
+void startCompositors(const sws::DisplayConfig& config, const Options& o, Compositors& c) {
+  for (size_t p = 0; p < config.pipes.size(); ++p)
+    c.listeners.push_back(std::make_unique<swn::TcpListener>(
+        o.port > 0 ? o.port + static_cast<int>(p) : 0, o.listenAddress));
   for (int g = 0; g < config.groupCount; ++g) {
-    std::string endpoints;
     int pipes = 0;
-    for (size_t p = 0; p < config.pipes.size(); ++p) {
-      if (config.pipes[p].group != g) continue;
-      const std::string host = o.listenAddress == "0.0.0.0" ? "HOST" : o.listenAddress;
-      endpoints +=
-          (endpoints.empty() ? "" : ",") + host + ":" + std::to_string(listeners[p]->port());
-      ++pipes;
-    }
+    const std::string endpoints = groupEndpoints(config, c, g, o, pipes);
     const int ranks = pipes * o.ranksPerPipe;
     if (o.launch == "local") {
       const std::string log = (o.out.empty() ? std::string("/tmp") : o.out) + "/compositors-group" +
                               std::to_string(g) + ".log";
-      jobs.push_back(std::make_unique<swn::MpiJob>(
+      c.jobs.push_back(std::make_unique<swn::MpiJob>(
           std::vector<std::string>{"-np", std::to_string(ranks)}, swn::compositorProgram(),
-          std::vector<std::string>{"--connect", endpoints}, token.text(), log));
-    } else {
-      if (tokenFile.empty()) {
-        tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
-        token.writeFile(tokenFile);
-        std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
-                    kProgram, tokenFile.c_str());
-      }
-      std::printf(
-          "  SW_SESSION_TOKEN_FILE=%s mpirun -np %d -x SW_SESSION_TOKEN_FILE sw-compositor "
-          "--connect %s\n",
-          tokenFile.c_str(), ranks, endpoints.c_str());
+          std::vector<std::string>{"--connect", endpoints}, c.token.text(), log));
+      continue;
     }
+    if (c.tokenFile.empty()) {
+      c.tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
+      c.token.writeFile(c.tokenFile);
+      std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
+                  kProgram, c.tokenFile.c_str());
+    }
+    std::printf(
+        "  SW_SESSION_TOKEN_FILE=%s mpirun -np %d -x SW_SESSION_TOKEN_FILE sw-compositor "
+        "--connect %s\n",
+        c.tokenFile.c_str(), ranks, endpoints.c_str());
   }
   std::fflush(stdout);
+}
+
+// One pipe per listener, each once its group has dialled in and shown the token.
+std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayConfig& config,
+                                                            const Options& o, const Plan& plan,
+                                                            Compositors& c) {
   swn::ConnectionOptions connection;
   connection.handshakeTimeoutMs = o.launch == "local" ? o.connectTimeoutMs : 3600000;
   std::vector<std::unique_ptr<swp::DisplayPipe>> pipes;
@@ -263,10 +263,18 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     const sws::Pipe& spec = config.pipes[p];
     pipes.push_back(std::make_unique<swp::DisplayPipe>(
         spec.name, spec.width, spec.height,
-        swn::CompositorConnection::accept(*listeners[p], token, connection), backend, background));
+        swn::CompositorConnection::accept(*c.listeners[p], c.token, connection), plan.backend,
+        o.render.background));
   }
-  if (!tokenFile.empty()) fs::remove(tokenFile);
-  // Uploads in parallel: each group loads the file from this machine's disk, streamed.
+  // Connected: the token has done its work and leaves no file behind.
+  if (!c.tokenFile.empty()) fs::remove(c.tokenFile);
+  return pipes;
+}
+
+// Uploads in parallel: each group loads the file from this machine's disk, streamed. Returns
+// the milliseconds it took; the first pipe that failed fails the run.
+double uploadVolume(std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes, const Options& o,
+                    const Plan& plan) {
   const sw::Stopwatch uploadClock;
   std::vector<std::string> uploadErrors(pipes.size());
   {
@@ -274,8 +282,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     for (size_t p = 0; p < pipes.size(); ++p)
       uploads.emplace_back([&, p] {
         try {
-          pipes[p]->link().uploadVolume(o.volume, {});
-          pipes[p]->link().setParameters(parameters);
+          pipes[p]->link().uploadVolume(o.volume.spec, o.volume.load);
+          pipes[p]->link().setParameters(plan.parameters);
         } catch (const sw::Error& e) {
           uploadErrors[p] = e.what();
         }
@@ -284,167 +292,214 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   }
   for (size_t p = 0; p < pipes.size(); ++p)
     if (!uploadErrors[p].empty()) sw::fail("pipe " + pipes[p]->name(), uploadErrors[p]);
-  const double uploadMs = uploadClock.elapsedMs();
+  return uploadClock.elapsedMs();
+}
+
+// The head sample of frame f, latched once for every pipe: each pipe's view, or culled.
+std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Plan& plan, int f) {
+  const sws::FrameState state = plan.path.frame(f);
+  sws::Observer observer = config.observer;
+  observer.head = state.head;
+  std::vector<swp::PipeJob> jobs;
+  for (const sws::Pipe& spec : config.pipes) {
+    const sws::Screen& screen = config.screens[spec.screenIndex];
+    const glm::dvec3 eye = sws::eyeRoom(observer, spec.eye);
+    swp::PipeJob job;
+    job.culled = !sws::screenSeesVolume(screen, eye, state.volume, plan.halfDomain);
+    if (!job.culled) job.camera = sws::offAxisCamera(screen, eye, state.volume);
+    jobs.push_back(job);
+  }
+  return jobs;
+}
+
+// Per-frame numbers over the run; per frame the slowest fresh pipe's stage times.
+struct RunTotals {
+  nlohmann::json frameStats = nlohmann::json::array();
+  std::vector<double> frameMs, skewMs, compositeMs, decodeMs, warpMs, roundTripMs;
+  int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
+};
+
+nlohmann::json pipeJson(const std::string& name, const swp::PipeReport& r) {
+  const swp::PipeTimings& t = r.timings;
+  return {{"pipe", name},
+          {"status", swp::pipeStatusName(r.status)},
+          {"image_frame", r.imageFrame},
+          {"done_ms", r.doneMs},
+          {"round_trip_ms", t.roundTripMs},
+          {"group_ms", t.groupMs},
+          {"composite_ms", t.compositeMs},
+          {"encode_ms", t.encodeMs},
+          {"decode_ms", t.decodeMs},
+          {"upload_ms", t.uploadMs},
+          {"draw_ms", t.drawMs},
+          {"readback_ms", t.readbackMs},
+          {"warp_ms", t.warpMs},
+          {"reply_bytes", t.replyBytes},
+          {"plan_rows", t.planRows},
+          {"composited_rows", t.compositedRows},
+          {"note", r.note}};
+}
+
+// Adds frame f's report to the totals; a stale or lost pipe, or one with a note, is one line
+// on stderr.
+void recordFrame(const swp::FrameReport& report,
+                 const std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes, int f,
+                 RunTotals& totals) {
+  totals.frameMs.push_back(report.frameMs);
+  totals.skewMs.push_back(report.skewMs);
+  double composite = 0.0, decode = 0.0, warp = 0.0, roundTrip = 0.0;
+  nlohmann::json pipeStats = nlohmann::json::array();
+  for (size_t p = 0; p < pipes.size(); ++p) {
+    const swp::PipeReport& r = report.pipes[p];
+    const swp::PipeTimings& t = r.timings;
+    if (r.status == swp::PipeStatus::kFresh) {
+      composite = std::max(composite, t.compositeMs);
+      decode = std::max(decode, t.decodeMs);
+      warp = std::max(warp, t.warpMs);
+      roundTrip = std::max(roundTrip, t.roundTripMs);
+      totals.planRows += t.planRows;
+      totals.compositedRows += t.compositedRows;
+      ++totals.requestedPipes;
+    }
+    const bool staleOrLost =
+        r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost;
+    totals.culledPipes += r.status == swp::PipeStatus::kCulled ? 1 : 0;
+    totals.stalePipes += staleOrLost ? 1 : 0;
+    if (staleOrLost || !r.note.empty())
+      std::fprintf(stderr, "%s: frame %d: pipe %s %s: %s\n", kProgram, f, pipes[p]->name().c_str(),
+                   swp::pipeStatusName(r.status), r.note.c_str());
+    pipeStats.push_back(pipeJson(pipes[p]->name(), r));
+  }
+  totals.compositeMs.push_back(composite);
+  totals.decodeMs.push_back(decode);
+  totals.warpMs.push_back(warp);
+  totals.roundTripMs.push_back(roundTrip);
+  totals.frameStats.push_back({{"frame", f},
+                               {"frame_ms", report.frameMs},
+                               {"skew_ms", report.skewMs},
+                               {"fresh", report.fresh},
+                               {"culled", report.culled},
+                               {"stale", report.stale},
+                               {"lost", report.lost},
+                               {"pipes", pipeStats}});
+}
+
+// Frame f's pipe images and one montage per eye under --out. Opaque, as the screens showed
+// them, and labelled with the pipes' names; --png-alpha keeps alpha = accumulated opacity (and
+// the montage's gaps transparent) for comparisons.
+void writeFramePngs(const sws::DisplayConfig& config, const swp::FrameSync& sync, const Options& o,
+                    int f) {
+  const std::string folder = o.out + "/" + frameFolder(f);
+  fs::create_directories(folder);
+  std::vector<std::vector<swp::MontageTile>> byEye(3);
+  for (size_t p = 0; p < config.pipes.size(); ++p) {
+    const sws::Pipe& pipe = config.pipes[p];
+    const sw::Image& image = sync.image(p);
+    sw::writePng(o.pngAlpha ? image : swp::opaqueCopy(image), folder + "/" + pipe.outputFile);
+    const sws::Screen& s = config.screens[pipe.screenIndex];
+    byEye[static_cast<size_t>(pipe.eye)].push_back(
+        {&image, s.centreRoom(), s.rightRoom(), s.upRoom(), s.normalRoom(), pipe.name});
+  }
+  swp::MontageStyle style;
+  style.keepAlpha = o.pngAlpha;
+  for (size_t e = 0; e < 3; ++e)
+    if (!byEye[e].empty())
+      sw::writePng(
+          swp::montage(byEye[e], style),
+          folder + "/montage-" + std::string(sws::eyeName(static_cast<sws::Eye>(e))) + ".png");
+}
+
+void printRunSummary(const RunTotals& t, int frames, size_t pipes, double runMs, const Options& o) {
+  const double savedRows =
+      t.planRows > 0 ? 1.0 - static_cast<double>(t.compositedRows) / static_cast<double>(t.planRows)
+                     : 0.0;
+  const int64_t pipeFrames = static_cast<int64_t>(frames) * static_cast<int64_t>(pipes);
+  std::printf(
+      "%d frames in %.0f ms: %.1f synced frames/s (median frame %.1f ms: %.1f/s); per frame, "
+      "slowest pipe: "
+      "round trip %.1f ms (composite %.1f), decode %.1f, warp %.1f; skew %.1f ms\n",
+      frames, runMs, 1000.0 * frames / runMs, median(t.frameMs),
+      1000.0 / std::max(1e-9, median(t.frameMs)), median(t.roundTripMs), median(t.compositeMs),
+      median(t.decodeMs), median(t.warpMs), median(t.skewMs));
+  std::printf(
+      "work saved: %lld of %lld pipe-frames culled (%.0f%%); screen windows composited %lld of "
+      "%lld "
+      "intermediate rows (%.0f%% saved); %lld pipe-frames stale or lost%s\n",
+      static_cast<long long>(t.culledPipes), static_cast<long long>(pipeFrames),
+      100.0 * static_cast<double>(t.culledPipes) /
+          static_cast<double>(std::max<int64_t>(1, pipeFrames)),
+      static_cast<long long>(t.compositedRows), static_cast<long long>(t.planRows),
+      100.0 * savedRows, static_cast<long long>(t.stalePipes),
+      o.out.empty() ? "" : " (PNG writing included in frame times)");
+}
+
+void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int frames, size_t pipes,
+                   double runMs, double uploadMs, const Options& o) {
+  const nlohmann::json out = {
+      {"config", config.sourcePath},
+      {"volume", o.volume.spec},
+      {"frames", frames},
+      {"ranks_per_pipe", o.ranksPerPipe},
+      {"run_ms", runMs},
+      {"synced_fps", 1000.0 * frames / runMs},
+      {"median_frame_ms", median(t.frameMs)},
+      {"median_skew_ms", median(t.skewMs)},
+      {"culled_pipe_frames", t.culledPipes},
+      {"pipe_frames", static_cast<int64_t>(frames) * static_cast<int64_t>(pipes)},
+      {"plan_rows", t.planRows},
+      {"composited_rows", t.compositedRows},
+      {"stale_pipe_frames", t.stalePipes},
+      {"upload_ms", uploadMs},
+      {"per_frame", t.frameStats}};
+  sw::writeFileAtomically(o.stats,
+                          [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
+}
+
+int runDisplay(sws::DisplayConfig config, const Options& o) {
+  const Plan plan = planRun(config, o);
+  // Only once every input has been checked, so a bad flag or volume leaves no folder behind.
+  if (!o.out.empty()) fs::create_directories(o.out);
+  Compositors compositors;
+  startCompositors(config, o, compositors);
+  std::vector<std::unique_ptr<swp::DisplayPipe>> pipes = connectPipes(config, o, plan, compositors);
+  const double uploadMs = uploadVolume(pipes, o, plan);
 
   std::vector<swp::DisplayPipe*> raw;
   for (auto& p : pipes) raw.push_back(p.get());
   swp::FrameSync sync(raw, o.syncTimeoutMs, std::max(o.syncTimeoutMs, 30000));
   std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s, uploaded in %.0f ms\n",
-              kProgram, pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.c_str(),
-              sw::volume::dimsText(volume.dims).c_str(), uploadMs);
+              kProgram, pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.spec.c_str(),
+              sw::volume::dimsText(plan.volume.dims).c_str(), uploadMs);
   for (size_t p = 0; p < pipes.size(); ++p)
     std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(),
                 pipes[p]->height(), pipes[p]->warpDescription().c_str());
 
-  nlohmann::json frameStats = nlohmann::json::array();
-  std::vector<double> frameMs, skewMs, compositeMs, decodeMs, warpMs, roundTripMs;
-  int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
+  RunTotals totals;
   const sw::Stopwatch runClock;
-  for (int f = 0; f < frames; ++f) {
-    // The head sample of this frame, latched once for every pipe.
-    const sws::FrameState state = path.frame(f);
-    sws::Observer observer = config.observer;
-    observer.head = state.head;
-    std::vector<swp::PipeJob> jobsThisFrame;
-    for (const sws::Pipe& spec : config.pipes) {
-      const sws::Screen& screen = config.screens[spec.screenIndex];
-      const glm::dvec3 eye = sws::eyeRoom(observer, spec.eye);
-      swp::PipeJob job;
-      job.culled = !sws::screenSeesVolume(screen, eye, state.volume, halfDomain);
-      if (!job.culled) job.camera = sws::offAxisCamera(screen, eye, state.volume);
-      jobsThisFrame.push_back(job);
-    }
-    const swp::FrameReport report = sync.runFrame(static_cast<uint64_t>(f), jobsThisFrame);
-    frameMs.push_back(report.frameMs);
-    skewMs.push_back(report.skewMs);
-    double frameComposite = 0.0, frameDecode = 0.0, frameWarp = 0.0, frameRoundTrip = 0.0;
-    nlohmann::json pipeStats = nlohmann::json::array();
-    for (size_t p = 0; p < pipes.size(); ++p) {
-      const swp::PipeReport& r = report.pipes[p];
-      const swp::PipeTimings& t = r.timings;
-      if (r.status == swp::PipeStatus::kFresh) {
-        frameComposite = std::max(frameComposite, t.compositeMs);
-        frameDecode = std::max(frameDecode, t.decodeMs);
-        frameWarp = std::max(frameWarp, t.warpMs);
-        frameRoundTrip = std::max(frameRoundTrip, t.roundTripMs);
-        planRows += t.planRows;
-        compositedRows += t.compositedRows;
-        ++requestedPipes;
-      }
-      culledPipes += r.status == swp::PipeStatus::kCulled ? 1 : 0;
-      stalePipes +=
-          (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost) ? 1 : 0;
-      if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost ||
-          !r.note.empty())
-        std::fprintf(stderr, "%s: frame %d: pipe %s %s: %s\n", kProgram, f,
-                     pipes[p]->name().c_str(), swp::pipeStatusName(r.status), r.note.c_str());
-      pipeStats.push_back({{"pipe", pipes[p]->name()},
-                           {"status", swp::pipeStatusName(r.status)},
-                           {"image_frame", r.imageFrame},
-                           {"done_ms", r.doneMs},
-                           {"round_trip_ms", t.roundTripMs},
-                           {"group_ms", t.groupMs},
-                           {"composite_ms", t.compositeMs},
-                           {"encode_ms", t.encodeMs},
-                           {"decode_ms", t.decodeMs},
-                           {"upload_ms", t.uploadMs},
-                           {"draw_ms", t.drawMs},
-                           {"readback_ms", t.readbackMs},
-                           {"warp_ms", t.warpMs},
-                           {"reply_bytes", t.replyBytes},
-                           {"plan_rows", t.planRows},
-                           {"composited_rows", t.compositedRows},
-                           {"note", r.note}});
-    }
-    compositeMs.push_back(frameComposite);
-    decodeMs.push_back(frameDecode);
-    warpMs.push_back(frameWarp);
-    roundTripMs.push_back(frameRoundTrip);
-    frameStats.push_back({{"frame", f},
-                          {"frame_ms", report.frameMs},
-                          {"skew_ms", report.skewMs},
-                          {"fresh", report.fresh},
-                          {"culled", report.culled},
-                          {"stale", report.stale},
-                          {"lost", report.lost},
-                          {"pipes", pipeStats}});
-    if (!o.out.empty()) {
-      const std::string folder = o.out + "/" + frameFolder(f);
-      fs::create_directories(folder);
-      std::vector<std::vector<swp::MontageTile>> byEye(3);
-      for (size_t p = 0; p < pipes.size(); ++p) {
-        sw::writePng(sync.image(p), folder + "/" + config.pipes[p].outputFile);
-        const sws::Screen& s = config.screens[config.pipes[p].screenIndex];
-        byEye[static_cast<size_t>(config.pipes[p].eye)].push_back(
-            {&sync.image(p), s.centreRoom(), s.rightRoom(), s.upRoom(), s.normalRoom(),
-             config.pipes[p].name});
-      }
-      for (size_t e = 0; e < 3; ++e)
-        if (!byEye[e].empty())
-          sw::writePng(
-              swp::montage(byEye[e]),
-              folder + "/montage-" + std::string(sws::eyeName(static_cast<sws::Eye>(e))) + ".png");
-    }
+  for (int f = 0; f < plan.frames; ++f) {
+    const swp::FrameReport report =
+        sync.runFrame(static_cast<uint64_t>(f), jobsOfFrame(config, plan, f));
+    recordFrame(report, pipes, f, totals);
+    if (!o.out.empty()) writeFramePngs(config, sync, o, f);
   }
   const double runMs = runClock.elapsedMs();
-  const double savedRows =
-      planRows > 0 ? 1.0 - static_cast<double>(compositedRows) / static_cast<double>(planRows)
-                   : 0.0;
-  const int64_t pipeFrames = static_cast<int64_t>(frames) * static_cast<int64_t>(pipes.size());
-  std::printf(
-      "%d frames in %.0f ms: %.1f synced frames/s (median frame %.1f ms: %.1f/s); per frame, "
-      "slowest pipe: "
-      "round trip %.1f ms (composite %.1f), decode %.1f, warp %.1f; skew %.1f ms\n",
-      frames, runMs, 1000.0 * frames / runMs, median(frameMs),
-      1000.0 / std::max(1e-9, median(frameMs)), median(roundTripMs), median(compositeMs),
-      median(decodeMs), median(warpMs), median(skewMs));
-  std::printf(
-      "work saved: %lld of %lld pipe-frames culled (%.0f%%); screen windows composited %lld of "
-      "%lld "
-      "intermediate rows (%.0f%% saved); %lld pipe-frames stale or lost%s\n",
-      static_cast<long long>(culledPipes), static_cast<long long>(pipeFrames),
-      100.0 * static_cast<double>(culledPipes) /
-          static_cast<double>(std::max<int64_t>(1, pipeFrames)),
-      static_cast<long long>(compositedRows), static_cast<long long>(planRows), 100.0 * savedRows,
-      static_cast<long long>(stalePipes),
-      o.out.empty() ? "" : " (PNG writing included in frame times)");
-  if (!o.stats.empty()) {
-    const nlohmann::json out = {{"config", config.sourcePath},
-                                {"volume", o.volume},
-                                {"frames", frames},
-                                {"ranks_per_pipe", o.ranksPerPipe},
-                                {"run_ms", runMs},
-                                {"synced_fps", 1000.0 * frames / runMs},
-                                {"median_frame_ms", median(frameMs)},
-                                {"median_skew_ms", median(skewMs)},
-                                {"culled_pipe_frames", culledPipes},
-                                {"pipe_frames", pipeFrames},
-                                {"plan_rows", planRows},
-                                {"composited_rows", compositedRows},
-                                {"stale_pipe_frames", stalePipes},
-                                {"upload_ms", uploadMs},
-                                {"per_frame", frameStats}};
-    sw::writeFileAtomically(
-        o.stats, [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
-  }
+  printRunSummary(totals, plan.frames, pipes.size(), runMs, o);
+  if (!o.stats.empty())
+    writeRunStats(config, totals, plan.frames, pipes.size(), runMs, uploadMs, o);
   for (auto& p : pipes) p->link().close();
-  for (auto& job : jobs)
+  for (auto& job : compositors.jobs)
     if (!job->wait(30000))
       std::fprintf(stderr, "%s: a compositor job did not exit; killed it\n", kProgram);
-  return stalePipes > 0 ? 3 : 0;
+  return totals.stalePipes > 0 ? 3 : 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"sw-display: a CAVE, powerwall or stereo desktop from its configuration"};
-  Options o;
+// The flags only sw-display has; the shared ones are added by the caller.
+void addDisplayFlags(CLI::App& app, Options& o) {
   app.add_option("--config", o.config, "display configuration (TOML, see config/README.md)")
       ->required();
   app.add_flag("--check", o.check, "validate the file and print the expanded pipes");
   app.add_flag("--json", o.json,
                "with --check: each pipe's eye and screen in the world frame, as JSON");
-  app.add_option("--volume", o.volume, "volume file or synthetic:NAME[:NXxNYxNZ]");
   app.add_option("--frames", o.frames, "frames to show (default: the path's length)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--path", o.path,
@@ -452,19 +507,10 @@ int main(int argc, char** argv) {
   app.add_option("--ranks-per-pipe", o.ranksPerPipe, "compositor ranks of each pipe (default 1)");
   app.add_option("--pipe-size", o.pipeSize, "WxH: override every pipe's output size");
   app.add_option("--out", o.out, "write each frame's pipe images and montages under this folder");
+  app.add_flag("--png-alpha", o.pngAlpha,
+               "PNGs under --out keep alpha = accumulated opacity (default: opaque, as shown)");
   app.add_option("--launch", o.launch,
                  "local: start the compositors on this machine through mpirun");
-  app.add_option("--tf", o.tf, "transfer function (ramp or v:r:g:b:a,...)");
-  app.add_option("--tf-file", o.tfFile, "transfer function file");
-  app.add_option("--quality", o.quality, "intermediate pixels per voxel (default 1)");
-  app.add_option("--interp", o.interp, "bilinear or nearest");
-  app.add_option("--early-termination", o.earlyTermination,
-                 "opacity at which a ray stops (default 0.99)");
-  app.add_option("--opacity-correction", o.opacityCorrection, "true or false (default true)");
-  app.add_option("--background", o.background, "R,G,B in [0, 1]");
-  app.add_option("--codec", o.codec, "raw, rle-image, rle-window, lz4-window, zstd-window");
-  app.add_option("--format", o.format, "float32 or float16");
-  app.add_option("--partition", o.partition, "equal or cost (default cost)");
   app.add_option("--warp", o.warp, "auto (GL where EGL opens), gl or cpu");
   app.add_option("--listen-address", o.listenAddress, "address to listen on (default 127.0.0.1)");
   app.add_option("--port", o.port, "first listening port (pipe p gets PORT+p; default: free ports)")
@@ -475,12 +521,31 @@ int main(int argc, char** argv) {
                  "wait for local compositors (default 60000)")
       ->check(CLI::Range(100, 3600000));
   app.add_option("--stats", o.stats, "per-frame, per-pipe timings as JSON");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sw-display: a CAVE, powerwall or stereo desktop from its configuration"};
+  Options o;
+  sw::tools::VolumeFlags volumeFlags;
+  sw::tools::RenderFlags renderFlags;
+  addDisplayFlags(app, o);
+  volumeFlags.add(app, "", false);
+  renderFlags.addTransferFunction(app);
+  renderFlags.addQuality(app);
+  renderFlags.addShading(app);
+  renderFlags.addBackground(app);
+  renderFlags.addCodec(app);
+  renderFlags.addPartition(app);
   if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
     return *exit;
   try {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
+    o.volume = volumeFlags.resolve();
+    o.render = renderFlags.resolve();
     if (o.check) return runCheck(config, o);
-    if (o.volume.empty())
+    if (o.volume.spec.empty())
       sw::fail("--volume", "required unless --check (a file or synthetic:engine)");
     return runDisplay(std::move(config), o);
   } catch (const sw::Error& e) {

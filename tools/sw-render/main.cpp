@@ -76,17 +76,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   swc::ShearWarpRenderer renderer(volume, tf);
   result.setupMs = setupClock.elapsedMs();  // the table; classification is timed per axis below
 
-  swc::FrameSettings frame;
-  frame.width = settings.width;
-  frame.height = settings.height;
-  frame.quality = settings.quality;
-  frame.options.interpolation =
-      settings.interp == "nearest" ? swc::Interpolation::kNearest : swc::Interpolation::kBilinear;
-  frame.options.earlyTermination = static_cast<float>(settings.earlyTermination);
-  frame.options.opacityCorrection = settings.opacityCorrection;
-  frame.options.luminance = settings.luminance;
-  frame.background = settings.rayCast.background;
-  frame.threads = settings.threads;
+  const swc::FrameSettings frame = settings.render.frameSettings(settings.width, settings.height);
   swc::FrameBuffers buffers;
   const swc::FrameResult r = swc::renderFrame(renderer, settings.camera, frame, buffers);
   result.image = std::move(buffers.screen);
@@ -120,10 +110,10 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
                              : nlohmann::json(axes)},
       {"pyramid_split", !plan.parts.empty() && plan.parts[0].pyramid},
       {"intermediate_image", plan.parts.size() == 1 ? parts[0] : parts},
-      {"quality", settings.quality},
-      {"interpolation", settings.interp},
-      {"early_termination", settings.earlyTermination},
-      {"opacity_correction", settings.opacityCorrection},
+      {"quality", settings.render.quality},
+      {"interpolation", sw::tools::interpolationName(settings.render.interpolation)},
+      {"early_termination", settings.render.earlyTermination},
+      {"opacity_correction", settings.render.opacityCorrection},
       {"samples_composited", r.stats.samples},
       {"samples_skipped_rle", r.stats.skippedByRle},
       {"samples_skipped_opaque", r.stats.skippedOpaque},
@@ -148,10 +138,9 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
 
 int run(const sw::tools::RenderSettings& settings) {
   const sw::Stopwatch loadClock;
-  const sw::volume::TransferFunction tf =
-      settings.tfFile.empty() ? sw::volume::TransferFunction::parse(settings.tfSpec)
-                              : sw::volume::TransferFunction::fromFile(settings.tfFile);
-  const sw::volume::Volume volume = sw::volume::loadVolume(settings.volume, settings.load);
+  const sw::volume::TransferFunction& tf = settings.render.transferFunction;
+  const sw::volume::Volume volume =
+      sw::volume::loadVolume(settings.volume.spec, settings.volume.load);
   const double loadMs = loadClock.elapsedMs();
 
   const Rendered rendered = settings.renderer == sw::tools::Renderer::kShearWarp
@@ -171,7 +160,7 @@ int run(const sw::tools::RenderSettings& settings) {
     stats["eye"] = {camera.eye.x, camera.eye.y, camera.eye.z};
     stats["volume"] = volumeJson(volume);
     stats["transfer_function"] = tf.text();
-    stats["threads"] = settings.threads;
+    stats["threads"] = settings.render.threads;
     stats["times_ms"] = {{"load", loadMs},
                          {"setup", rendered.setupMs},
                          {"render", rendered.renderMs},

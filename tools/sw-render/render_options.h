@@ -5,30 +5,23 @@
 #include <optional>
 #include <string>
 
+#include "common/render_flags.h"
+#include "common/volume_flags.h"
 #include "core/camera_spec.h"
 #include "reference/ray_caster.h"
-#include "volume/load_options.h"
 
 namespace sw::tools {
 
 enum class Renderer { kRaycast, kShearWarp };
 
 struct RenderSettings {
-  std::string volume;
-  volume::LoadOptions load;
-  std::string tfSpec = "ramp";  // inline points or "ramp"
-  std::string tfFile;           // set instead of tfSpec by --tf-file
+  VolumeChoices volume;
+  RenderChoices render;  // the shared flags (tools/common/render_flags.h)
   CameraSpec camera;
   int width = 512;
   int height = 512;
   Renderer renderer = Renderer::kShearWarp;
-  int threads = 0;
-  double quality = 1.0;
-  std::string interp = "bilinear";
-  double earlyTermination = 0.99;
-  bool opacityCorrection = true;
-  bool luminance = true;  // luminance-alpha intermediate images for a one-hue TF
-  reference::RayCastOptions rayCast;
+  reference::RayCastOptions rayCast;  // background and threads as in `render`
   std::string out;
   std::string outFloat;
   std::string stats;

@@ -1,0 +1,42 @@
+#pragma once
+// The volume flags every tool that reads a volume spells the same way (grammar and error text
+// of flag_grammar.h), turned into the spec and volume::LoadOptions the readers take:
+//   --volume PATH | synthetic:NAME[:NXxNYxNZ]
+//   --memory-budget GIB in (0, 1000000)      largest volume to load (default 3/4 of RAM)
+//   --raw-dims NXxNYxNZ, each in [1, 2^31]   --raw-type uint8 | uint16 | float32
+//   --raw-spacing X,Y,Z, each > 0            --raw-endian little | big
+//   --raw-offset BYTES >= 0                  header bytes to skip
+// sw-compositor takes --memory-budget alone (the volume arrives over the socket).
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "volume/load_options.h"
+
+namespace sw::tools {
+
+struct VolumeChoices {
+  std::string spec;
+  volume::LoadOptions load;
+  bool memoryBudgetGiven = false;  // --memory-budget was on the command line
+};
+
+class VolumeFlags {
+ public:
+  // --volume and the --raw-* flags, with --memory-budget. An empty defaultSpec makes --volume
+  // required; `required` false with an empty default leaves it optional (sw-display --check).
+  void add(CLI::App& app, const std::string& defaultSpec, bool required);
+  // --memory-budget alone; `help` says what it bounds.
+  void addMemoryBudget(CLI::App& app, const std::string& help);
+
+  // After app.parse(): every flag checked; throws sw::Error naming the flag and the value.
+  VolumeChoices resolve() const;
+
+ private:
+  std::string mSpec, mMemoryBudget, mRawDims, mRawType, mRawSpacing = "1,1,1",
+                                                        mRawEndian = "little", mRawOffset = "0";
+  const CLI::Option* mMemoryBudgetOption = nullptr;
+};
+
+}  // namespace sw::tools
