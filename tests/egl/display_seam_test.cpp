@@ -31,6 +31,9 @@
 // mistakes a display could make at a seam, the second wall's image shifted by two pixels
 // away from the seam, and the second wall rendered for the other eye (one to two pixels of
 // disparity at this depth).
+// The pipe PNGs are written with --png-alpha (alpha = accumulated opacity; by default they
+// are opaque): positions where neither wall drew anything (alpha 0 on both sides) are left
+// out, and the test checks that some are, so an opaque PNG cannot pass unnoticed.
 // Measured: seam differences up to 29 and 36 steps (front | left, left and right eye) and 19
 // and 22 (front | floor) where the image is steep, every position at least 2.0 steps under
 // its bound; the controls break the bound at 8 to 26 positions of some 40.
@@ -209,7 +212,7 @@ TEST(DisplaySeam, CaveWallsJoinContinuously) {
   const ToolRun display =
       runTool(scratch, "display", tool("sw-display"),
               "--config '" + config + "' --volume " + kVolume + " --tf '" + kTf +
-                  "' --launch local --warp cpu --frames 1 --path fixed --pipe-size " +
+                  "' --launch local --warp cpu --frames 1 --path fixed --png-alpha --pipe-size " +
                   std::to_string(kSize) + "x" + std::to_string(kSize) + " --out '" + out + "'",
               120);
   ASSERT_EQ(display.status, 0) << describe(display);
@@ -286,6 +289,7 @@ TEST(DisplaySeam, CaveWallsJoinContinuously) {
           seam.name, eye.c_str(), positions, maxSeam, worstMargin, ofA, ofB, shiftedOver,
           otherEyeOver);
       EXPECT_GE(positions, 20) << "the volume does not cross the seam";
+      EXPECT_LT(positions, kSize) << "no position along the seam is empty: is alpha in the PNGs?";
       EXPECT_EQ(over, 0);
       // The seam rays are no farther apart than the larger of the two walls' pixels.
       EXPECT_LE(std::min(ofA, ofB), 1.0);

@@ -1,18 +1,47 @@
 // The GL warp against the CPU warp. Oracle: compositor::warpPlanToScreen on the same
 // intermediate images (rendered by the real renderer through renderFrame), which the unit
 // tests pin against the factorization and the reference ray caster. The GL warp ports its
-// arithmetic to a float shader, so the two agree to float rounding:
+// arithmetic to a float shader, so the two agree to float rounding, by a bound computed per
+// view from its own plan and images (WarpBound below) rather than one 8-bit step:
 //
-// Tolerance. The shader evaluates the inverse warp in float relative to the screen centre;
-// for intermediate coordinates below 2048 px a sample position is off by a few ulp, at most
-// ~1e-3 px, and a channel moves by that times its change per intermediate pixel (at most 1),
-// so every channel is within 1e-3 of the CPU's. The test accepts one 8-bit step (1/255), the
-// resolution a pipe displays at, and prints the measured maximum. Zero pixels may exceed it,
-// except at the seams of a multi-part plan: a ray within float rounding of a pyramid boundary
-// may pick the neighbouring part, which holds the same ray resampled along another axis. A
-// pixel counts as a seam pixel when the CPU's own part choice changes within 1e-3 px of its
-// centre (float rounding of the ray direction moves the boundary by ~3e-5 px); at most 0.1%
-// of the screen may be such a mismatch. The RGBA8 fallback adds its quantisation: 2/255.
+// Position. Per screen pixel the shader evaluates h = M (p - centre, 1) in float, M the
+// double inverse warp rounded to float (scaled so h.z = 1 at the centre), then
+// g = h.xy * (1 / h.z) - 0.5. With u = 2^-24 (float's unit roundoff), S_i = sum_j |M_ij o_j|
+// and q = h.x / h.z: rounding M's entries, the three products and the two sums moves h_i by
+// at most 4 u S_i; the reciprocal is within 2.5 ULP = 5 u relative (GLSL ES 3.00 section
+// 4.5.1; +, - and * are correctly rounded), the product and the -0.5 one rounding each, so
+//   |error of g.x| <= u (4 S_x / h.z + |q| (4 S_z / h.z + 7) + 0.5)  intermediate pixels,
+// likewise for y (first order in u). The test evaluates this in double at every screen pixel
+// whose sample lands in the image, per part, and takes the largest sum over the two axes:
+// dGl (1e-4 to 6e-4 px for the 100-300 px images here, 1.8e-3 px for the 1009 px one).
+// Channels. The bilinear filter changes by at most G per intermediate pixel along each axis,
+// G the largest difference of a channel between neighbouring texels (zero outside the
+// image), measured on the view's own intermediate images; compositing over a background
+// channel b scales a change by at most 1 + b. The filter and the compositing in float add
+// 12 u (1 + b) (seven roundings of values in [0, 1] in the filter, a tint, three in the
+// compositing, one in the weight). So the GL image is within (1 + b) (G dGl + 12 u) of the
+// warp in double, and the CPU warp within compositor::warpChannelErrorBound(G, b) of it
+// (screen_warp.h: its position is stepped in float, 2^-15 px). The tolerance is their sum
+// times kMargin = 1.5, which covers the second-order terms the analysis drops (u^2 S) many
+// times over. The tolerances come to 2.3e-4 to 9.4e-4 (an 8-bit step is 3.9e-3); measured
+// with Mesa llvmpipe, every view lies 20 to 200 times under its own (max |GL - CPU| 1.2e-6
+// to 2.3e-5, printed per view: the bound allows for the worst rounding at the steepest texel,
+// and no pixel has both).
+// GL against GL (luminance-alpha against RGBA uploads of one view): both GL bounds.
+// The RGBA8 fallback adds the conversion of the colour buffer to 8 bits, within half a
+// step (GLES 3.0 section 2.1.6.2: float to normalized fixed point rounds to nearest); measured
+// 1.96e-3 = 0.5 / 255 against tolerances of 2.2e-3 and 2.6e-3.
+//
+// Seams. A ray within float rounding of a pyramid boundary may pick the neighbouring part in
+// the shader, which holds the same ray resampled along another axis, and differ from the CPU
+// there by more than the tolerance. Such a pixel is allowed only when the CPU's own part
+// choice changes within 1e-3 px of its centre (float rounding of the ray direction moves the
+// boundary by ~3e-5 px), and then it must match, to the same tolerance, the CPU warp of one of
+// the parts seen within that distance (that part alone warped as a single-part plan): its
+// magnitude is bounded exactly, by the other part's own image. At most kSeamBudgetPixels
+// such pixels per view: a boundary line passes within 1e-3 px of about one pixel centre per
+// 350 px of its length, and these views have a few hundred px of boundary; 16 leaves room for
+// a boundary that runs along a pixel row for a stretch. Measured with llvmpipe: none.
 //
 // EGL: the tests open the surfaceless platform explicitly (the device platform in its own
 // test); without EGL they skip with the reason, unless SW_REQUIRE_EGL=1, where they fail.
@@ -26,6 +55,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +64,7 @@
 #include <vector>
 
 #include "compositor/frame_renderer.h"
+#include "compositor/screen_warp.h"
 #include "compositor/shear_warp_renderer.h"
 #include "core/camera_spec.h"
 #include "core/error.h"
@@ -52,9 +84,10 @@ using compositor::IntermediateImage;
 using compositor::PixelWindow;
 using compositor::ViewPlan;
 
-constexpr float kTolerance = 1.0f / 255.0f;
-constexpr float kTolerance8 = 2.0f / 255.0f;
-constexpr double kSeamBudget = 0.001;  // fraction of the screen
+constexpr double kUnitRoundoff = 1.0 / 16777216.0;  // 2^-24: float's unit roundoff
+constexpr double kMargin = 1.5;
+constexpr double kRgba8Quantisation = 0.5 / 255.0;
+constexpr int kSeamBudgetPixels = 16;  // per view (see the top)
 constexpr double kSeamEpsilon = 1e-3;  // pixels
 
 bool requireEgl() {
@@ -109,6 +142,8 @@ Scene& scene() {
 struct Frame {
   FrameResult result;
   FrameBuffers buffers;  // intermediate images, and screen = the CPU warp
+  glm::dvec3 background{0.0};
+  int width = 0, height = 0;
 };
 
 Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& camera, int width,
@@ -122,6 +157,9 @@ Frame renderWith(compositor::ShearWarpRenderer& renderer, const CameraSpec& came
   settings.options.luminance = luminance;
   Frame frame;
   frame.result = compositor::renderFrame(renderer, camera, settings, frame.buffers);
+  frame.background = background;
+  frame.width = width;
+  frame.height = height;
   return frame;
 }
 
@@ -131,39 +169,159 @@ Frame render(const CameraSpec& camera, int width, int height, double quality,
                     height, quality, background);
 }
 
-bool seamPixel(const ViewPlan& plan, int px, int py, int width, int height) {
-  if (plan.parts.size() < 2) return false;
+// The largest difference of a channel between neighbouring texels of any part, with the
+// texels outside the image (which the shader and the CPU read as zero) included.
+double texelSlope(const std::vector<IntermediateImage>& images) {
+  double slope = 0.0;
+  for (const IntermediateImage& image : images) {
+    const int c = image.channels();
+    const auto at = [&](int x, int y, int k) -> double {
+      if (x < 0 || y < 0 || x >= image.width() || y >= image.height()) return 0.0;
+      return image.rowData(y)[static_cast<size_t>(x * c + k)];
+    };
+    for (int y = -1; y < image.height(); ++y)
+      for (int x = -1; x < image.width(); ++x)
+        for (int k = 0; k < c; ++k) {
+          slope = std::max(slope, std::abs(at(x + 1, y, k) - at(x, y, k)));
+          slope = std::max(slope, std::abs(at(x, y + 1, k) - at(x, y, k)));
+        }
+  }
+  return slope;
+}
+
+// The largest sum over x and y of the shader's position error (the formula at the top), over
+// the screen pixels whose sample lies in their part's image, in intermediate pixels. The
+// matrix is the one gl_warp.cpp passes: inverse(screenFromIntermediate) relative to the
+// screen centre, scaled so that h.z = 1 there.
+double glPositionError(const ViewPlan& plan, int width, int height) {
+  const double u = kUnitRoundoff;
+  const glm::dvec2 centre(width / 2.0, height / 2.0);
+  double worst = 0.0;
+  for (size_t p = 0; p < plan.parts.size(); ++p) {
+    const compositor::Factorization& f = plan.parts[p];
+    glm::dmat3 fromOffset(1.0);
+    fromOffset[2] = glm::dvec3(centre, 1.0);
+    glm::dmat3 m = glm::inverse(f.screenFromIntermediate) * fromOffset;
+    double scale = m[2].z;
+    if (!(scale > 0.0)) {
+      scale = 0.0;
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) scale = std::max(scale, std::abs(m[c][r]));
+    }
+    m = m * (1.0 / scale);
+    for (int py = 0; py < height; ++py)
+      for (int px = 0; px < width; ++px) {
+        if (plan.parts.size() > 1 &&
+            plan.partForScreen(px + 0.5, py + 0.5, width, height) != static_cast<int>(p))
+          continue;
+        const glm::dvec3 o(px + 0.5 - centre.x, py + 0.5 - centre.y, 1.0);
+        const glm::dvec3 h = m * o;
+        if (!(h.z > 0.0)) continue;
+        const glm::dvec3 sum = glm::abs(m[0] * o.x) + glm::abs(m[1] * o.y) + glm::abs(m[2]);
+        const double qx = h.x / h.z, qy = h.y / h.z;
+        if (!(qx > -0.5 && qy > -0.5 && qx < f.imageWidth + 0.5 && qy < f.imageHeight + 0.5))
+          continue;  // samples nothing: background on both sides
+        const auto error = [&](double q, double s) {
+          return u * (4.0 * s / h.z + std::abs(q) * (4.0 * sum.z / h.z + 7.0) + 0.5);
+        };
+        worst = std::max(worst, error(qx, sum.x) + error(qy, sum.y));
+      }
+  }
+  return worst;
+}
+
+// What a view's GL and CPU warps may differ by (the derivation at the top).
+struct WarpBound {
+  double position = 0.0;    // dGl: the shader's position error, x + y, intermediate pixels
+  double slope = 0.0;       // G
+  double background = 0.0;  // the largest background channel
+  double gl() const { return (1.0 + background) * (slope * position + 12.0 * kUnitRoundoff); }
+  double cpu() const { return compositor::warpChannelErrorBound(slope, background); }
+  double glAgainstCpu() const { return kMargin * (gl() + cpu()); }
+  double glAgainstGl() const { return kMargin * 2.0 * gl(); }
+};
+
+WarpBound boundFor(const Frame& frame) {
+  WarpBound b;
+  b.position = glPositionError(frame.result.plan, frame.width, frame.height);
+  b.slope = texelSlope(frame.buffers.intermediate);
+  b.background = std::max(
+      {std::abs(frame.background.r), std::abs(frame.background.g), std::abs(frame.background.b)});
+  return b;
+}
+
+// The parts whose pyramids hold some point within kSeamEpsilon of the pixel centre, when
+// there are two or more (a seam pixel); empty otherwise.
+std::vector<int> seamParts(const ViewPlan& plan, int px, int py, int width, int height) {
+  if (plan.parts.size() < 2) return {};
   const double x = px + 0.5, y = py + 0.5;
-  const int part = plan.partForScreen(x, y, width, height);
+  std::vector<int> parts{plan.partForScreen(x, y, width, height)};
   for (const double dx : {-kSeamEpsilon, kSeamEpsilon})
-    for (const double dy : {-kSeamEpsilon, kSeamEpsilon})
-      if (plan.partForScreen(x + dx, y + dy, width, height) != part) return true;
-  return false;
+    for (const double dy : {-kSeamEpsilon, kSeamEpsilon}) {
+      const int part = plan.partForScreen(x + dx, y + dy, width, height);
+      if (std::find(parts.begin(), parts.end(), part) == parts.end()) parts.push_back(part);
+    }
+  if (parts.size() < 2) return {};
+  return parts;
+}
+
+float channelDifference(const glm::vec4& a, const glm::vec4& b) {
+  const glm::vec4 d = glm::abs(a - b);
+  const float difference = std::max({d.r, d.g, d.b, d.a});
+  return std::isnan(difference) ? INFINITY : difference;
 }
 
 struct Comparison {
   float maxDifference = 0.0f;      // over the pixels that are not seam mismatches
-  float maxSeamDifference = 0.0f;  // over the seam mismatches
-  int over = 0;                    // non-seam pixels over the tolerance: must be 0
-  int seamMismatches = 0;          // seam pixels over the tolerance
-  int pixels = 0;
+  float maxSeamDifference = 0.0f;  // over the seam mismatches, against the plan's image
+  float maxSeamToPart = 0.0f;      // over the seam mismatches, against the nearest part's image
+  int over = 0;                    // pixels over the tolerance that no seam explains: must be 0
+  int seamMismatches = 0;          // seam pixels over the tolerance against the plan's image
 };
 
-Comparison compare(const ViewPlan& plan, const Image& gl, const Image& cpu, float tolerance) {
+// gl against reference, pixel by pixel. With parts (the view's own intermediate images), a
+// pixel over the tolerance at a seam is checked against each seam part's own CPU warp;
+// without, every pixel must be within the tolerance.
+Comparison compare(const Frame& frame, const Image& gl, const Image& reference, double tolerance,
+                   bool allowSeams) {
   Comparison c;
-  EXPECT_EQ(gl.width(), cpu.width());
-  EXPECT_EQ(gl.height(), cpu.height());
-  c.pixels = cpu.width() * cpu.height();
-  for (int py = 0; py < cpu.height(); ++py) {
-    for (int px = 0; px < cpu.width(); ++px) {
-      const glm::vec4 d = glm::abs(gl.at(px, py) - cpu.at(px, py));
-      float difference = std::max({d.r, d.g, d.b, d.a});
-      if (std::isnan(difference)) difference = INFINITY;
-      if (difference > tolerance && seamPixel(plan, px, py, cpu.width(), cpu.height())) {
+  EXPECT_EQ(gl.width(), reference.width());
+  EXPECT_EQ(gl.height(), reference.height());
+  const ViewPlan& plan = frame.result.plan;
+  std::vector<std::optional<Image>> partImages(plan.parts.size());
+  const auto partImage = [&](int part) -> const Image& {
+    std::optional<Image>& image = partImages.at(static_cast<size_t>(part));
+    if (!image) {
+      // That part alone, as a single-part plan: its image warped to every pixel.
+      ViewPlan alone = plan;
+      alone.parts = {plan.parts[static_cast<size_t>(part)]};
+      alone.single = true;
+      image = compositor::warpPlanToScreen(
+          alone, {frame.buffers.intermediate.at(static_cast<size_t>(part))}, reference.width(),
+          reference.height(), frame.background);
+    }
+    return *image;
+  };
+  for (int py = 0; py < reference.height(); ++py) {
+    for (int px = 0; px < reference.width(); ++px) {
+      const float difference = channelDifference(gl.at(px, py), reference.at(px, py));
+      if (static_cast<double>(difference) <= tolerance) {
+        c.maxDifference = std::max(c.maxDifference, difference);
+        continue;
+      }
+      const std::vector<int> parts =
+          allowSeams ? seamParts(plan, px, py, reference.width(), reference.height())
+                     : std::vector<int>{};
+      float toPart = INFINITY;
+      for (const int part : parts)
+        if (part >= 0)
+          toPart = std::min(toPart, channelDifference(gl.at(px, py), partImage(part).at(px, py)));
+      if (static_cast<double>(toPart) <= tolerance) {
         ++c.seamMismatches;
         c.maxSeamDifference = std::max(c.maxSeamDifference, difference);
+        c.maxSeamToPart = std::max(c.maxSeamToPart, toPart);
       } else {
-        if (difference > tolerance) ++c.over;
+        ++c.over;
         c.maxDifference = std::max(c.maxDifference, difference);
       }
     }
@@ -184,19 +342,28 @@ void writeFailureImages(const std::string& name, const Image& gl, const Image& c
   std::printf("  wrote %s_{gl,cpu,diff}.png\n", base.c_str());
 }
 
-void expectMatches(const std::string& name, const ViewPlan& plan, const Image& gl, const Image& cpu,
-                   float tolerance) {
-  const Comparison c = compare(plan, gl, cpu, tolerance);
+// What is compared with what: the GL warp with the CPU's (float or RGBA8 target), or two GL
+// warps of one view.
+enum class Against { kCpu, kCpuRgba8, kGl };
+
+void expectMatches(const std::string& name, const Frame& frame, const Image& gl,
+                   const Image& reference, Against against = Against::kCpu) {
+  const WarpBound bound = boundFor(frame);
+  double tolerance = against == Against::kGl ? bound.glAgainstGl() : bound.glAgainstCpu();
+  if (against == Against::kCpuRgba8) tolerance += kRgba8Quantisation;
+  // Two GL warps of one view choose parts by the same float arithmetic: no seam allowance.
+  const Comparison c = compare(frame, gl, reference, tolerance, against != Against::kGl);
   std::printf(
-      "  %-14s parts %zu, %dx%d: max |GL - CPU| %.3g (tolerance %.3g), over: %d, seam "
-      "mismatches: %d (max %.3g, budget %d)\n",
-      name.c_str(), plan.parts.size(), cpu.width(), cpu.height(),
-      static_cast<double>(c.maxDifference), static_cast<double>(tolerance), c.over,
-      c.seamMismatches, static_cast<double>(c.maxSeamDifference),
-      static_cast<int>(kSeamBudget * c.pixels));
+      "  %-22s parts %zu, %dx%d: max |GL - reference| %.3g, tolerance %.3g (G %.3g, dGl "
+      "%.2g px), measured/tolerance %.3f; over: %d; seam mismatches: %d (max %.3g, against "
+      "their part %.3g)\n",
+      name.c_str(), frame.result.plan.parts.size(), reference.width(), reference.height(),
+      static_cast<double>(c.maxDifference), tolerance, bound.slope, bound.position,
+      static_cast<double>(c.maxDifference) / tolerance, c.over, c.seamMismatches,
+      static_cast<double>(c.maxSeamDifference), static_cast<double>(c.maxSeamToPart));
   EXPECT_EQ(c.over, 0) << name;
-  EXPECT_LE(c.seamMismatches, kSeamBudget * c.pixels) << name;
-  if (c.over > 0 || c.seamMismatches > kSeamBudget * c.pixels) writeFailureImages(name, gl, cpu);
+  EXPECT_LE(c.seamMismatches, kSeamBudgetPixels) << name;
+  if (c.over > 0 || c.seamMismatches > kSeamBudgetPixels) writeFailureImages(name, gl, reference);
 }
 
 bool identical(const Image& a, const Image& b) {
@@ -293,7 +460,7 @@ TEST_F(GlWarpTest, MatchesCpuWarpForEveryKindOfView) {
     Image out(v.width, v.height);
     ASSERT_TRUE(warp.warp(plan, frame.buffers.intermediate, v.background, out)) << warp.error();
     EXPECT_TRUE(warp.error().empty());
-    expectMatches(v.name, plan, out, frame.buffers.screen, kTolerance);
+    expectMatches(v.name, frame, out, frame.buffers.screen);
     // A view with content on screen: the comparison is not of two empty images.
     float alpha = 0.0f;
     for (const glm::vec4& p : out.pixels()) alpha = std::max(alpha, p.a);
@@ -321,7 +488,7 @@ TEST_F(GlWarpTest, LuminanceAlphaImagesMatchTheCpuWarpWithHalfTheUpload) {
       ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, v.background, out))
           << warp.error();
       const int64_t luminanceBytes = warp.timings().uploadedBytes;
-      expectMatches(name, frame.result.plan, out, frame.buffers.screen, kTolerance);
+      expectMatches(name, frame, out, frame.buffers.screen);
       // A picture, and (on black) in its hue.
       float red = 0.0f, blue = 0.0f, alpha = 0.0f;
       for (const glm::vec4& p : out.pixels()) {
@@ -340,7 +507,7 @@ TEST_F(GlWarpTest, LuminanceAlphaImagesMatchTheCpuWarpWithHalfTheUpload) {
       Image outRgba(v.width, v.height);
       ASSERT_TRUE(warp.warp(rgba.result.plan, rgba.buffers.intermediate, v.background, outRgba));
       EXPECT_EQ(2 * luminanceBytes, warp.timings().uploadedBytes) << name;
-      expectMatches(name + " vs rgba", frame.result.plan, out, outRgba, kTolerance);
+      expectMatches(name + " vs rgba", frame, out, outRgba, Against::kGl);
     }
   }
 }
@@ -357,8 +524,8 @@ TEST_F(GlWarpTest, Rgba8FallbackMatchesWithinQuantisation) {
     Image out(v.width, v.height);
     ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, v.background, out))
         << warp.error();
-    expectMatches(std::string(v.name) + "/rgba8", frame.result.plan, out, frame.buffers.screen,
-                  kTolerance8);
+    expectMatches(std::string(v.name) + "/rgba8", frame, out, frame.buffers.screen,
+                  Against::kCpuRgba8);
   }
 }
 
@@ -402,15 +569,15 @@ TEST_F(GlWarpTest, TexturesAreKeptAcrossFramesOfChangingSize) {
   EXPECT_EQ(warp.timings().texturesAllocated, 1);
   ASSERT_TRUE(warp.warp(b.result.plan, b.buffers.intermediate, background, other));
   EXPECT_EQ(warp.timings().texturesAllocated, 0) << "a slightly different size fits";
-  expectMatches("changed-view", b.result.plan, other, b.buffers.screen, kTolerance);
+  expectMatches("changed-view", b, other, b.buffers.screen);
   ASSERT_TRUE(warp.warp(big.result.plan, big.buffers.intermediate, background, other));
   EXPECT_EQ(warp.timings().texturesAllocated, 1) << "a larger image grows the texture";
-  expectMatches("grown", big.result.plan, other, big.buffers.screen, kTolerance);
+  expectMatches("grown", big, other, big.buffers.screen);
   Image resized(123, 77);
   const Frame small =
       render(perspective({0.3, 0.4, 2.6}, {0.0, 0.0, 0.0}, 30.0), 123, 77, 2.0, background);
   ASSERT_TRUE(warp.warp(small.result.plan, small.buffers.intermediate, background, resized));
-  expectMatches("resized-out", small.result.plan, resized, small.buffers.screen, kTolerance);
+  expectMatches("resized-out", small, resized, small.buffers.screen);
   ASSERT_TRUE(warp.warp(a.result.plan, a.buffers.intermediate, background, again));
   EXPECT_EQ(warp.timings().texturesAllocated, 0);
   EXPECT_TRUE(identical(first, again)) << "stale texels of a larger frame must not show";
@@ -462,8 +629,7 @@ TEST_F(GlWarpTest, EightContextsUsedOneAfterAnotherInOneThread) {
       EXPECT_TRUE(contexts[static_cast<size_t>(pipe)]->isCurrent());
       if (round == 0) {
         first.push_back(out);
-        expectMatches("pipe " + std::to_string(pipe), frame.result.plan, out, frame.buffers.screen,
-                      kTolerance);
+        expectMatches("pipe " + std::to_string(pipe), frame, out, frame.buffers.screen);
       } else {
         EXPECT_TRUE(identical(out, first[static_cast<size_t>(pipe)])) << "pipe " << pipe;
         EXPECT_TRUE(identical(out, first[0])) << "pipe " << pipe;
@@ -512,7 +678,7 @@ TEST_F(GlWarpTest, TwoThreadsEachWithItsOwnContext) {
   b.join();
   ASSERT_TRUE(okA) << errorA;
   ASSERT_TRUE(okB) << errorB;
-  expectMatches("thread A", frame.result.plan, outA, frame.buffers.screen, kTolerance);
+  expectMatches("thread A", frame, outA, frame.buffers.screen);
   EXPECT_TRUE(identical(outA, outB));
   handed.reset();
 }
@@ -543,7 +709,7 @@ TEST_F(GlWarpTest, TimingsFor512From1024) {
     ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, background, out));
     if (i > 0) runs.push_back(warp.timings());  // the first allocates the texture
   }
-  expectMatches("512-from-1024", frame.result.plan, out, frame.buffers.screen, kTolerance);
+  expectMatches("512-from-1024", frame, out, frame.buffers.screen);
   const auto median = [&](double GlWarpTimings::*field) {
     std::vector<double> values;
     for (const GlWarpTimings& t : runs) values.push_back(t.*field);
@@ -580,7 +746,7 @@ TEST(EglContextTest, DevicePlatformWhereOffered) {
   Image out(160, 120);
   ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, background, out))
       << warp.error();
-  expectMatches("device", frame.result.plan, out, frame.buffers.screen, kTolerance);
+  expectMatches("device", frame, out, frame.buffers.screen);
 }
 
 TEST(EglContextTest, PbufferSurfaceWhereAskedFor) {
@@ -602,7 +768,7 @@ TEST(EglContextTest, PbufferSurfaceWhereAskedFor) {
   Image out(160, 120);
   ASSERT_TRUE(warp.warp(frame.result.plan, frame.buffers.intermediate, background, out))
       << warp.error();
-  expectMatches("pbuffer", frame.result.plan, out, frame.buffers.screen, kTolerance);
+  expectMatches("pbuffer", frame, out, frame.buffers.screen);
 }
 
 TEST(EglContextTest, AutoPlatformReportsWhatItGot) {

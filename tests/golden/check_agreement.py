@@ -20,6 +20,11 @@ Cases cover every camera of the contract on two real volumes: perspective from t
 from an oblique direction, the eye inside the volume looking outward (nothing behind the eye
 may be composited), parallel (--ortho, oblique, over a non-black background) and off-axis
 through a tilted screen rectangle that is not centred on the eye (with a non-square image).
+Two more: a near plane (--near) that cuts the head in half, so the inside shows, and a
+float32 volume with anisotropic spacing and values in [-2, 7] (the contract's (x - min) /
+(max - min) normalisation, and spacing from a NRRD header), written by this script.
+Measured at 128 px: 78.4 and 90.3 dB; the controls fall far below 40: the near case against
+the oracle without --near 23.1 dB, the float volume rendered with spacing 1, 1, 1 29.7 dB.
 
 Exit status: 0 when every case reaches --min-psnr; 1 when a case falls short or a renderer
 fails or writes nothing, or when an input volume is not installed (tools/install-deps.sh
@@ -75,7 +80,25 @@ def _rot(axis_vec, towards, deg):
     return np.cos(a) * np.asarray(axis_vec, float) + np.sin(a) * np.asarray(towards, float)
 
 
-def cases(size):
+def write_float_volume(path):
+    """A float32 NRRD, 40 x 34 x 28 samples with spacing 1, 1.25, 1.5 (E = 40 x 42.5 x 42):
+    two Gaussian blobs and a ramp over a constant -2, so that min and max (-2 and ~7) are not
+    0 and 1 and a renderer that skips the normalisation, or reads the spacing wrongly, shows."""
+    nx, ny, nz = 40, 34, 28
+    z, y, x = np.meshgrid(np.linspace(-1, 1, nz), np.linspace(-1, 1, ny), np.linspace(-1, 1, nx),
+                          indexing='ij')
+    v = (-2.0 + 6.0 * np.exp(-((x - 0.3) ** 2 + y ** 2 + (z + 0.2) ** 2) / 0.15)
+         + 4.0 * np.exp(-((x + 0.4) ** 2 + (y - 0.35) ** 2 + (z - 0.3) ** 2) / 0.05)
+         + 1.5 * (x + 1.0) / 2.0 * (np.abs(y) < 0.8))
+    header = (f'NRRD0004\n# check_agreement float32 volume\ntype: float\ndimension: 3\n'
+              f'sizes: {nx} {ny} {nz}\nspacings: 1 1.25 1.5\nendian: little\n'
+              f'encoding: raw\n\n')
+    with open(path, 'wb') as f:
+        f.write(header.encode())
+        f.write(v.astype('<f4').tobytes())
+
+
+def cases(size, float_volume):
     """(name, volume, argv) for every case; argv is shared by both renderers."""
     wh = f'{size}x{size}'
     # Off-axis images are 5:4 to match their 1.0 x 0.8 screens (square pixels), and the
@@ -120,6 +143,16 @@ def cases(size):
                                                     (0, 0, 1), 1.0, 0.8),
                              '--size', off_wh)),
     ]
+    # The eye 2.6 from the centre, the near plane 2.5 from it: the front half of the head is
+    # cut away (the contract's near plane, measured along the view direction).
+    out.append(('brainsmall_persp_near', b + ('--eye', '-1.5,-1.4,1.6', '--center', '0,0,0',
+                                              '--up', '0,-1,0', '--fovy', '30', '--size', wh,
+                                              '--near', '2.5')))
+    out.append(('float32_persp_oblique', ('--volume', float_volume, '--tf',
+                                          '0:0:0:0:0,0.25:0:0:0:0,0.5:0.2:0.6:1:0.08,'
+                                          '0.8:1:0.7:0.3:0.3,1:1:1:1:0.8',
+                                          '--eye', '1.6,1.1,1.9', '--center', '0,0,0',
+                                          '--fovy', '32', '--size', wh)))
     return out
 
 
@@ -310,7 +343,9 @@ def main():
         return 1
     work_dir = args.work_dir or tempfile.mkdtemp(prefix='sw_agreement_')
     os.makedirs(work_dir, exist_ok=True)
-    selected = [c for c in cases(args.size)
+    float_volume = os.path.join(work_dir, 'blobs_float32.nrrd')
+    write_float_volume(float_volume)
+    selected = [c for c in cases(args.size, float_volume)
                 if not args.cases or c[0] in args.cases.split(',')]
     if not selected:
         print(f'check_agreement: FAIL: no case matches --cases {args.cases}', file=sys.stderr)

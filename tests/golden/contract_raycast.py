@@ -406,7 +406,7 @@ def perspective_rays(eye, center, up, fovy_deg, width, height):
     d = (f[None, :] + (x * tan_half * aspect)[:, None] * s[None, :]
          + (y * tan_half)[:, None] * u[None, :])
     o = np.broadcast_to(eye, d.shape).copy()
-    return o, d
+    return o, d, f
 
 
 def parallel_rays(eye, center, up, view_height, width, height):
@@ -421,7 +421,7 @@ def parallel_rays(eye, center, up, view_height, width, height):
     o = (eye[None, :] + (x * 0.5 * view_height * aspect)[:, None] * s[None, :]
          + (y * 0.5 * view_height)[:, None] * u[None, :])
     d = np.broadcast_to(f, o.shape).copy()
-    return o, d
+    return o, d, f
 
 
 def offaxis_rays(eye, ll, lr, ul, width, height):
@@ -438,19 +438,45 @@ def offaxis_rays(eye, ll, lr, ul, width, height):
     if np.any(np.linalg.norm(d, axis=1) == 0):
         raise UserError('--eye lies on a pixel centre of the --screen rectangle')
     o = np.broadcast_to(eye, d.shape).copy()
-    return o, d
+    # The view axis of an off-axis camera is the screen normal, pointing from the eye towards
+    # the screen's plane (an eye on that plane sees nothing: every ray lies in it).
+    normal = np.cross(lr - ll, ul - ll)
+    normal = normal / np.linalg.norm(normal)
+    if np.dot(ll - eye, normal) < 0:
+        normal = -normal
+    return o, d, normal
+
+
+def near_parameters(d, axis, near):
+    """Ray parameter t from which each ray o + t d is composited, for a near distance `near`.
+
+    The contract excludes what lies in front of the near plane; docs/rendering-contract.md
+    measures its distance from the eye along the view direction (the screen normal for
+    off-axis cameras). Every ray starts at the eye or, for parallel cameras, on the plane
+    through the eye perpendicular to the view axis, so a point's distance in front of that
+    plane is t (d . axis) and the near plane is crossed at t = near / (d . axis).
+    Decision: a ray that does not move towards the near plane (d . axis <= 0, which a valid
+    off-axis camera, its eye strictly in front of the screen, never has) composites nothing
+    when near > 0.
+    """
+    if near == 0:
+        return np.zeros(len(d))
+    along = d @ axis
+    with np.errstate(divide='ignore'):
+        return np.where(along > 0, near / np.where(along > 0, along, 1.0), np.inf)
 
 
 # ---------------------------------------------------------------------------------------------
 # Integration
 
 
-def clip_rays(o, d, lo, hi):
-    """Slab-method entry/exit parameters of o + t d against the box [lo, hi], with t >= 0.
+def clip_rays(o, d, lo, hi, t_min=None):
+    """Slab-method entry/exit parameters of o + t d against the box [lo, hi], with t >= t_min
+    (per ray; default 0: nothing behind the ray's origin).
 
     Returns (t0, t1); rays that miss have t1 <= t0.
     """
-    t0 = np.zeros(len(o))
+    t0 = np.zeros(len(o)) if t_min is None else np.array(t_min, dtype=np.float64)
     t1 = np.full(len(o), np.inf)
     for axis in range(3):
         da = d[:, axis]
@@ -469,8 +495,9 @@ def clip_rays(o, d, lo, hi):
 
 
 def render(volume, tf, o, d, step, background, samples_per_block=1 << 20,
-           transmittance_floor=0.0):
-    """Composite every ray; returns C (R, 3) and T (R,) in float64.
+           transmittance_floor=0.0, t_min=None):
+    """Composite every ray from t_min (per ray, default 0; near_parameters) on; returns
+    C (R, 3) and T (R,) in float64.
 
     The only optimisation is skipping a block of rays once all of them have T <= the floor
     (0 by default, so nothing is ever skipped that could still contribute).
@@ -488,7 +515,7 @@ def render(volume, tf, o, d, step, background, samples_per_block=1 << 20,
     nrays = len(o)
     C = np.zeros((nrays, 3))
     T = np.ones(nrays)
-    t0, t1 = clip_rays(o, d, lo, hi)
+    t0, t1 = clip_rays(o, d, lo, hi, t_min)
     speed = np.linalg.norm(d, axis=1)
     chord = np.where(t1 > t0, (t1 - t0) * speed, 0.0)
     hit = np.nonzero(chord > 0)[0]
@@ -638,6 +665,9 @@ def parse_args(argv):
     p.add_argument('--screen', default=None, help='off-axis screen LL:LR:UL, each X,Y,Z')
     p.add_argument('--size', default='512x512')
     p.add_argument('--background', default='0,0,0')
+    p.add_argument('--near', type=float, default=0.0,
+                   help='near distance from the eye along the view direction (the screen '
+                        'normal for --screen cameras); nothing closer is composited')
     p.add_argument('--step', type=float, default=0.1, help='segment length in units of d0')
     p.add_argument('--out', default=None, help='RGBA 8-bit PNG')
     p.add_argument('--out-npy', default=None, help='float64 HxWx4: rgb over background, 1-T')
@@ -661,6 +691,8 @@ def parse_args(argv):
         raise UserError('--fovy, --ortho and --screen are exclusive camera choices')
     if args.screen is not None and (args.center is not None or args.up is not None):
         raise UserError('--center and --up do not apply to an off-axis --screen camera')
+    if not (args.near >= 0 and math.isfinite(args.near)):
+        raise UserError(f'--near {args.near} is not a finite distance >= 0')
     if not (args.step > 0 and math.isfinite(args.step)):
         raise UserError(f'--step {args.step} is not a positive number')
     return args
@@ -678,17 +710,18 @@ def main(argv=None):
             if len(corners) != 3:
                 raise UserError(f'--screen "{args.screen}" is not LL:LR:UL')
             ll, lr, ul = (_vec3(c, '--screen') for c in corners)
-            o, d = offaxis_rays(eye, ll, lr, ul, width, height)
+            o, d, axis = offaxis_rays(eye, ll, lr, ul, width, height)
         else:
             center = _vec3(args.center or '0,0,0', '--center')
             up = _vec3(args.up or '0,1,0', '--up')
             if args.ortho is not None:
-                o, d = parallel_rays(eye, center, up, args.ortho, width, height)
+                o, d, axis = parallel_rays(eye, center, up, args.ortho, width, height)
             else:
                 fovy = 30.0 if args.fovy is None else args.fovy
-                o, d = perspective_rays(eye, center, up, fovy, width, height)
+                o, d, axis = perspective_rays(eye, center, up, fovy, width, height)
         volume = read_volume(args.volume)
-        C, T = render(volume, tf, o, d, args.step, background)
+        C, T = render(volume, tf, o, d, args.step, background,
+                      t_min=near_parameters(d, axis, args.near))
         image = np.empty((height, width, 4))
         image[..., :3] = (C + T[:, None] * background[None, :]).reshape(height, width, 3)
         image[..., 3] = (1.0 - T).reshape(height, width)

@@ -17,6 +17,12 @@ Oracles, all derived from docs/rendering-contract.md by hand, none from another 
 - Readers: the same samples stored as .nrrd (uint8, uint16 = 257 x, float32), .nii,
   .nii.gz and .den give the same image.
 - NaN voxels are transparent; a volume of NaN renders as background.
+- --near D (docs/rendering-contract.md, "What is excluded": nothing closer than D to the eye
+  along the view direction, the screen normal for off-axis cameras) on the fog box: the
+  composited length of a ray is what lies between the near plane and the box's far face, so
+  alpha is 1 - (1 - a)^(length / d0) with that length, for parallel, perspective and
+  off-axis cameras (an off-axis ray at angle theta to the normal crosses a slab of depth L
+  over L / cos(theta)); a near plane behind the box leaves the background.
 
 Tolerances: the float64 results are compared to 1e-12, the accumulated rounding of a few
 thousand products of numbers near 1 (~1e-15 each) with a wide margin; the 8-bit PNG must be
@@ -184,6 +190,60 @@ def test_orientation(work):
           f'(alpha TL {tl} TR {tr} BL {bl} BR {br})')
 
 
+def test_near(work):
+    counts = (8, 6, 5)                      # as the fog box: half extents 7/30, 1/3, 2/5
+    spacing = (1.0, 2.0, 3.0)
+    m = max(c * s for c, s in zip(counts, spacing))
+    d0 = min(spacing) / m
+    half_z = 0.5 * (counts[2] - 1) * spacing[2] / m
+    vol = os.path.join(work, 'fog-near.nrrd')
+    write_nrrd(vol, np.full(counts[::-1], 128, np.uint8), spacing, 'uchar')
+    a = 0.05
+    tf = f'0:0.2:0.6:1:{a},1:0.2:0.6:1:{a}'
+
+    def fog(length):
+        return 1.0 - (1.0 - a) ** (length / d0)
+
+    # Parallel from z = 2: depth 2 - z, so --near 2.1 keeps z in [-half_z, -0.1].
+    img, _ = render(work, vol, '--tf', tf, '--eye', '0,0,2', '--ortho', '0.3', '--size', '9x7',
+                    '--near', '2.1')
+    want = fog(half_z - 0.1)
+    check(np.max(np.abs(img[..., 3] - want)) < 1e-12,
+          f'--near, parallel: alpha {img[0, 0, 3]:.15f} = fog of the part behind the near '
+          f'plane {want:.15f}')
+    # Perspective from the centre looking down -z: the centre ray keeps [near, half_z].
+    img, _ = render(work, vol, '--tf', tf, '--eye', '0,0,0', '--center', '0,0,-1',
+                    '--fovy', '20', '--size', '9x9', '--near', '0.15')
+    want = fog(half_z - 0.15)
+    check(abs(img[4, 4, 3] - want) < 1e-12,
+          f'--near, perspective: centre ray {img[4, 4, 3]:.15f} vs {want:.15f}')
+    # Off-axis, the eye off the screen's axis: a 0.06 m screen at z = 1 seen from
+    # (0.05, 0.03, 2); every ray stays inside the box's cross-section down to z = -half_z.
+    # --near 2.2 along the normal (-z) keeps z in [-half_z, -0.2], crossed over
+    # (half_z - 0.2) / cos(theta) of each ray.
+    eye = np.array([0.05, 0.03, 2.0])
+    ll, lr, ul = np.array([-0.03, -0.03, 1.0]), np.array([0.03, -0.03, 1.0]), \
+        np.array([-0.03, 0.03, 1.0])
+    screen = ':'.join(','.join(str(c) for c in p) for p in (ll, lr, ul))
+    size = 5
+    img, _ = render(work, vol, '--tf', tf, '--eye', ','.join(str(c) for c in eye),
+                    '--screen', screen, '--size', f'{size}x{size}', '--near', '2.2')
+    worst = 0.0
+    for py in range(size):
+        for px in range(size):
+            target = ll + (px + 0.5) / size * (lr - ll) + (1 - (py + 0.5) / size) * (ul - ll)
+            d = target - eye
+            cos_theta = -d[2] / np.linalg.norm(d)
+            worst = max(worst, abs(img[py, px, 3] - fog((half_z - 0.2) / cos_theta)))
+    check(worst < 1e-12, f'--near, off-axis: alpha = fog of (depth behind the near plane) / '
+          f'cos(theta) at every pixel (worst {worst:.2g})')
+    # A near plane behind the box: nothing is composited.
+    img, _ = render(work, vol, '--tf', tf, '--eye', '0,0,2', '--fovy', '10', '--size', '5x5',
+                    '--near', '2.5', '--background', '0.3,0.1,0')
+    check(np.all(img == np.array([0.3, 0.1, 0.0, 0.0])),
+          '--near beyond the box leaves the background with alpha 0')
+
+
 def test_readers(work):
     rng = np.random.default_rng(7)
     data = rng.integers(0, 256, (6, 7, 9)).astype(np.uint8)   # nz, ny, nx
@@ -234,6 +294,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix='contract_raycast_selftest_') as work:
         test_fog_box(work)
         test_orientation(work)
+        test_near(work)
         test_readers(work)
         test_nan(work)
         test_errors(work)

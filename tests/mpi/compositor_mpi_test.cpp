@@ -7,10 +7,12 @@
 //    clear error within the timeout, not a hang;
 //  - the same with `--mca btl tcp,self`, so nothing depends on shared memory.
 // The volume is a file streamed from disk (an NRRD written here), not a synthetic name.
+// Every image compared has content (hasContent below), so two blank images cannot agree.
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -43,6 +45,41 @@ constexpr int kTimeoutMs = 60000;
 
 using test::orbitCamera;
 using test::sameBits;
+
+// An image "has content" when some pixel's alpha exceeds kContentAlpha. The engine's metal
+// has alpha 0.3 per voxel in kTf and its shafts 0.9, so a ray that crosses the part at all
+// reaches about 0.3 or more; the largest screen alpha of every view here measures 0.996 to 1
+// (sw-render, 96 x 96), and the intermediate images, which the screen interpolates, hold at
+// least as much. A blank or background-only image has alpha 0 everywhere; 0.25 is far from
+// both.
+constexpr float kContentAlpha = 0.25f;
+
+float maxAlpha(const Image& image) {
+  float largest = 0.0f;
+  for (const glm::vec4& p : image.pixels()) largest = std::max(largest, p.a);
+  return largest;
+}
+
+// Over all the parts of a view: a split view's parts may be empty one by one.
+float maxAlpha(const std::vector<swc::IntermediateImage>& images) {
+  float largest = 0.0f;
+  for (const swc::IntermediateImage& image : images)
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) largest = std::max(largest, image.alpha(x, y));
+  return largest;
+}
+
+::testing::AssertionResult hasContent(const std::vector<swc::IntermediateImage>& images,
+                                      const Image* screen = nullptr) {
+  const float intermediate = maxAlpha(images);
+  const float onScreen = screen != nullptr ? maxAlpha(*screen) : kContentAlpha + 1.0f;
+  if (intermediate > kContentAlpha && onScreen > kContentAlpha)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "an empty image: largest alpha " << intermediate << " in the intermediate images"
+         << (screen != nullptr ? ", " + std::to_string(onScreen) + " on the screen" : "")
+         << " (kContentAlpha " << kContentAlpha << ")";
+}
 
 // A test's own volume file, its serial renderer, and a listener for the compositors.
 class Session : public testing::Test {
@@ -78,6 +115,8 @@ class Session : public testing::Test {
                          const std::string& what) {
     swc::FrameBuffers expected;
     serial(camera, expected);
+    // Bit equality below carries this over to the received images.
+    EXPECT_TRUE(hasContent(expected.intermediate, &expected.screen)) << what;
     ASSERT_TRUE(link.requestFrame({id, swc::viewSpecOf(camera, kSize, kSize), {}}))
         << link.lastError();
     ReceivedFrame frame;
@@ -161,6 +200,7 @@ TEST_P(RankCount, EveryPartitionCodecAndEncoderReproducesTheSerialImage) {
   ASSERT_EQ(link.receiveFrame(frame, kTimeoutMs), FrameStatus::kOk) << link.lastError();
   const Image warped =
       swc::warpPlanToScreen(frame.plan, frame.images, kSize, kSize, glm::dvec3(0.0));
+  EXPECT_TRUE(hasContent(frame.images, &warped));
   const std::vector<uint8_t> bytes = test::readBytes(pfm);
   const std::string head = "PF\n96 96\n-1.0\n";
   ASSERT_EQ(bytes.size(), head.size() + 96u * 96u * 12u);
@@ -217,6 +257,8 @@ TEST_F(Session, KGroupsServeKClientsAtOnceEachWithItsOwnView) {
         swc::FrameSettings settings;
         settings.width = settings.height = kSize;
         swc::renderFrame(renderer, camera, settings, expected);
+        if (!hasContent(expected.intermediate, &expected.screen))
+          failures[static_cast<size_t>(g)] += "frame " + std::to_string(f) + " is empty; ";
         ReceivedFrame frame;
         if (!link.requestFrame(
                 {static_cast<uint64_t>(f), swc::viewSpecOf(camera, kSize, kSize), {}}) ||
@@ -265,6 +307,7 @@ TEST_F(Session, WithTcpOnlyTransportThreeRanksStillMatchAndPipeliningKeepsOrder)
     EXPECT_EQ(frame.frameId, received);
     swc::FrameBuffers expected;
     serial(cameras[received], expected);
+    EXPECT_TRUE(hasContent(expected.intermediate, &expected.screen)) << "frame " << received;
     for (size_t part = 0; part < frame.images.size(); ++part)
       EXPECT_TRUE(sameBits(frame.images[part], expected.intermediate[part]))
           << "frame " << received;

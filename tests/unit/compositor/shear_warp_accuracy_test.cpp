@@ -238,8 +238,10 @@ TEST(ShearWarpAccuracy, Sphere) {
 // at a face 33.73 / 33.73 / 0.9738, inside 39.62 / 39.62 / 0.9868,
 // diagonal 41.01 / 33.34 / 0.9952, fov 150 51.92 / 31.70 / 0.9999.
 TEST(ShearWarpAccuracy, Brainsmall) {
-  if (!std::filesystem::exists(SW_BRAINSMALL_DEN))
-    GTEST_SKIP() << SW_BRAINSMALL_DEN << " is missing (apt-get install libvolpack1-dev)";
+  // A missing file fails: the real-data check must not silently vanish.
+  ASSERT_TRUE(std::filesystem::exists(SW_BRAINSMALL_DEN))
+      << SW_BRAINSMALL_DEN
+      << " is missing: install the Debian package libvolpack1-dev (tools/install-deps.sh)";
   expectAllViews("brainsmall.den", volume::loadVolume(SW_BRAINSMALL_DEN, quiet()), brainTf(),
                  {{41.0, 33.5, 0.995},
                   {41.5, 33.5, 0.996},

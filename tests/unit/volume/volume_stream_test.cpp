@@ -604,15 +604,20 @@ TEST(VolumeStreamRebuild, OverflowNanAndInfNotesComeBackWhereLoadingPutsThem) {
 
 // --- Real data and synthetic volumes. ---
 
-void expectRealFileStreams(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << path << " is not installed";
+// A missing file fails, naming the Debian package that ships it (tools/install-deps.sh).
+void expectRealFileStreams(const std::string& path, const std::string& package) {
+  ASSERT_TRUE(std::filesystem::is_regular_file(path))
+      << path << " is missing: install the Debian package " << package << " (apt-get install "
+      << package << ", tools/install-deps.sh)";
   // 1 MiB chunks, as an uploader would send them.
   expectStreamsAsLoaded(path, quiet(), {size_t{1} << 20});
 }
 
-TEST(VolumeStreamRealData, BrainsmallDen) { expectRealFileStreams(SW_BRAINSMALL_DEN); }
+TEST(VolumeStreamRealData, BrainsmallDen) {
+  expectRealFileStreams(SW_BRAINSMALL_DEN, "libvolpack1-dev");
+}
 
-TEST(VolumeStreamRealData, Ch2NiftiGz) { expectRealFileStreams(SW_CH2_NII); }
+TEST(VolumeStreamRealData, Ch2NiftiGz) { expectRealFileStreams(SW_CH2_NII, "mricron-data"); }
 
 TEST(VolumeStreamSynthetic, DescribesWhatMakeSyntheticGenerates) {
   for (const std::string spec :
