@@ -236,6 +236,27 @@ TEST(DisplayCli, PngsAreOpaqueUnlessPngAlpha) {
   }
 }
 
+// A launched group that dies before dialling in is named in the error with its exit status
+// and the end of its log, so a failure on a loaded machine says why (the log file itself
+// sits in the run's folder, which a test removes). Oracle: /bin/false as the compositor
+// exits 1 at once, so mpirun exits non-zero well inside the 5 s connect timeout.
+TEST(DisplayCli, AGroupThatDiesBeforeDiallingInIsNamedWithItsLog) {
+  const ScratchDir scratch;
+  const std::string config = shippedConfig("desktop-mono.toml");
+  const ToolRun run = runTool(scratch, "dead", "env SW_COMPOSITOR=/bin/false " + tool("sw-display"),
+                              "--config '" + config + "' --volume " + kEngineVolume +
+                                  " --launch local --warp cpu --frames 1 --connect-timeout-ms "
+                                  "5000 --out '" +
+                                  scratch.file("out") + "'",
+                              60);
+  EXPECT_EQ(run.status, 1) << describe(run);
+  EXPECT_NE(run.err.find("no compositor group connected within 5000 ms"), std::string::npos)
+      << describe(run);
+  EXPECT_NE(run.err.find("compositor group 0 (mpirun) exited with status"), std::string::npos)
+      << describe(run);
+  EXPECT_NE(run.err.find("its log"), std::string::npos) << describe(run);
+}
+
 TEST(DisplayCli, CheckJsonOfTheShippedConfigs) {
   const ScratchDir scratch;
   const std::vector<std::pair<std::string, size_t>> shipped = {{"desktop-mono.toml", 1},

@@ -252,6 +252,18 @@ void startCompositors(const sws::DisplayConfig& config, const Options& o, Compos
   std::fflush(stdout);
 }
 
+// Why a group started here did not dial in, for the error that says so: whether its mpirun
+// is still running and how its log ends (the log may sit in a folder a test then removes).
+std::string launchedGroupState(swn::MpiJob& job, int group) {
+  constexpr size_t kLogTail = 2000;
+  const std::optional<int> status = job.wait(0);
+  std::string log = job.log();
+  if (log.size() > kLogTail) log = "..." + log.substr(log.size() - kLogTail);
+  return "; compositor group " + std::to_string(group) + " (mpirun) " +
+         (status ? "exited with status " + std::to_string(*status) : std::string("is running")) +
+         (log.empty() ? ", its log is empty" : ", its log ends:\n" + log);
+}
+
 // One pipe per listener, each once its group has dialled in and shown the token.
 std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayConfig& config,
                                                             const Options& o, const Plan& plan,
@@ -261,10 +273,15 @@ std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayCo
   std::vector<std::unique_ptr<swp::DisplayPipe>> pipes;
   for (size_t p = 0; p < config.pipes.size(); ++p) {
     const sws::Pipe& spec = config.pipes[p];
+    std::optional<swn::CompositorConnection> link;
+    try {
+      link.emplace(swn::CompositorConnection::accept(*c.listeners[p], c.token, connection));
+    } catch (const sw::Error& e) {
+      if (c.jobs.empty()) throw;
+      sw::fail("pipe " + spec.name, e.what() + launchedGroupState(*c.jobs[spec.group], spec.group));
+    }
     pipes.push_back(std::make_unique<swp::DisplayPipe>(
-        spec.name, spec.width, spec.height,
-        swn::CompositorConnection::accept(*c.listeners[p], c.token, connection), plan.backend,
-        o.render.background));
+        spec.name, spec.width, spec.height, std::move(*link), plan.backend, o.render.background));
   }
   // Connected: the token has done its work and leaves no file behind.
   if (!c.tokenFile.empty()) fs::remove(c.tokenFile);
