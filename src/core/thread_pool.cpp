@@ -1,6 +1,7 @@
 #include "core/thread_pool.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace sw {
 
@@ -42,6 +43,19 @@ void ThreadPool::drain(std::unique_lock<std::mutex>& lock, int worker) {
   }
 }
 
+template <typename Done>
+bool ThreadPool::spinUntil(const Done& done) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(kSpinMicroseconds);
+  for (int i = 0;; ++i) {
+    if (done()) return true;
+    // Check the clock and offer the core to other runnable threads only every so often.
+    if ((i & 63) == 63) {
+      if (std::chrono::steady_clock::now() >= end) return false;
+      std::this_thread::yield();
+    }
+  }
+}
+
 void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int worker)>& fn) {
   if (tasks == 0) return;
   if (mWorkers.empty()) {
@@ -62,6 +76,11 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int wor
   --mBusy;
   // Every task has been handed out; wait for the workers still finishing theirs. A worker
   // that wakes after this point sees mNext == mTasks and does nothing.
+  if (mBusy != 0) {
+    lock.unlock();
+    spinUntil([this] { return mBusy.load(std::memory_order_acquire) == 0; });
+    lock.lock();
+  }
   mDone.wait(lock, [this] { return mBusy == 0; });
   mFn = nullptr;
   mTasks = 0;
@@ -71,6 +90,14 @@ void ThreadPool::workerLoop(int worker) {
   uint64_t seen = 0;
   std::unique_lock lock(mMutex);
   for (;;) {
+    if (!mStop && mGeneration == seen) {
+      lock.unlock();
+      spinUntil([&] {
+        return mStop.load(std::memory_order_acquire) ||
+               mGeneration.load(std::memory_order_acquire) != seen;
+      });
+      lock.lock();
+    }
     mWake.wait(lock, [&] { return mStop || mGeneration != seen; });
     if (mStop) return;
     seen = mGeneration;

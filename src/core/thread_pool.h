@@ -1,8 +1,13 @@
 #pragma once
 // A persistent pool of worker threads for per-frame parallel loops. Threads are created once
-// (when the pool is built or first grown) and sleep on a condition variable between frames,
-// so a frame loop creates no threads: starting and joining std::threads every frame cost
-// 50-100 us per thread here and put a thread start on every frame's critical path.
+// (when the pool is built or first grown), so a frame loop creates no threads: starting and
+// joining std::threads every frame cost 50-100 us per thread here and put a thread start on
+// every frame's critical path.
+//
+// Between runs a worker first spins for kSpinMicroseconds (yielding the core to anything
+// else runnable), then sleeps on a condition variable. Waking a sleeping thread took about
+// 55 us on this 2-core VM, and a frame has two runs (composite, warp) a few ms apart: two
+// wake-ups were 5 % of a two-thread frame. The caller waits for the last task the same way.
 //
 // run(tasks, fn) calls fn(task, worker) for every task in [0, tasks), spread over the
 // calling thread (worker 0) and the pool's threads (workers 1 .. threads - 1); tasks are
@@ -10,6 +15,7 @@
 // fn must not throw (the per-frame path does not throw, docs/architecture.md, "Errors"); the pool
 // is not re-entrant: fn must not call run() on the same pool.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -38,7 +44,15 @@ class ThreadPool {
   static int hardwareThreads();
 
  private:
+  // How long an idle worker (or the caller waiting for the last task) polls before it
+  // sleeps: longer than the gap between a frame's runs, short enough that an idle display
+  // does not keep a core busy.
+  static constexpr int kSpinMicroseconds = 2000;
+
   void workerLoop(int worker);
+  // Polls until `done` holds or kSpinMicroseconds pass; true if it held.
+  template <typename Done>
+  static bool spinUntil(const Done& done);
   void drain(std::unique_lock<std::mutex>& lock, int worker);
   void stopWorkers();
 
@@ -47,10 +61,11 @@ class ThreadPool {
   std::condition_variable mWake, mDone;
   const std::function<void(size_t, int)>* mFn = nullptr;
   size_t mTasks = 0;
-  size_t mNext = 0;          // next task to hand out (under mMutex)
-  int mBusy = 0;             // workers inside the current run's task loop
-  uint64_t mGeneration = 0;  // bumped for every run(), so a sleeping worker joins each once
-  bool mStop = false;
+  size_t mNext = 0;  // next task to hand out (under mMutex)
+  // Written under mMutex; atomic so that spinning threads can poll them without it.
+  std::atomic<int> mBusy = 0;             // workers inside the current run's task loop
+  std::atomic<uint64_t> mGeneration = 0;  // bumped for every run(), so each worker joins once
+  std::atomic<bool> mStop = false;
 };
 
 }  // namespace sw

@@ -6,7 +6,7 @@
 set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_smoke.py)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
 
-set(kinds sw-codec-bench sw-compositor-bench)
+set(kinds sw-codec-bench sw-compositor-bench sw-pool-bench)
 if(TARGET sw-bench)  # VolPack found (tools/sw-bench/CMakeLists.txt)
   list(APPEND kinds sw-bench volpack)
 endif()

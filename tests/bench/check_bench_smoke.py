@@ -13,6 +13,8 @@ Three checks go beyond presence, with oracles that do not depend on the machine:
   against the reference ray caster (sw-render --renderer raycast) on the same volume and
   view, by sw-compare; see VOLPACK_MIN_PSNR below for the threshold.
 
+sw-pool-bench prints times only; the one check is that a run is not shorter than its tasks.
+
 Usage: check_bench_smoke.py KIND --tools-dir DIR --work-dir DIR [--volpack-volume PATH]
 """
 
@@ -20,6 +22,7 @@ import argparse
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -188,8 +191,19 @@ def volpack(tools, work, volume):
           f'masked PSNR {c["psnr_masked"]} dB < {VOLPACK_MIN_PSNR_MASKED}; images in {work}')
 
 
+def sw_pool_bench(tools, work):
+    del work  # it writes nothing
+    text = run([os.path.join(tools, 'sw-pool-bench', 'sw-pool-bench'), '--runs', '20',
+                '--task-us', '50', '--pause-us', '100'])
+    m = re.search(r'run median ([0-9.]+) us, 90th percentile ([0-9.]+) us: (-?[0-9.]+) us '
+                  r'beyond the task', text)
+    check(m is not None, f'no "run median ... beyond the task" line in:\n{text}')
+    # A run cannot end before its tasks: the median is at least the task length.
+    check(float(m.group(1)) >= 50.0, f'run median {m.group(1)} us is shorter than its 50 us tasks')
+
+
 KINDS = {'sw-bench': sw_bench, 'sw-compositor-bench': sw_compositor_bench,
-         'sw-codec-bench': sw_codec_bench}
+         'sw-codec-bench': sw_codec_bench, 'sw-pool-bench': sw_pool_bench}
 
 
 def main():
