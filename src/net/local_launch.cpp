@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,6 +33,29 @@ std::string compositorProgram() {
   return "sw-compositor";
 }
 
+namespace {
+
+// The job's log, opened here rather than in the child so that a log that cannot be made is an
+// error and not a silently lost output: created 0600 or truncated, never through a symlink
+// (O_NOFOLLOW) and only if it is a regular file (O_NONBLOCK: a FIFO does not hold us up).
+int openLog(const std::string& path) {
+  const int fd =
+      ::open(path.c_str(),
+             O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | O_NOCTTY, 0600);
+  if (fd < 0 && errno == ELOOP)
+    fail(path, "the compositors' log is a symlink; refusing to follow it");
+  if (fd < 0) fail(path, std::string("cannot write the compositors' log: ") + std::strerror(errno));
+  struct stat s {};
+  if (::fstat(fd, &s) != 0 || !S_ISREG(s.st_mode)) {
+    ::close(fd);
+    fail(path, "the compositors' log is not a regular file; refusing it");
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  return fd;
+}
+
+}  // namespace
+
 MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& program,
                const std::vector<std::string>& programArgs, const std::string& token,
                const std::string& logPath)
@@ -40,13 +64,11 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
   args.insert(args.end(), mpirunArgs.begin(), mpirunArgs.end());
   args.push_back(program);
   args.insert(args.end(), programArgs.begin(), programArgs.end());
+  const int log = openLog(logPath);
   mPid = ::fork();
   if (mPid == 0) {
-    const int fd = ::open(logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
+    ::dup2(log, 1);
+    ::dup2(log, 2);
     ::setpgid(0, 0);  // its own process group: the destructor kills the whole job
     ::setenv("SW_SESSION_TOKEN", token.c_str(), 1);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
@@ -59,7 +81,9 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
                  std::strerror(errno));
     ::_exit(127);
   }
-  if (mPid < 0) fail("mpirun", std::string("fork: ") + std::strerror(errno));
+  const int forkError = errno;
+  ::close(log);
+  if (mPid < 0) fail("mpirun", std::string("fork: ") + std::strerror(forkError));
 }
 
 void MpiJob::kill() {

@@ -1,8 +1,9 @@
 #pragma once
 // Starts `mpirun ... sw-compositor` on this machine, as the display side does for a local
 // run (sw-display --launch local, the benchmarks, the MPI tests), and watches it: its output
-// goes to a log file, waits have timeouts, and the job is killed when the object goes away,
-// so nothing leaves compositors behind or hangs. The session token travels in the job's
+// goes to a log file (opened before mpirun starts: created 0600 or truncated, never through a
+// symlink, only a regular file), waits have timeouts, and the job is killed when the object goes
+// away, so nothing leaves compositors behind or hangs. The session token travels in the job's
 // environment (SW_SESSION_TOKEN), never on its command line. Root is allowed through Open
 // MPI's environment variables (harmless for other users), and --oversubscribe lets a
 // 2-core machine run 4 ranks.
@@ -23,7 +24,9 @@ std::string compositorProgram();
 class MpiJob {
  public:
   // mpirunArgs: what goes between `mpirun --oversubscribe` and the program (e.g. {"-np",
-  // "3"}); programArgs: sw-compositor's own. Throws sw::Error when mpirun cannot be started.
+  // "3"}); programArgs: sw-compositor's own. Throws sw::Error naming the log when it is a
+  // symlink, not a regular file or cannot be written, and when mpirun cannot be started. A log
+  // in a shared folder belongs in a net::PrivateDir (net/session_token.h).
   MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& program,
          const std::vector<std::string>& programArgs, const std::string& token,
          const std::string& logPath);

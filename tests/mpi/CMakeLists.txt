@@ -12,9 +12,14 @@ foreach(source ${sources})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
   target_compile_definitions(${name} PRIVATE
     SW_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools"
+    SW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SW_COMPOSITOR_PATH="$<TARGET_FILE:sw-compositor>"
     SW_BRAINSMALL_DEN="${SW_BRAINSMALL_DEN}")
   add_dependencies(${name} sw-compositor sw-render)
+  # display_private_files_test starts sw-display.
+  if(TARGET sw-display)
+    add_dependencies(${name} sw-display)
+  endif()
   sw_set_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS mpi RUN_SERIAL TRUE TIMEOUT 300
                        DISCOVERY_TIMEOUT 60)

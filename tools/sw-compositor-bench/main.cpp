@@ -275,10 +275,12 @@ void printHeader(const Settings& s) {
 }
 
 // One group per rank count, each started here through mpirun, or one group started by hand
-// (--listen). `tokenFile` is where the printed command reads the token.
+// (--listen). The groups' logs and the token file of the printed command go in `folder`, a
+// private directory (net/session_token.h), so no other user can read or redirect them;
+// `tokenFile` is the token file's path.
 std::vector<Group> startGroups(const Settings& s, const swn::SessionToken& token,
                                std::vector<std::unique_ptr<swn::TcpListener>>& listeners,
-                               std::string& tokenFile) {
+                               swn::PrivateDir& folder, std::string& tokenFile) {
   std::vector<Group> groups;
   const std::vector<int> rankCounts = s.listenPort >= 0 ? std::vector<int>{0} : s.ranks;
   for (int ranks : rankCounts) {
@@ -292,16 +294,15 @@ std::vector<Group> startGroups(const Settings& s, const swn::SessionToken& token
         const std::vector<std::string_view> pair = sw::split(s.mca, ' ');
         mpirun.insert(mpirun.end(), {"--mca", std::string(pair[0]), std::string(pair[1])});
       }
-      const std::string log = "/tmp/sw-compositor-bench-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(ranks) + ".log";
+      const std::string log =
+          folder.createFile("compositors-" + std::to_string(ranks) + "-ranks.log");
       g.job = std::make_unique<swn::MpiJob>(
           mpirun, swn::compositorProgram(),
           std::vector<std::string>{"--connect",
                                    "127.0.0.1:" + std::to_string(listeners.back()->port())},
           token.text(), log);
     } else {
-      tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
-      token.writeFile(tokenFile);
+      tokenFile = token.writeFile(folder);
       std::printf(
           "waiting on port %d; in another terminal run:\n  SW_SESSION_TOKEN_FILE=%s mpirun -np N "
           "-x SW_SESSION_TOKEN_FILE sw-compositor --connect HOST:%d\n",
@@ -315,7 +316,7 @@ std::vector<Group> startGroups(const Settings& s, const swn::SessionToken& token
 
 void connectGroups(std::vector<Group>& groups, const Settings& s, const swn::SessionToken& token,
                    std::vector<std::unique_ptr<swn::TcpListener>>& listeners,
-                   const std::string& tokenFile) {
+                   swn::PrivateDir& folder, const std::string& tokenFile) {
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     swn::ConnectionOptions options;
     options.handshakeTimeoutMs = s.listenPort >= 0 ? 600000 : 60000;
@@ -324,7 +325,7 @@ void connectGroups(std::vector<Group>& groups, const Settings& s, const swn::Ses
     groups[gi].ranks = groups[gi].link->group().groupSize;
   }
   // Connected: the token has done its work and leaves no file behind.
-  if (!tokenFile.empty()) std::filesystem::remove(tokenFile);
+  if (!tokenFile.empty()) folder.removeFile(tokenFile);
 }
 
 // The rotation with one partition mode on every group; one row per group, printed and added
@@ -394,9 +395,11 @@ int run(const Settings& s) {
   printHeader(s);
   const swn::SessionToken token = swn::SessionToken::generate();
   std::vector<std::unique_ptr<swn::TcpListener>> listeners;
+  // Declared before the groups, so their jobs end before their logs' folder goes.
+  swn::PrivateDir folder;
   std::string tokenFile;
-  std::vector<Group> groups = startGroups(s, token, listeners, tokenFile);
-  connectGroups(groups, s, token, listeners, tokenFile);
+  std::vector<Group> groups = startGroups(s, token, listeners, folder, tokenFile);
+  connectGroups(groups, s, token, listeners, folder, tokenFile);
   std::vector<double> uploadMs;
   for (Group& g : groups) {
     const sw::Stopwatch uploadClock;

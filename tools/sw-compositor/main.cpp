@@ -6,7 +6,9 @@
 // and every setting arrive over the socket. No X, no GL.
 //
 // The token comes from the environment (SW_SESSION_TOKEN, or a file named by
-// SW_SESSION_TOKEN_FILE); pass it to remote hosts with `mpirun -x SW_SESSION_TOKEN`.
+// SW_SESSION_TOKEN_FILE, which must be a regular file of this user, mode 0600, not a symlink:
+// SessionToken::fromFile refuses anything else and the job ends with that one error); pass it
+// to remote hosts with `mpirun -x SW_SESSION_TOKEN`.
 
 #include <mpi.h>
 #include <unistd.h>
