@@ -5,6 +5,7 @@ add_library(sw_core
   image.cpp
   image_io.cpp
   parse.cpp
+  text_file.cpp
   progress.cpp
   thread_pool.cpp)
 target_include_directories(sw_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/text_file.h"
 
 namespace sw {
 
@@ -41,7 +42,7 @@ double parseDouble(std::string_view text, const std::string& where) {
   if (!t.empty() && *begin == '+') ++begin;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (t.empty() || ec != std::errc() || ptr != end || !std::isfinite(value))
-    fail(where, "expected a finite number, got '" + std::string(text) + "'");
+    fail(where, "expected a finite number, got '" + printableExcerpt(text) + "'");
   return value;
 }
 
@@ -53,7 +54,7 @@ int64_t parseInt(std::string_view text, const std::string& where) {
   if (!t.empty() && *begin == '+') ++begin;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (t.empty() || ec != std::errc() || ptr != end)
-    fail(where, "expected an integer, got '" + std::string(text) + "'");
+    fail(where, "expected an integer, got '" + printableExcerpt(text) + "'");
   return value;
 }
 

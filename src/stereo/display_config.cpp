@@ -7,13 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <utility>
 
 #include "core/error.h"
 #include "core/parse.h"
+#include "core/text_file.h"
 #include "stereo/config_table.h"
 #include "stereo/orientation.h"
 #include "stereo/screen_seams.h"
@@ -36,11 +35,13 @@ constexpr double kMaxEyeOffset = 0.1;
 constexpr double kMaxBezel = 1.0;
 constexpr int64_t kMaxWallTiles = 64;  // per row or column
 constexpr int64_t kMaxGroup = 1 << 20;
-constexpr int64_t kMaxFrames = 10'000'000;
+constexpr int64_t kMaxFrames = kMaxPathFrames;
 constexpr int64_t kDefaultTurnFrames = 180;  // a full turn at 2 degrees per frame
 constexpr int64_t kDefaultWalkFrames = 100;
 constexpr double kDefaultTrackerRate = 60.0;
 constexpr double kMaxTrackerRate = 10000.0;
+constexpr int kMaxTomlKeyParts = 32;
+constexpr int kMaxTomlNesting = 32;
 
 // One screen as the file gave it (a wall's tiles share its table).
 struct ScreenEntry {
@@ -274,6 +275,15 @@ void readScreen(ConfigTable& table, int tableIndex, std::vector<ScreenEntry>& en
   entry.corners = form.firstCorner != nullptr;
   entry.screen =
       entry.corners ? readCornerScreen(table, name) : readCentreScreen(table, name, wall);
+  const size_t added =
+      wall.grid ? static_cast<size_t>(wall.grid->rows) * static_cast<size_t>(wall.grid->cols) : 1;
+  if (entries.size() + added > kMaxScreens)
+    table.failKey(wall.grid ? "wall" : "name",
+                  (wall.grid ? "the wall's " + std::to_string(added) + " tiles bring"
+                             : std::string("this screen brings")) +
+                      " the configuration to " + std::to_string(entries.size() + added) +
+                      " screens (wall tiles included); more than " + std::to_string(kMaxScreens) +
+                      " screens are not supported");
   if (wall.grid)
     appendWallTiles(entry, wall, tableIndex, entries);
   else
@@ -319,27 +329,33 @@ std::string seamText(const SeamProblem& seam) {
   return "are " + distance + " apart (one stands in front of the other)";
 }
 
-void checkSeams(const std::vector<ScreenEntry>& entries) {
-  for (size_t j = 0; j < entries.size(); ++j) {
+// Only screens near each other can have a seam problem (nearbyScreenPairs), so the check
+// grows with the screens, not with their square; the first problem found is the one the
+// comparison of every pair in file order would find first. Returns the pairs compared.
+size_t checkSeams(const std::vector<ScreenEntry>& entries) {
+  std::vector<Screen> screens;
+  screens.reserve(entries.size());
+  for (const ScreenEntry& entry : entries) screens.push_back(entry.screen);
+  size_t compared = 0;
+  for (const auto& [i, j] : nearbyScreenPairs(screens)) {
+    const ScreenEntry& a = entries[i];
     const ScreenEntry& b = entries[j];
-    for (size_t i = 0; i < j; ++i) {
-      const ScreenEntry& a = entries[i];
-      const char* key = b.corners ? "lower_left" : "centre";
-      // Tiles of one wall are laid out exactly, their bezel gaps on purpose.
-      if (a.wall >= 0 && a.wall == b.wall) continue;
-      if (auto seam = edgeSeamProblem(a.screen, b.screen))
-        b.table->failKey(
-            key, "screen '" + b.screen.name + "' (its " + seam->edgeB + " edge) and screen '" +
-                     a.screen.name + "' (" + lineText(*a.table) + ", its " + seam->edgeA +
-                     " edge) nearly share an edge but " + seamText(*seam) +
-                     "; edges that meet must coincide within 0.5 mm (or be at least 1 cm apart)");
-      if (auto area = coplanarOverlapArea(a.screen, b.screen))
-        b.table->failKey(key, "screen '" + b.screen.name + "' and screen '" + a.screen.name +
-                                  "' (" + lineText(*a.table) +
-                                  ") lie in one plane and overlap over " + areaText(*area) +
-                                  "; coplanar screens must not overlap");
-    }
+    const char* key = b.corners ? "lower_left" : "centre";
+    // Tiles of one wall are laid out exactly, their bezel gaps on purpose.
+    if (a.wall >= 0 && a.wall == b.wall) continue;
+    ++compared;
+    if (auto seam = edgeSeamProblem(a.screen, b.screen))
+      b.table->failKey(
+          key, "screen '" + b.screen.name + "' (its " + seam->edgeB + " edge) and screen '" +
+                   a.screen.name + "' (" + lineText(*a.table) + ", its " + seam->edgeA +
+                   " edge) nearly share an edge but " + seamText(*seam) +
+                   "; edges that meet must coincide within 0.5 mm (or be at least 1 cm apart)");
+    if (auto area = coplanarOverlapArea(a.screen, b.screen))
+      b.table->failKey(key, "screen '" + b.screen.name + "' and screen '" + a.screen.name + "' (" +
+                                lineText(*a.table) + ") lie in one plane and overlap over " +
+                                areaText(*area) + "; coplanar screens must not overlap");
   }
+  return compared;
 }
 
 std::string listNames(const std::vector<Screen>& screens) {
@@ -349,7 +365,111 @@ std::string listNames(const std::vector<Screen>& screens) {
   return list;
 }
 
+// Skips the string that starts at text[i] (a quote): basic or literal, one-line or
+// multi-line (up to two more quotes after the closing triple belong to the string). Returns
+// the index past it, counts the lines it spans, and says whether it was multi-line.
+size_t skipTomlString(std::string_view text, size_t i, int& line, bool& multiLine) {
+  const char quote = text[i];
+  const bool basic = quote == '"';
+  const auto step = [&](size_t k) -> size_t {
+    return basic && text[k] == '\\' && k + 1 < text.size() && text[k + 1] != '\n' ? 2 : 1;
+  };
+  const std::string triple(3, quote);
+  multiLine = text.substr(i, 3) == triple;
+  if (multiLine) {
+    i += 3;
+    while (i < text.size() && text.substr(i, 3) != triple) {
+      if (text[i] == '\n') ++line;
+      i += step(i);
+    }
+    i += 3;
+    while (i < text.size() && text[i] == quote) ++i;
+    return i;
+  }
+  ++i;
+  while (i < text.size() && text[i] != quote && text[i] != '\n') i += step(i);
+  if (i < text.size() && text[i] == quote) ++i;
+  return i;
+}
+
+// toml++ recurses once per part of a dotted key and per level of [ and { nesting; a file of
+// thousands of "a.a.a..." overflowed its stack. The text is scanned first, cheaply and
+// without recursion: strings (all four forms) and comments are skipped, every dotted key (a
+// chain of bare or quoted parts joined by dots) may have at most kMaxTomlKeyParts parts, and
+// [ and { may nest at most kMaxTomlNesting deep. Configurations need a handful of either.
+void checkTomlShape(std::string_view text, const std::string& sourcePath) {
+  if (text.size() > kMaxConfigBytes)
+    fail(sourcePath, "the display configuration is larger than " + byteLimitText(kMaxConfigBytes));
+  int line = 1;
+  int parts = 0;          // parts of the dotted key being read (0: none)
+  bool afterDot = false;  // a dot was read and its next part is expected
+  int depth = 0;
+  const auto failAt = [&](const std::string& what) {
+    fail(sourcePath + ":" + std::to_string(line), what + " (refused before parsing)");
+  };
+  const auto part = [&] {
+    parts = afterDot ? parts + 1 : 1;
+    afterDot = false;
+    if (parts > kMaxTomlKeyParts)
+      failAt("a dotted key with more than " + std::to_string(kMaxTomlKeyParts) + " parts");
+  };
+  const auto bare = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '+';
+  };
+  size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      ++i;
+      continue;
+    }
+    if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+      parts = 0;
+      afterDot = false;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      bool multiLine = false;
+      i = skipTomlString(text, i, line, multiLine);
+      if (multiLine) {  // a value, never part of a key
+        parts = 0;
+        afterDot = false;
+      } else {
+        part();
+      }
+      continue;
+    }
+    if (bare(c)) {
+      while (i < text.size() && bare(text[i])) ++i;
+      part();
+      continue;
+    }
+    if (c == '.' && parts > 0 && !afterDot) {
+      afterDot = true;
+      ++i;
+      continue;
+    }
+    parts = 0;
+    afterDot = false;
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxTomlNesting)
+        failAt("arrays, tables or inline tables nested more than " +
+               std::to_string(kMaxTomlNesting) + " deep");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+    ++i;
+  }
+}
+
 toml::table parseToml(std::string_view text, const std::string& sourcePath) {
+  checkTomlShape(text, sourcePath);
   try {
     return toml::parse(text, sourcePath);
   } catch (const toml::parse_error& error) {
@@ -442,7 +562,7 @@ HeadPath readPath(const ConfigTable& root, const DisplayConfig& config,
     std::filesystem::path file = table.string("tracker");
     if (file.is_relative()) file = std::filesystem::path(sourcePath).parent_path() / file;
     return HeadPath::tracked(loadTrackerCsv(file.string(), table.unit().metresPerUnit),
-                             config.volume, rate, frames);
+                             config.volume, rate, frames, file.string());
   }
   if (table.has("rate")) table.failKey("rate", "applies to a tracker path only");
   const std::string name = table.string("name");
@@ -485,7 +605,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
     readScreen(screenTables[i], static_cast<int>(i), entries);
   const std::map<std::string, size_t> screenByName = indexScreenNames(entries);
   for (const ScreenEntry& entry : entries) checkFacesObserver(entry, config.observer);
-  checkSeams(entries);
+  config.seamPairsCompared = checkSeams(entries);
   for (ScreenEntry& entry : entries) config.screens.push_back(entry.screen);
 
   root.require("pipe");
@@ -505,10 +625,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
 }
 
 DisplayConfig loadDisplayConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the display configuration");
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  return parseDisplayConfig(text, path);
+  return parseDisplayConfig(readTextFile(path, kMaxConfigBytes, "the display configuration"), path);
 }
 
 Observer observerAtFrame(const DisplayConfig& config, int64_t frame) {

@@ -11,6 +11,8 @@
 // screens, duplicate or unsafe names, pipes naming no screen, output sizes outside
 // 1..16384, compositor groups that are not 0..K-1, and errors in a tracker file.
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +25,10 @@
 namespace sw::stereo {
 
 inline constexpr int kMaxOutputSize = 16384;
+// A configuration file is read only when it is a regular file of at most 4 MiB.
+inline constexpr uint64_t kMaxConfigBytes = uint64_t{4} << 20;
+// At most this many screens, wall tiles included (the largest tiled walls have a few hundred).
+inline constexpr size_t kMaxScreens = 4096;
 
 struct Pipe {
   std::string name;
@@ -44,6 +50,9 @@ struct DisplayConfig {
   std::vector<Pipe> pipes;      // in file order
   int groupCount = 1;
   HeadPath path;  // fixed when the file has no [path]
+  // How many screen pairs the seam check compared edge by edge (for tests: it grows with the
+  // screens that are near each other, not with the square of the screen count).
+  size_t seamPairsCompared = 0;
 };
 
 DisplayConfig loadDisplayConfig(const std::string& path);

@@ -5,6 +5,8 @@
 #include <utility>
 
 #include "core/check.h"
+#include "core/error.h"
+#include "core/parse.h"
 #include "stereo/orientation.h"
 
 namespace sw::stereo {
@@ -61,11 +63,23 @@ HeadPath HeadPath::walk(const HeadPose& head, const VolumePlacement& volume, int
 }
 
 HeadPath HeadPath::tracked(TrackerRecording recording, const VolumePlacement& volume,
-                           double frameRate, std::optional<int64_t> frames) {
+                           double frameRate, std::optional<int64_t> frames,
+                           const std::string& where) {
   SW_CHECK(frameRate > 0.0);
-  const double duration = recording.endTime() - recording.startTime();
-  const int64_t covering = static_cast<int64_t>(std::floor(duration * frameRate)) + 1;
-  HeadPath path = fixed(recording.samples().front().head, volume, frames.value_or(covering));
+  if (!frames) {
+    // Compared as a double before any conversion: a duration of 1e300 s (or an infinite one)
+    // must not reach a cast to int64, whose result would be undefined.
+    const double duration = recording.endTime() - recording.startTime();
+    const double covering = std::floor(duration * frameRate) + 1.0;
+    if (!(covering <= static_cast<double>(kMaxPathFrames)))
+      fail(where, "the recording lasts " + shortestText(duration) + " s, which at " +
+                      shortestText(frameRate) + " frames per second is more than " +
+                      std::to_string(kMaxPathFrames) +
+                      " frames; give a frame count ([path] frames or --frames) to show part "
+                      "of it");
+    frames = static_cast<int64_t>(covering);
+  }
+  HeadPath path = fixed(recording.samples().front().head, volume, *frames);
   path.mKind = PathKind::kTracker;
   path.mFrameRate = frameRate;
   path.mRecording = std::move(recording);

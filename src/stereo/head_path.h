@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "stereo/observer.h"
 #include "stereo/tracker_recording.h"
@@ -32,6 +33,9 @@ enum class PathKind { kFixed, kRotation, kOrbit, kWalk, kTracker };
 const char* pathKindName(PathKind kind);
 
 inline constexpr double kDefaultStepDeg = 2.0;
+// The longest run a path may have, in frames (a tracker recording longer than this at its
+// frame rate is refused unless a frame count is given).
+inline constexpr int64_t kMaxPathFrames = 10'000'000;
 
 struct FrameState {
   HeadPose head;
@@ -50,9 +54,11 @@ class HeadPath {
                         double stepDeg = kDefaultStepDeg);
   // Requires frames >= 2 (the first frame is the start, the last the centre).
   static HeadPath walk(const HeadPose& head, const VolumePlacement& volume, int64_t frames);
-  // frames defaults to the frames that cover the recording: floor(duration * rate) + 1.
+  // frames defaults to the frames that cover the recording: floor(duration * rate) + 1,
+  // which must be at most kMaxPathFrames (else sw::Error naming `where`, the recording's file).
   static HeadPath tracked(TrackerRecording recording, const VolumePlacement& volume,
-                          double frameRate, std::optional<int64_t> frames = std::nullopt);
+                          double frameRate, std::optional<int64_t> frames = std::nullopt,
+                          const std::string& where = "the tracker recording");
 
   PathKind kind() const { return mKind; }
   int64_t frameCount() const { return mFrames; }

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
+#include <limits>
+#include <unordered_map>
 #include <vector>
 
 namespace sw::stereo {
@@ -109,6 +112,106 @@ Polygon clipToRectangle(Polygon polygon, double x0, double x1, double y0, double
   return clipHalfPlane(polygon, 1, y1, -1.0);
 }
 }  // namespace
+
+namespace {
+struct Box {
+  glm::dvec3 low;
+  glm::dvec3 high;
+  int level = 0;
+};
+
+struct CellKey {
+  int level;
+  int64_t x, y, z;
+  bool operator==(const CellKey&) const = default;
+};
+
+struct CellHash {
+  size_t operator()(const CellKey& k) const {
+    uint64_t h = static_cast<uint64_t>(k.level) * 0x9e3779b97f4a7c15ull;
+    for (const int64_t v : {k.x, k.y, k.z}) {
+      h ^= static_cast<uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    }
+    return static_cast<size_t>(h);
+  }
+};
+
+// The smallest cells: 4 * kSeamReach, twice the smallest grown box (a 1 cm screen grown by
+// 1 cm on each side is 3 cm across).
+constexpr double kBaseCell = 4.0 * kSeamReach;
+constexpr int kMaxLevel = 40;
+
+double cellSize(int level) { return std::ldexp(kBaseCell, level); }
+
+// The cell index of coordinate x, clamped far beyond any room (coordinates are checked to
+// lie within 1 km) so that the conversion is always defined.
+int64_t cellIndex(double x, int level) {
+  const double index = std::floor(x / cellSize(level));
+  return static_cast<int64_t>(std::clamp(index, -1e15, 1e15));
+}
+
+Box boxOf(const Screen& s) {
+  const glm::dvec3 corners[4] = {s.lowerLeftRoom, s.lowerRightRoom, s.upperRightRoom(),
+                                 s.upperLeftRoom};
+  Box box{corners[0], corners[0], 0};
+  for (const glm::dvec3& c : corners) {
+    box.low = glm::min(box.low, c);
+    box.high = glm::max(box.high, c);
+  }
+  box.low -= glm::dvec3(kSeamReach);
+  box.high += glm::dvec3(kSeamReach);
+  const glm::dvec3 size = box.high - box.low;
+  const double extent = std::max({size.x, size.y, size.z});
+  while (box.level < kMaxLevel && !(cellSize(box.level) >= extent)) ++box.level;
+  return box;
+}
+
+bool boxesMeet(const Box& a, const Box& b) {
+  return a.low.x <= b.high.x && b.low.x <= a.high.x && a.low.y <= b.high.y && b.low.y <= a.high.y &&
+         a.low.z <= b.high.z && b.low.z <= a.high.z;
+}
+
+// Calls f(key) for each cell of `level` that the box overlaps (at most 8 at the box's own
+// level or above, the only levels asked for).
+template <class F>
+void forCells(const Box& box, int level, F&& f) {
+  const int64_t x0 = cellIndex(box.low.x, level), x1 = cellIndex(box.high.x, level);
+  const int64_t y0 = cellIndex(box.low.y, level), y1 = cellIndex(box.high.y, level);
+  const int64_t z0 = cellIndex(box.low.z, level), z1 = cellIndex(box.high.z, level);
+  for (int64_t x = x0; x <= x1; ++x)
+    for (int64_t y = y0; y <= y1; ++y)
+      for (int64_t z = z0; z <= z1; ++z) f(CellKey{level, x, y, z});
+}
+}  // namespace
+
+std::vector<std::pair<size_t, size_t>> nearbyScreenPairs(const std::vector<Screen>& screens) {
+  std::vector<Box> boxes;
+  boxes.reserve(screens.size());
+  int topLevel = 0;
+  for (const Screen& screen : screens) {
+    boxes.push_back(boxOf(screen));
+    topLevel = std::max(topLevel, boxes.back().level);
+  }
+  std::unordered_map<CellKey, std::vector<size_t>, CellHash> cells;
+  for (size_t i = 0; i < boxes.size(); ++i)
+    forCells(boxes[i], boxes[i].level, [&](const CellKey& key) { cells[key].push_back(i); });
+  std::vector<std::pair<size_t, size_t>> pairs;  // (j, i), j > i, while collecting
+  for (size_t j = 0; j < boxes.size(); ++j) {
+    // Boxes of a lower level find this one from their side.
+    for (int level = boxes[j].level; level <= topLevel; ++level)
+      forCells(boxes[j], level, [&](const CellKey& key) {
+        const auto found = cells.find(key);
+        if (found == cells.end()) return;
+        for (const size_t i : found->second)
+          if (i != j && boxesMeet(boxes[i], boxes[j]))
+            pairs.emplace_back(std::max(i, j), std::min(i, j));
+      });
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (auto& [a, b] : pairs) std::swap(a, b);
+  return pairs;
+}
 
 std::optional<SeamProblem> edgeSeamProblem(const Screen& a, const Screen& b) {
   Edge edgesA[4];

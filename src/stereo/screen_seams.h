@@ -13,8 +13,11 @@
 //   kSeamTolerance across.
 // Distances are metres, in the room frame.
 
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "stereo/screen.h"
 
@@ -38,6 +41,14 @@ std::optional<SeamProblem> edgeSeamProblem(const Screen& a, const Screen& b);
 // The area (m^2) over which two coplanar screens overlap, when it is more than kSeamTolerance
 // across; empty when they are not coplanar or do not overlap that much.
 std::optional<double> coplanarOverlapArea(const Screen& a, const Screen& b);
+
+// The pairs (i, j), i < j, of screens whose bounding boxes, each grown by kSeamReach, meet:
+// every pair that edgeSeamProblem or coplanarOverlapArea can report is among them. Each pair
+// once, ordered by j, then i (the order a comparison of all pairs in file order takes).
+// Found with a hierarchical grid (each box in the cells of the level whose cell size matches
+// its own), so the work grows with the screens and the pairs that are actually near each
+// other, not with the square of the screen count.
+std::vector<std::pair<size_t, size_t>> nearbyScreenPairs(const std::vector<Screen>& screens);
 
 // "gap", "overlap", "misalignment".
 const char* seamKindName(SeamKind kind);

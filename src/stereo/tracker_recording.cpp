@@ -4,13 +4,12 @@
 #include <array>
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <utility>
 
 #include "core/check.h"
 #include "core/error.h"
 #include "core/parse.h"
+#include "core/text_file.h"
 
 namespace sw::stereo {
 
@@ -79,10 +78,14 @@ TrackerRecording parseTrackerCsv(std::string_view text, const std::string& fileN
     firstContentLine = false;
     if (fields.size() != kColumns.size())
       fail(where, "expected 8 comma-separated values time,x,y,z,qw,qx,qy,qz, got " +
-                      std::to_string(fields.size()) + " in '" + std::string(line) + "'");
+                      std::to_string(fields.size()) + " in '" + printableExcerpt(line) + "'");
     double values[8];
     for (size_t i = 0; i < 8; ++i)
       values[i] = parseDouble(fields[i], where + " (column " + std::string(kColumns[i]) + ")");
+    if (!(std::abs(values[0]) <= kMaxTrackerTime))
+      fail(where, "time " + shortestText(values[0]) + " is outside [" +
+                      shortestText(-kMaxTrackerTime) + ", " + shortestText(kMaxTrackerTime) +
+                      "] s (seconds; Unix times fit)");
     TrackerSample sample;
     sample.time = values[0];
     sample.head.positionRoom = metresPerUnit * glm::dvec3(values[1], values[2], values[3]);
@@ -104,10 +107,8 @@ TrackerRecording parseTrackerCsv(std::string_view text, const std::string& fileN
 }
 
 TrackerRecording loadTrackerCsv(const std::string& path, double metresPerUnit) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the tracker file");
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  return parseTrackerCsv(text, path, metresPerUnit);
+  return parseTrackerCsv(readTextFile(path, kMaxTrackerFileBytes, "the tracker file"), path,
+                         metresPerUnit);
 }
 
 }  // namespace sw::stereo

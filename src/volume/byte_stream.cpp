@@ -1,6 +1,7 @@
 #include "volume/byte_stream.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/text_file.h"
 
 namespace sw::volume {
 
@@ -26,8 +28,14 @@ std::string systemError() { return std::strerror(errno); }
 
 ByteStream::ByteStream(const std::string& path, uint64_t offset, bool gzip)
     : mPath(path), mGzip(gzip) {
-  mFile = std::fopen(path.c_str(), "rb");
-  if (!mFile) fail(path, "cannot open: " + systemError());
+  // Opened without blocking and checked before any read, so a FIFO is refused rather than
+  // waited on.
+  const int fd = openRegularFile(path, "the volume file");
+  mFile = ::fdopen(fd, "rb");
+  if (!mFile) {
+    ::close(fd);
+    fail(path, "cannot open: " + systemError());
+  }
   struct stat info {};
   if (::fstat(::fileno(mFile), &info) != 0 || !S_ISREG(info.st_mode)) {
     std::fclose(mFile);

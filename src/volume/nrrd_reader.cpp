@@ -117,6 +117,11 @@ RawHeader scanHeader(const std::string& path) {
     // "data file: LIST" makes every remaining line a file name; readNrrd rejects the form.
     if (list) return header;
   }
+  // The loop ran out of text: the whole file when it is short enough, else the limit was
+  // reached at a line end, with the header still going on.
+  if (!wholeFile)
+    fail(path, "header longer than " + std::to_string(kMaxHeaderBytes >> 20) +
+                   " MiB without the blank line that ends it");
   header.dataStart = text.size();
   return header;
 }
@@ -374,14 +379,32 @@ std::string dataLocation(const RawHeader& header, const std::string& path, uint6
     fail(where, "the format-string form ('" + field->value +
                     "', samples split over several files) is not supported; "
                     "join the data into one file");
+  // The data must lie in the header's folder or below it: a header from elsewhere must not
+  // make the renderer read (and show) any file it can name (docs/rendering-contract.md).
   const std::filesystem::path named(field->value);
-  const std::string dataPath = named.is_absolute()
-                                   ? named.string()
-                                   : (std::filesystem::path(path).parent_path() / named).string();
+  const std::string quoted = "'" + printableExcerpt(field->value.data(), field->value.size()) + "'";
+  const std::string remedy =
+      "; detached data must lie in the header's folder or below it (move the data there)";
+  if (named.is_absolute()) fail(where, quoted + " is an absolute path" + remedy);
+  for (const auto& part : named)
+    if (part == "..") fail(where, quoted + " leads outside the header's folder" + remedy);
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  const std::string dataPath = (folder / named).string();
   std::error_code error;
   if (!std::filesystem::exists(dataPath, error))
     fail(path, "detached data file '" + dataPath + "' (named on line " +
                    std::to_string(field->line) + ") does not exist");
+  // Symbolic links are followed: where the file really is must be inside the folder too.
+  const auto realFolder = std::filesystem::canonical(folder.empty() ? "." : folder, error);
+  const auto realData =
+      error ? std::filesystem::path() : std::filesystem::canonical(dataPath, error);
+  if (error) fail(path, "cannot resolve detached data file '" + dataPath + "': " + error.message());
+  const auto folderEnd =
+      std::mismatch(realFolder.begin(), realFolder.end(), realData.begin(), realData.end()).first;
+  if (folderEnd != realFolder.end())
+    fail(where, quoted + " leads outside the header's folder (through a symbolic link, to " +
+                    printableExcerpt(realData.string().data(), realData.string().size(), 200) +
+                    ")" + remedy);
   start = 0;
   return dataPath;
 }

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/text_file.h"
 #include "volume/byte_order.h"
 #include "volume/byte_stream.h"
 #include "volume/memory_budget.h"
@@ -21,6 +22,7 @@ namespace {
 // Samples move in chunks this large: big enough that per-call costs vanish, small enough
 // that converting types needs only this much extra memory. A multiple of every sample width.
 constexpr size_t kChunkBytes = size_t{4} << 20;
+constexpr uint64_t kMaxInflateRatio = 1040;
 constexpr unsigned char kGzipMagic0 = 0x1f;
 constexpr unsigned char kGzipMagic1 = 0x8b;
 
@@ -115,7 +117,22 @@ OpenedSamples openSamples(const SampleSource& source, const SampleLayout& layout
   if (!source.gzip && __builtin_add_overflow(offset, source.skip, &offset))
     fail(source.path, "byte offset of the samples is beyond any file size");
   opened.stream = std::make_unique<ByteStream>(source.path, offset, source.gzip);
-  if (!source.gzip) {
+  if (source.gzip) {
+    // deflate expands at most 1032:1 (zlib's documented limit); 1040 leaves room for
+    // rounding. A stream too short for what the header claims is refused before anything
+    // is allocated for it.
+    const uint64_t fileSize = opened.stream->fileSize();
+    const uint64_t compressed = fileSize > offset ? fileSize - offset : 0;
+    uint64_t most = 0;
+    uint64_t needed = 0;
+    if (!__builtin_mul_overflow(compressed, kMaxInflateRatio, &most) &&
+        !__builtin_add_overflow(total, source.skip, &needed) && needed > most)
+      fail(source.path,
+           "truncated data: expected " + std::to_string(total) + " bytes of samples" +
+               (source.skip ? " after " + std::to_string(source.skip) + " bytes" : "") + ", but " +
+               std::to_string(compressed) + " bytes of gzip data decode to at most " +
+               std::to_string(most) + " (deflate expands at most 1032:1)");
+  } else {
     // Size problems of a plain file are known before allocating anything.
     const uint64_t fileSize = opened.stream->fileSize();
     const uint64_t available = fileSize > offset ? fileSize - offset : 0;
@@ -318,20 +335,7 @@ std::string baseName(const std::string& path) {
 }
 
 std::string printableExcerpt(const void* bytes, size_t size, size_t maxChars) {
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  std::string text;
-  size_t i = 0;
-  for (; i < size && text.size() < maxChars; ++i) {
-    if (p[i] >= 0x20 && p[i] < 0x7f) {
-      text += static_cast<char>(p[i]);
-    } else {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", p[i]);
-      text += escaped;
-    }
-  }
-  if (i < size) text += "...";
-  return text;
+  return sw::printableExcerpt(std::string_view(static_cast<const char*>(bytes), size), maxChars);
 }
 
 }  // namespace sw::volume

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "core/error.h"
 #include "core/parse.h"
+#include "core/text_file.h"
 
 namespace sw::volume {
 
@@ -17,7 +17,8 @@ constexpr size_t kMaxFileBytes = size_t{4} << 20;
 TfPoint parsePoint(std::string_view text, const std::string& where) {
   const auto fields = split(text, ':');
   if (fields.size() != 5)
-    fail(where, "a control point is v:r:g:b:a (five numbers), got '" + std::string(text) + "'");
+    fail(where,
+         "a control point is v:r:g:b:a (five numbers), got '" + printableExcerpt(text, 80) + "'");
   double values[5];
   for (size_t i = 0; i < 5; ++i) values[i] = parseDouble(fields[i], where);
   return {values[0], values[1], values[2], values[3], values[4]};
@@ -55,16 +56,15 @@ TransferFunction TransferFunction::parse(std::string_view spec, const std::strin
 }
 
 TransferFunction TransferFunction::fromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open transfer function file");
+  const std::string text = readTextFile(path, kMaxFileBytes, "the transfer function file");
   std::vector<TfPoint> points;
-  std::string line;
   size_t lineNumber = 0;
-  size_t bytes = 0;
-  while (std::getline(in, line)) {
+  for (size_t start = 0; start < text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line = std::string_view(text).substr(start, end - start);
+    start = end + 1;
     ++lineNumber;
-    bytes += line.size() + 1;
-    if (bytes > kMaxFileBytes) fail(path, "file larger than 4 MiB; is it a transfer function?");
     std::string_view content = line;
     if (const size_t hash = content.find('#'); hash != std::string_view::npos)
       content = content.substr(0, hash);

@@ -1,7 +1,9 @@
 #include "volume/volume.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
+#include <memory>
 
 namespace sw::volume {
 
@@ -34,6 +36,11 @@ std::string dimsText(const Dims& dims) {
 }
 
 Volume::Volume(SampleType type, Dims dims, glm::dvec3 spacing)
+    : Volume(type, dims, spacing, ForOverwrite{}) {
+  std::memset(mData.get(), 0, byteSize());
+}
+
+Volume::Volume(SampleType type, Dims dims, glm::dvec3 spacing, ForOverwrite)
     : mType(type), mDims(dims), mSpacing(spacing) {
   SW_CHECK(dims.x > 0 && dims.y > 0 && dims.z > 0);
   SW_CHECK(spacing.x > 0.0 && spacing.y > 0.0 && spacing.z > 0.0);
@@ -41,7 +48,7 @@ Volume::Volume(SampleType type, Dims dims, glm::dvec3 spacing)
   SW_CHECK(dims.x <= max / dims.y && dims.x * dims.y <= max / dims.z);
   SW_CHECK(static_cast<uint64_t>(dims.count()) <=
            std::numeric_limits<size_t>::max() / bytesPerSample(type));
-  mData = std::make_unique<std::byte[]>(byteSize());  // value-initialised: zero
+  mData = std::make_unique_for_overwrite<std::byte[]>(byteSize());
 }
 
 void Volume::finalize() {

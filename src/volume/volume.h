@@ -46,6 +46,10 @@ class Volume {
   // Allocates zero-filled storage. Callers that take sizes from a file or flag must call
   // checkMemoryBudget() first; this constructor only checks for overflow.
   Volume(SampleType type, Dims dims, glm::dvec3 spacing);
+  // The same without zero-filling: for readers that overwrite every sample. The memory is
+  // only reserved, so a file that ends early costs what it held, not what its header claimed.
+  struct ForOverwrite {};
+  Volume(SampleType type, Dims dims, glm::dvec3 spacing, ForOverwrite);
 
   SampleType type() const { return mType; }
   const Dims& dims() const { return mDims; }

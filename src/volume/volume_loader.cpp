@@ -23,7 +23,9 @@ Volume readVolume(const VolumeDescription& description, const LoadOptions& optio
   // The reader checks the budget before the volume is allocated.
   SampleReader reader(description.source, description.layout, options, description.spec,
                       "loading " + baseName(description.spec));
-  Volume volume(description.type, description.dims, description.spacing);
+  // Not zero-filled: the reader writes every sample or fails, and the pages it never reaches
+  // (a file that ends early) are never touched.
+  Volume volume(description.type, description.dims, description.spacing, Volume::ForOverwrite{});
   reader.read(volume.data(), volume.byteSize());
   const SampleReport report = reader.finish();
   volume.info = description.info;

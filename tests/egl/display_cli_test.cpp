@@ -13,6 +13,7 @@
 // The shared flags and the PNGs' alpha: see the tests' own comments.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -156,6 +157,70 @@ TEST(DisplayCli, BadFlagsGiveOneClearLineBeforeAnythingStarts) {
   const ToolRun size = runTool(scratch, "pipe-size-value", tool("sw-display"),
                                "--config '" + config + "' " + volume + " --pipe-size 0x5", 60);
   EXPECT_NE(size.err.find("0x5"), std::string::npos) << size.err;
+}
+
+// Hostile inputs found in review (issue 13): every one is a single clear line, never a crash,
+// a hang or a huge read. A FIFO is refused, not waited on: a hang would end in timeout's
+// status 124, which expectOneLineError reports. Each run may take at most 30 s, far more than
+// any of them needs.
+TEST(DisplayCli, HostileFilesGiveOneClearLine) {
+  const ScratchDir scratch;
+  const std::string config = shippedConfig("desktop-stereo.toml");
+  const std::string fifo = scratch.file("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string deep = "a";
+  for (int i = 0; i < 50000; ++i) deep += ".a";
+  writeText(scratch.file("deep.toml"), deep + " = 1\n");
+  writeText(scratch.file("times.csv"), "0,0,1.7,0.6,1,0,0,0\n1e300,0,1.7,0.6,1,0,0,0\n");
+  writeText(scratch.file("long.csv"), "0,0,1.7,0.6,1,0,0,0\n1e9,0,1.7,0.6,1,0,0,0\n");
+  writeText(scratch.file("big.tf"), "0:0:0:0:0\n");
+  fs::resize_file(scratch.file("big.tf"), uint64_t{64} << 20);  // sparse
+  // --check shows the configuration's own path, so the tracker files come through [path].
+  const std::string stereo = readText(config);
+  for (const std::string name : {"fifo", "times.csv", "long.csv"})
+    writeText(scratch.file("tracked-" + name + ".toml"),
+              replaced(replaced(stereo, "name = \"rotation\"", "tracker = \"" + name + "\""),
+                       "frames = 180\n", ""));
+  const auto tracked = [&](const std::string& name) {
+    return "--config '" + scratch.file("tracked-" + name + ".toml") + "' --check";
+  };
+  struct Hostile {
+    const char* name;
+    std::string args;
+    std::string says;  // what the line must say
+  };
+  // Three walls of 64 x 64 tiles: 12288 screens from a 1.8 KB file (the seam check once took
+  // minutes); over the limit of 4096 screens.
+  std::string walls = stereo.substr(0, stereo.find("[[screen]]"));
+  for (const char* name : {"a", "b", "c"})
+    walls += std::string("[[screen]]\nname = \"") + name +
+             "\"\ncentre = [0.0, 0.3, -0.6]\nsize = [0.5, 0.3]\n"
+             "wall = { rows = 64, cols = 64 }\n\n";
+  writeText(scratch.file("walls.toml"), walls + stereo.substr(stereo.find("[[pipe]]")));
+  const std::string c = "--config '" + config + "' --check ";
+  const std::vector<Hostile> cases = {
+      {"config-fifo", "--config '" + fifo + "' --check", fifo + ": not a regular file"},
+      {"config-zero", "--config /dev/zero --check", "/dev/zero: not a regular file"},
+      {"config-deep", "--config '" + scratch.file("deep.toml") + "' --check",
+       scratch.file("deep.toml") + ":1: a dotted key with more than 32 parts"},
+      {"tf-fifo", c + "--tf-file '" + fifo + "'", fifo + ": not a regular file"},
+      {"tf-zero", c + "--tf-file /dev/zero", "/dev/zero: not a regular file"},
+      {"tf-big", c + "--tf-file '" + scratch.file("big.tf") + "'", "larger than 4 MiB"},
+      {"volume-fifo", c + "--volume '" + fifo + ".nrrd'", fifo + ".nrrd: not a regular file"},
+      {"tiles", "--config '" + scratch.file("walls.toml") + "' --check", "more than 4096 screens"},
+      {"tracker-fifo", tracked("fifo"), fifo + ": not a regular file"},
+      {"tracker-times", tracked("times.csv"),
+       scratch.file("times.csv") + ":2: time 1e+300 is outside"},
+      {"tracker-frames", tracked("long.csv"), "more than 10000000 frames"},
+  };
+  ASSERT_EQ(::mkfifo((fifo + ".nrrd").c_str(), 0600), 0);
+  for (const Hostile& h : cases) {
+    SCOPED_TRACE(h.name);
+    const ToolRun run = runTool(scratch, h.name, tool("sw-display"), h.args, 30);
+    expectOneLineError(run);
+    std::printf("  %-14s %s", h.name, run.err.c_str());
+    EXPECT_NE(run.err.find(h.says), std::string::npos) << run.err;
+  }
 }
 
 // The flags sw-display shares with the other tools (tools/common/render_flags.h,

@@ -154,9 +154,9 @@ sws::HeadPath pathFor(const sws::DisplayConfig& config, const Options& o) {
   if (o.path == "orbit") return sws::HeadPath::orbit(head, config.volume, frames);
   if (o.path == "walk")
     return sws::HeadPath::walk(head, config.volume, std::max<int64_t>(2, frames));
-  return sws::HeadPath::tracked(sws::loadTrackerCsv(o.path, config.metresPerUnit), config.volume,
-                                60.0,
-                                o.frames > 0 ? std::optional<int64_t>(o.frames) : std::nullopt);
+  return sws::HeadPath::tracked(
+      sws::loadTrackerCsv(o.path, config.metresPerUnit), config.volume, 60.0,
+      o.frames > 0 ? std::optional<int64_t>(o.frames) : std::nullopt, o.path);
 }
 
 using sw::tools::median;
@@ -200,10 +200,18 @@ Plan planRun(sws::DisplayConfig& config, const Options& o) {
 // The display's side of the compositor groups: one listener per pipe, and with --launch local
 // one MPI job per group with one endpoint per pipe of the group.
 struct Compositors {
+  // The token file and the groups' logs without --out: only this user can enter it, and it is
+  // removed with them at exit and on SIGINT/SIGTERM/SIGHUP. First, so it goes after the jobs.
+  std::unique_ptr<swn::PrivateDir> privateDir;
   swn::SessionToken token = swn::SessionToken::generate();
   std::vector<std::unique_ptr<swn::TcpListener>> listeners;
   std::vector<std::unique_ptr<swn::MpiJob>> jobs;
   std::string tokenFile;  // without --launch: where the printed commands read the token
+
+  swn::PrivateDir& folder() {
+    if (!privateDir) privateDir = std::make_unique<swn::PrivateDir>();
+    return *privateDir;
+  }
 };
 
 // "HOST:PORT,..." of the pipes of group g.
@@ -231,16 +239,17 @@ void startCompositors(const sws::DisplayConfig& config, const Options& o, Compos
     const std::string endpoints = groupEndpoints(config, c, g, o, pipes);
     const int ranks = pipes * o.ranksPerPipe;
     if (o.launch == "local") {
-      const std::string log = (o.out.empty() ? std::string("/tmp") : o.out) + "/compositors-group" +
-                              std::to_string(g) + ".log";
+      // Under --out (the user's folder) the log is truncated if there, never followed through
+      // a symlink (MpiJob); otherwise it is made afresh in the private folder.
+      const std::string name = "compositors-group" + std::to_string(g) + ".log";
+      const std::string log = o.out.empty() ? c.folder().createFile(name) : o.out + "/" + name;
       c.jobs.push_back(std::make_unique<swn::MpiJob>(
           std::vector<std::string>{"-np", std::to_string(ranks)}, swn::compositorProgram(),
           std::vector<std::string>{"--connect", endpoints}, c.token.text(), log));
       continue;
     }
     if (c.tokenFile.empty()) {
-      c.tokenFile = "/tmp/sw-session-token-" + std::to_string(::getpid());
-      c.token.writeFile(c.tokenFile);
+      c.tokenFile = c.token.writeFile(c.folder());
       std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
                   kProgram, c.tokenFile.c_str());
     }
@@ -284,7 +293,7 @@ std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayCo
         spec.name, spec.width, spec.height, std::move(*link), plan.backend, o.render.background));
   }
   // Connected: the token has done its work and leaves no file behind.
-  if (!c.tokenFile.empty()) fs::remove(c.tokenFile);
+  if (!c.tokenFile.empty()) c.privateDir->removeFile(c.tokenFile);
   return pipes;
 }
 

@@ -352,6 +352,75 @@ TEST_F(DisplayConfigTest, Paths) {
   EXPECT_EQ(loadDisplayConfig(path).path.frameCount(), 180);
 }
 
+TEST_F(DisplayConfigTest, DeepKeysAndNestingAreRefusedBeforeTheTomlParserSeesThem) {
+  // toml++ recurses once per dotted-key part: thousands of parts overflowed the stack. The
+  // text is scanned first: at most 32 dots in one dotted key, 32 levels of [ and {.
+  std::string deep = "a";
+  for (int i = 0; i < 20000; ++i) deep += ".a";
+  expectError(kBase + "\n" + deep + " = 1\n", "a.a.a", "", "dotted key with more than 32 parts");
+  expectError(kBase + "\nx = { b" + deep + " = 1 }\n", "x = { b", "",
+              "dotted key with more than 32 parts");
+  expectError(kBase + "\nx = " + std::string(40, '[') + std::string(40, ']') + "\n", "x = [[", "",
+              "nested more than 32 deep");
+  // Dots and brackets in comments and strings do not count, nor does a key of 32 parts: these
+  // reach the configuration's own checks.
+  std::string ok = "b";
+  for (int i = 0; i < 31; ++i) ok += ".b";
+  const std::string dots(200, '.');
+  EXPECT_EQ(load(kBase + "# " + dots + std::string(50, '[') + "\n"), "no error");
+  const std::string quoted = load(kBase + "\n[x]\n\"" + dots + "\" = '''\n" + dots +
+                                  std::string(50, '{') + "'''\n" + ok + " = 1\n");
+  EXPECT_NE(quoted.find("unknown key 'x'"), std::string::npos) << quoted;
+}
+
+TEST_F(DisplayConfigTest, ConfigurationFilesAreBoundedInSize) {
+  std::string text = kBase;
+  while (text.size() <= (size_t{4} << 20)) text += "# " + std::string(1000, 'c') + "\n";
+  const std::string message = load(text);
+  EXPECT_NE(message.find("display.toml: the display configuration is larger than 4 MiB"),
+            std::string::npos)
+      << message;
+}
+
+// A CAVE of three walls (front, left, right), each cut into rows x cols tiles without bezels.
+std::string tiledCave(int rows, int cols) {
+  const std::string wall =
+      "wall = { rows = " + std::to_string(rows) + ", cols = " + std::to_string(cols) + " }\n";
+  return "[observer]\nposition = [0.0, 1.5, 0.0]\n\n[volume]\ncentre = [0.0, 1.2, 0.0]\n"
+         "size = 1.0\n\n"
+         "[[screen]]\nname = \"front\"\ncentre = [0.0, 1.5, -1.5]\nsize = [3.0, 3.0]\n" +
+         wall +
+         "\n[[screen]]\nname = \"left\"\ncentre = [-1.5, 1.5, 0.0]\nsize = [3.0, 3.0]\n"
+         "heading = 90\n" +
+         wall +
+         "\n[[screen]]\nname = \"right\"\ncentre = [1.5, 1.5, 0.0]\nsize = [3.0, 3.0]\n"
+         "heading = -90\n" +
+         wall +
+         "\n[[pipe]]\nname = \"p\"\nscreen = \"front-r0c0\"\neye = \"mono\"\n"
+         "size = [64, 64]\n";
+}
+
+TEST_F(DisplayConfigTest, ManyTilesAreCheckedNearLinearlyAndTheirNumberIsBounded) {
+  // 3 x 36 x 36 = 3888 tiles: the seam check compares only screens near each other, so the
+  // comparisons grow with the tiles along the walls' shared edges, not with their square
+  // (which was 3 * 1296^2 = 5 million pairs).
+  const std::string path = mDir.file("cave.toml");
+  test::writeText(path, tiledCave(36, 36));
+  const DisplayConfig c = loadDisplayConfig(path);
+  ASSERT_EQ(c.screens.size(), 3888u);
+  EXPECT_LE(c.seamPairsCompared, 4 * c.screens.size());
+  EXPECT_GE(c.seamPairsCompared, 2u * 36u);  // the tiles along the two corners are compared
+  // A moved wall is still found among them.
+  std::string moved = tiledCave(36, 36);
+  const std::string leftCentre = "centre = [-1.5, 1.5, 0.0]";
+  moved.replace(moved.find(leftCentre), leftCentre.size(), "centre = [-1.5, 1.5, 0.002]");
+  expectError(moved, "centre = [-1.5, 1.5, 0.002]", "centre", "nearly share an edge");
+  // 3 x 64 x 64 = 12288 screens (a 1.8 KB file that took minutes): over the limit of 4096.
+  // The error names the left wall, whose tiles go over the limit.
+  expectError(tiledCave(64, 64), "wall = { rows = 64, cols = 64 }\n\n[[screen]]\nname = \"right\"",
+              "wall", "more than 4096 screens");
+}
+
 TEST_F(DisplayConfigTest, MissingFile) {
   try {
     loadDisplayConfig(mDir.file("none.toml"));

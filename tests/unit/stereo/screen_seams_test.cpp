@@ -7,6 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace sw::stereo {
 namespace {
 
@@ -85,6 +93,45 @@ TEST(ScreenSeams, CoplanarAreaOverlap) {
   // Parallel but 5 cm apart in depth: not coplanar.
   EXPECT_FALSE(coplanarOverlapArea(
       a, screenFromCorners("d", {0.5, 0, 0.05}, {1.5, 0, 0.05}, {0.5, 1, 0.05})));
+}
+
+// nearbyScreenPairs against the definition it states, by brute force over every pair:
+// screens of 1 cm to 20 m (so the grid's levels mix), many of them touching or overlapping,
+// in random orientations. Also: every pair with a seam problem or an overlap is among them.
+TEST(ScreenSeams, NearbyPairsAreExactlyThePairsWhoseGrownBoxesMeet) {
+  uint64_t state = 42;
+  const auto uniform = [&state](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  std::vector<Screen> screens;
+  for (int i = 0; i < 400; ++i) {
+    const double size = std::exp(uniform(std::log(0.01), std::log(20.0)));
+    screens.push_back(screenFromCentre(
+        "s" + std::to_string(i), glm::dvec3(uniform(-5, 5), uniform(-5, 5), uniform(-5, 5)), size,
+        size * uniform(0.5, 1.5), uniform(-180, 180), uniform(-90, 90), uniform(-180, 180)));
+  }
+  const auto box = [](const Screen& s) {
+    glm::dvec3 low = s.lowerLeftRoom, high = s.lowerLeftRoom;
+    for (const glm::dvec3& c : {s.lowerRightRoom, s.upperLeftRoom, s.upperRightRoom()}) {
+      low = glm::min(low, c);
+      high = glm::max(high, c);
+    }
+    return std::pair(low - glm::dvec3(kSeamReach), high + glm::dvec3(kSeamReach));
+  };
+  std::vector<std::pair<size_t, size_t>> expected;
+  for (size_t j = 0; j < screens.size(); ++j)
+    for (size_t i = 0; i < j; ++i) {
+      const auto [lowA, highA] = box(screens[i]);
+      const auto [lowB, highB] = box(screens[j]);
+      if (glm::all(glm::lessThanEqual(lowA, highB)) && glm::all(glm::lessThanEqual(lowB, highA)))
+        expected.emplace_back(i, j);
+      else
+        EXPECT_FALSE(edgeSeamProblem(screens[i], screens[j]) ||
+                     coplanarOverlapArea(screens[i], screens[j]));
+    }
+  EXPECT_EQ(nearbyScreenPairs(screens), expected);
+  EXPECT_GT(expected.size(), 100u);  // the case is not trivial
 }
 
 }  // namespace

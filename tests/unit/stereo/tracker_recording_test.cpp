@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "stereo/head_path.h"
 #include "test_support.h"
 
 namespace sw::stereo {
@@ -110,6 +111,56 @@ TEST(TrackerRecording, LoadsFromAFile) {
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("missing.csv: cannot open"), std::string::npos);
   }
+}
+
+TEST(TrackerRecording, TimesMustBeFiniteAndWithinTheDocumentedRange) {
+  // 1e300 s once reached a double-to-int64 cast of duration * rate (undefined: it aborted).
+  const std::string first = "0,0,1.7,1.2,1,0,0,0\n";
+  for (const std::string time : {"1e300", "-1e300", "2e10", "1e10000", "nan", "inf"}) {
+    const std::string message = errorOf(first + time + ",0,1.7,1.2,1,0,0,0\n");
+    EXPECT_EQ(message.rfind("head.csv:2", 0), 0u) << message;
+  }
+  EXPECT_NE(errorOf(first + "1e300,0,1.7,1.2,1,0,0,0\n").find("outside [-1e+10, 1e+10] s"),
+            std::string::npos)
+      << errorOf(first + "1e300,0,1.7,1.2,1,0,0,0\n");
+  // The ends of the range are allowed.
+  EXPECT_EQ(parseTrackerCsv("-1e10,0,1.7,1.2,1,0,0,0\n1e10,0,1.7,1.2,1,0,0,0\n", "h.csv")
+                .samples()
+                .size(),
+            2u);
+}
+
+TEST(TrackerRecording, ARecordingCoveringTooManyFramesIsRefused) {
+  // 2e10 s at 10000 frames/s would be 2e14 frames; the frame count once wrapped to negative.
+  const TrackerRecording r =
+      parseTrackerCsv("-1e10,0,1.7,1.2,1,0,0,0\n1e10,0,1.7,1.2,1,0,0,0\n", "long.csv");
+  try {
+    HeadPath::tracked(r, VolumePlacement{}, 10000.0);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("more than 10000000 frames"), std::string::npos)
+        << error.what();
+  }
+  // Given a frame count, the recording's length does not matter.
+  EXPECT_EQ(HeadPath::tracked(r, VolumePlacement{}, 10000.0, 5).frameCount(), 5);
+  // 999.5 s at 10000 frames/s is 9995001 frames; 1000 s would be 10000001, one too many.
+  const TrackerRecording longest =
+      parseTrackerCsv("0,0,1.7,1.2,1,0,0,0\n999.5,0,1.7,1.2,1,0,0,0\n", "ok.csv");
+  EXPECT_EQ(HeadPath::tracked(longest, VolumePlacement{}, 10000.0).frameCount(), 9995001);
+  const TrackerRecording tooLong =
+      parseTrackerCsv("0,0,1.7,1.2,1,0,0,0\n1000,0,1.7,1.2,1,0,0,0\n", "ok.csv");
+  EXPECT_THROW(HeadPath::tracked(tooLong, VolumePlacement{}, 10000.0), Error);
+}
+
+TEST(TrackerRecording, ErrorsQuoteAShortPrintableExcerptOfTheLine) {
+  // A tracker path pointing at some other file must not copy that file into the message.
+  const std::string secret = "root:x:0:0:" + std::string(5000, 's') + "\x01\x02";
+  const std::string message = errorOf(secret + "\n");
+  EXPECT_EQ(message.rfind("head.csv:1", 0), 0u) << message;
+  EXPECT_LT(message.size(), 300u) << message;
+  EXPECT_EQ(message.find(std::string(100, 's')), std::string::npos);
+  const std::string fields = errorOf("0," + std::string(5000, 'z') + ",0,0,1,0,0,0\n");
+  EXPECT_LT(fields.size(), 300u) << fields;
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 // where there are some); the expected byte counts are worked out by hand from each file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <bit>
@@ -489,6 +492,137 @@ std::vector<uint8_t> denFile(int version, int nx, int ny, int nz, int64_t mapLen
     b[58 + static_cast<size_t>(i)] =
         static_cast<uint8_t>(static_cast<uint64_t>(mapLength) >> (8 * i));
   return b;
+}
+
+TEST(FormatErrors, NrrdDetachedDataMustLieInTheHeadersFolder) {
+  // A header from elsewhere must not make the renderer read (and show) any file it can name.
+  test::ScratchDir dir;
+  std::filesystem::create_directories(dir.file("sub/inner"));
+  writeBytes(dir.file("outside.raw"), bytesOf("", 64));
+  writeBytes(dir.file("sub/inner/d.raw"), bytesOf("", 64));
+  const std::string path = dir.file("sub/v.nhdr");
+  for (const std::string name : {"../outside.raw", "inner/../../outside.raw", "./../outside.raw"}) {
+    writeText(path, kUchar444 + "data file: " + name + "\n");
+    EXPECT_THAT(nrrdError(path), AllOf(HasSubstr(path + ":6: data file"), HasSubstr(name),
+                                       HasSubstr("outside the header's folder")));
+  }
+  writeText(path, kUchar444 + "data file: " + dir.file("outside.raw") + "\n");
+  EXPECT_THAT(nrrdError(path),
+              AllOf(HasSubstr(path + ":6: data file"), HasSubstr("an absolute path")));
+  writeText(path, kUchar444 + "data file: /etc/passwd\n");
+  EXPECT_THAT(nrrdError(path), HasSubstr("an absolute path"));
+  // A symbolic link in the folder that leads out of it is refused too.
+  std::filesystem::create_symlink("../outside.raw", dir.file("sub/link.raw"));
+  writeText(path, kUchar444 + "data file: link.raw\n");
+  EXPECT_THAT(nrrdError(path), AllOf(HasSubstr(path + ":6: data file"), HasSubstr("link.raw"),
+                                     HasSubstr("outside the header's folder")));
+  // Below the folder is fine, and so is a link that stays inside it.
+  writeText(path, kUchar444 + "data file: inner/d.raw\n");
+  EXPECT_EQ(readNrrd(path, quiet()).dims(), (Dims{4, 4, 4}));
+  std::filesystem::create_symlink("inner/d.raw", dir.file("sub/near.raw"));
+  writeText(path, kUchar444 + "data file: near.raw\n");
+  EXPECT_EQ(readNrrd(path, quiet()).dims(), (Dims{4, 4, 4}));
+}
+
+TEST(FormatErrors, NrrdHeaderOverOneMiBEndingAtALineEndIsReportedAsTooLong) {
+  // 9 + 131071 * 8 = 2^20 + 1 bytes: the part read ends exactly at a newline, which once
+  // looked like a complete header without its fields ("missing required field").
+  test::ScratchDir dir;
+  const std::string path = dir.file("v.nrrd");
+  std::string text = "NRRD0004\n";
+  for (int i = 0; i < 131071; ++i) text += "# aaaaa\n";
+  ASSERT_EQ(text.size(), kOneMiB + 1);
+  writeText(path, text + kUchar444.substr(9) + "\n");
+  EXPECT_THAT(nrrdError(path), HasSubstr(path + ": header longer than 1 MiB"));
+}
+
+// The sw::Error of load() run in a child process, and that child's peak resident memory.
+struct ChildLoad {
+  std::string message;
+  long maxRssKiB = -1;
+};
+ChildLoad loadInChild(const std::function<void()>& load) {
+  int fds[2];
+  EXPECT_EQ(::pipe(fds), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string message = "no sw::Error";
+    try {
+      load();
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    struct rusage usage {};
+    ::getrusage(RUSAGE_SELF, &usage);
+    const std::string out = std::to_string(usage.ru_maxrss) + "|" + message;
+    [[maybe_unused]] const ssize_t written = ::write(fds[1], out.data(), out.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string out;
+  char buffer[4096];
+  ssize_t got = 0;
+  while ((got = ::read(fds[0], buffer, sizeof buffer)) > 0)
+    out.append(buffer, static_cast<size_t>(got));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ChildLoad result;
+  const size_t bar = out.find('|');
+  if (!WIFEXITED(status) || bar == std::string::npos) {
+    result.message = "the child died: " + out;
+    return result;
+  }
+  result.maxRssKiB = std::stol(out.substr(0, bar));
+  result.message = out.substr(bar + 1);
+  return result;
+}
+
+TEST(FormatErrors, TinyGzipFilesClaimingHugeVolumesAreRefusedBeforeAllocating) {
+  // A ~100-byte gzip file whose header claims 1024^3 voxels (1 GiB): deflate expands at most
+  // 1032:1, so the data cannot be there; the volume must not be allocated and zero-filled
+  // first. Peak memory is bounded generously (200 MB; the volume alone would be 1 GiB).
+  test::ScratchDir dir;
+  const std::string nrrd = dir.file("huge.nrrd");
+  std::vector<uint8_t> file =
+      bytesOf("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n");
+  const std::vector<uint8_t> packed = gzipBytes(std::vector<uint8_t>(64, 0));
+  file.insert(file.end(), packed.begin(), packed.end());
+  writeBytes(nrrd, file);
+  const ChildLoad fromNrrd = loadInChild([&] { readNrrd(nrrd, quiet()); });
+  EXPECT_THAT(fromNrrd.message, AllOf(HasSubstr(nrrd + ": truncated data: expected 1073741824"),
+                                      HasSubstr("at most")));
+  EXPECT_GT(fromNrrd.maxRssKiB, 0);
+  EXPECT_LT(fromNrrd.maxRssKiB, 200 * 1024);
+
+  std::vector<uint8_t> header = niftiHeader();
+  for (int axis = 1; axis <= 3; ++axis) put16(header, 40 + 2 * static_cast<size_t>(axis), 1024);
+  header.resize(header.size() + 64, 0);
+  const std::string nifti = dir.file("huge.nii.gz");
+  writeBytes(nifti, gzipBytes(header));
+  const ChildLoad fromNifti = loadInChild([&] { readNifti(nifti, quiet()); });
+  EXPECT_THAT(fromNifti.message, AllOf(HasSubstr(nifti + ": truncated data: expected 1073741824"),
+                                       HasSubstr("at most")));
+  EXPECT_GT(fromNifti.maxRssKiB, 0);
+  EXPECT_LT(fromNifti.maxRssKiB, 200 * 1024);
+
+  // Data that is plausible for its size but ends early: memory grows with the data, not
+  // with the claim (1 MiB of random bytes could decode to 1 GiB, but holds only 1 MiB).
+  std::vector<uint8_t> noise(kOneMiB);
+  uint32_t state = 12345;
+  for (uint8_t& b : noise) {
+    state = state * 1664525u + 1013904223u;
+    b = static_cast<uint8_t>(state >> 24);
+  }
+  file = bytesOf("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n");
+  const std::vector<uint8_t> noisy = gzipBytes(noise);
+  file.insert(file.end(), noisy.begin(), noisy.end());
+  writeBytes(nrrd, file);
+  const ChildLoad partial = loadInChild([&] { readNrrd(nrrd, quiet()); });
+  EXPECT_THAT(partial.message, HasSubstr(nrrd + ": truncated data: expected 1073741824 bytes of "
+                                                "samples, found 1048576"));
+  EXPECT_LT(partial.maxRssKiB, 200 * 1024);
 }
 
 TEST(FormatErrors, DenErrors) {
