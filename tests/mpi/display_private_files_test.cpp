@@ -192,6 +192,11 @@ TEST(DisplayPrivateFiles, GroupLogsArePrivateAndTheOldNameIsNotFollowed) {
   EXPECT_TRUE(fs::is_empty(runtime)) << "left behind in " << runtime;
 }
 
+// mpirun refuses to run as root unless told otherwise (CI runs as root); these variables are
+// ignored for any other user. net/local_launch.cpp sets the same for the jobs it starts.
+constexpr const char* kMpirunAsAnyUser =
+    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
+
 // The whole hand-over: the command sw-display prints, run as printed (with this build's
 // sw-compositor), serves the run through the token file; sw-display then exits 0 and its
 // private folder has gone with it.
@@ -205,8 +210,8 @@ TEST(DisplayPrivateFiles, ThePrintedCommandServesTheRunAndTheFolderGoesAtItsEnd)
   ASSERT_FALSE(path.empty()) << display.output();
   ASSERT_FALSE(endpoints.empty()) << display.output();
   const CommandResult group =
-      runCommand("env -u SW_SESSION_TOKEN SW_SESSION_TOKEN_FILE='" + path +
-                 "' timeout 60 mpirun --oversubscribe -np 1 -x SW_SESSION_TOKEN_FILE '" +
+      runCommand(std::string(kMpirunAsAnyUser) + "env -u SW_SESSION_TOKEN SW_SESSION_TOKEN_FILE='" +
+                 path + "' timeout 60 mpirun --oversubscribe -np 1 -x SW_SESSION_TOKEN_FILE '" +
                  SW_COMPOSITOR_PATH + "' --connect " + endpoints);
   EXPECT_EQ(group.status, 0) << group.output;
   const std::optional<int> status = display.wait(60000);
@@ -225,8 +230,8 @@ TEST(DisplayPrivateFiles, TheCompositorRefusesAWorldReadableTokenFile) {
   writeText(path, std::string(64, 'a') + "\n");
   ASSERT_EQ(::chmod(path.c_str(), 0644), 0);
   const CommandResult group =
-      runCommand("env -u SW_SESSION_TOKEN SW_SESSION_TOKEN_FILE='" + path +
-                 "' timeout 60 mpirun --oversubscribe -np 1 -x SW_SESSION_TOKEN_FILE '" +
+      runCommand(std::string(kMpirunAsAnyUser) + "env -u SW_SESSION_TOKEN SW_SESSION_TOKEN_FILE='" +
+                 path + "' timeout 60 mpirun --oversubscribe -np 1 -x SW_SESSION_TOKEN_FILE '" +
                  SW_COMPOSITOR_PATH + "' --connect 127.0.0.1:9");
   EXPECT_NE(group.status, 0) << group.output;
   EXPECT_NE(group.output.find(path + ": the session token file (SW_SESSION_TOKEN_FILE) has mode "
