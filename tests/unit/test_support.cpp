@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,37 @@ double maxChannelDifference(const Image& a, const Image& b) {
       worst = std::max(worst, std::abs(static_cast<double>(a.pixels()[i][c]) -
                                        static_cast<double>(b.pixels()[i][c])));
   return worst;
+}
+
+bool ChildResult::exited() const { return WIFEXITED(waitStatus); }
+
+bool ChildResult::endedByAlarm() const {
+  return WIFSIGNALED(waitStatus) && WTERMSIG(waitStatus) == SIGALRM;
+}
+
+ChildResult runInChild(const std::function<std::string()>& fn, unsigned alarmSeconds) {
+  ChildResult result;
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    result.output = "pipe failed";
+    return result;
+  }
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    if (alarmSeconds > 0) ::alarm(alarmSeconds);
+    const std::string out = fn();
+    [[maybe_unused]] const ssize_t written = ::write(fds[1], out.data(), out.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  char buffer[4096];
+  ssize_t got = 0;
+  while ((got = ::read(fds[0], buffer, sizeof buffer)) > 0)
+    result.output.append(buffer, static_cast<size_t>(got));
+  ::close(fds[0]);
+  ::waitpid(pid, &result.waitStatus, 0);
+  return result;
 }
 
 }  // namespace sw::test

@@ -3,6 +3,7 @@
 // largest channel difference of two images.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,17 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 CommandResult runCommand(const std::string& commandLine);
+
+// Runs fn in a forked child and hands back what it returned, through a pipe, with how the
+// child ended: for code that might hang (an alarm of alarmSeconds, 0 for none, ends it) or
+// that measures the child's own resources (peak memory) apart from the test process.
+struct ChildResult {
+  std::string output;  // fn's return value, as far as the child got to write it
+  int waitStatus = 0;  // as waitpid gives it
+  bool exited() const;
+  bool endedByAlarm() const;
+};
+ChildResult runInChild(const std::function<std::string()>& fn, unsigned alarmSeconds = 0);
 
 // max over pixels and the four channels of |a - b|; the images must have the same size.
 double maxChannelDifference(const Image& a, const Image& b);

@@ -27,32 +27,18 @@ using testing::HasSubstr;
 // The sw::Error message of readTextFile(path, maxBytes) read in a child process that may run
 // at most 10 s; "OK:<size>" when it reads the file, "HUNG" when the alarm ends it.
 std::string childRead(const std::string& path, uint64_t maxBytes) {
-  int fds[2];
-  if (::pipe(fds) != 0) return "pipe failed";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(fds[0]);
-    ::alarm(10);
-    std::string result;
-    try {
-      result = "OK:" + std::to_string(readTextFile(path, maxBytes, "the test file").size());
-    } catch (const Error& e) {
-      result = e.what();
-    }
-    [[maybe_unused]] const ssize_t written = ::write(fds[1], result.data(), result.size());
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string out;
-  char buffer[4096];
-  ssize_t got = 0;
-  while ((got = ::read(fds[0], buffer, sizeof buffer)) > 0)
-    out.append(buffer, static_cast<size_t>(got));
-  ::close(fds[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status)) return WTERMSIG(status) == SIGALRM ? "HUNG" : "SIGNAL";
-  return out;
+  const test::ChildResult child = test::runInChild(
+      [&]() -> std::string {
+        try {
+          return "OK:" + std::to_string(readTextFile(path, maxBytes, "the test file").size());
+        } catch (const Error& e) {
+          return e.what();
+        }
+      },
+      10);
+  if (child.endedByAlarm()) return "HUNG";
+  if (!child.exited()) return "SIGNAL";
+  return child.output;
 }
 
 TEST(TextFile, ReadsARegularFileWhole) {

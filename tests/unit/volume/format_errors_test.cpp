@@ -542,11 +542,7 @@ struct ChildLoad {
   long maxRssKiB = -1;
 };
 ChildLoad loadInChild(const std::function<void()>& load) {
-  int fds[2];
-  EXPECT_EQ(::pipe(fds), 0);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(fds[0]);
+  const test::ChildResult child = test::runInChild([&] {
     std::string message = "no sw::Error";
     try {
       load();
@@ -555,27 +551,16 @@ ChildLoad loadInChild(const std::function<void()>& load) {
     }
     struct rusage usage {};
     ::getrusage(RUSAGE_SELF, &usage);
-    const std::string out = std::to_string(usage.ru_maxrss) + "|" + message;
-    [[maybe_unused]] const ssize_t written = ::write(fds[1], out.data(), out.size());
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string out;
-  char buffer[4096];
-  ssize_t got = 0;
-  while ((got = ::read(fds[0], buffer, sizeof buffer)) > 0)
-    out.append(buffer, static_cast<size_t>(got));
-  ::close(fds[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+    return std::to_string(usage.ru_maxrss) + "|" + message;
+  });
   ChildLoad result;
-  const size_t bar = out.find('|');
-  if (!WIFEXITED(status) || bar == std::string::npos) {
-    result.message = "the child died: " + out;
+  const size_t bar = child.output.find('|');
+  if (!child.exited() || bar == std::string::npos) {
+    result.message = "the child died: " + child.output;
     return result;
   }
-  result.maxRssKiB = std::stol(out.substr(0, bar));
-  result.message = out.substr(bar + 1);
+  result.maxRssKiB = std::stol(child.output.substr(0, bar));
+  result.message = child.output.substr(bar + 1);
   return result;
 }
 
