@@ -82,32 +82,25 @@ TEST(SwRenderCli, ShearWarpIsTheDefaultAndReportsItsStages) {
             stats["volume"]["type"] == "uint8" ? 4081 : 65535);
   // Black to orange is one hue: luminance-alpha with the hue as the tint; --luminance off
   // keeps RGBA; a second hue needs all three channels.
-  const auto hue = test::runCommand(kRender +
-                                    " --volume synthetic:sphere:20x20x20 --size 40x30"
-                                    " --eye 0.4,0.3,2 --tf 0:0:0:0:0,1:1:0.5:0:1 --out " +
-                                    dir.file("h.png") + " --stats " + dir.file("h.json"));
-  ASSERT_EQ(hue.status, 0) << hue.output;
-  const nlohmann::json hueStats = nlohmann::json::parse(test::readBytes(dir.file("h.json")));
+  // One small sphere view with the given flags; its --stats JSON.
+  const auto sphereStats = [&](const std::string& tag, const std::string& flags) {
+    const auto run = test::runCommand(kRender +
+                                      " --volume synthetic:sphere:20x20x20 --size 40x30"
+                                      " --eye 0.4,0.3,2 " +
+                                      flags + " --out " + dir.file(tag + ".png") + " --stats " +
+                                      dir.file(tag + ".json"));
+    EXPECT_EQ(run.status, 0) << run.output;
+    return nlohmann::json::parse(test::readBytes(dir.file(tag + ".json")));
+  };
+  const nlohmann::json hueStats = sphereStats("h", "--tf 0:0:0:0:0,1:1:0.5:0:1");
   EXPECT_EQ(hueStats["classified_colour_channels"], 1);
   EXPECT_EQ(hueStats["intermediate_layout"], "luminance-alpha");
   EXPECT_EQ(hueStats["intermediate_tint"], nlohmann::json::array({1.0, 0.5, 0.0}));
-  const auto rgba = test::runCommand(kRender +
-                                     " --volume synthetic:sphere:20x20x20 --size 40x30"
-                                     " --eye 0.4,0.3,2 --tf 0:0:0:0:0,1:1:0.5:0:1 --luminance off"
-                                     " --out " +
-                                     dir.file("r.png") + " --stats " + dir.file("r.json"));
-  ASSERT_EQ(rgba.status, 0) << rgba.output;
-  const nlohmann::json rgbaStats = nlohmann::json::parse(test::readBytes(dir.file("r.json")));
+  const nlohmann::json rgbaStats = sphereStats("r", "--tf 0:0:0:0:0,1:1:0.5:0:1 --luminance off");
   EXPECT_EQ(rgbaStats["intermediate_layout"], "rgba");
   // In RGBA the kernel gathers all three colour channels of a hue that is not grey.
   EXPECT_EQ(rgbaStats["classified_colour_channels"], 3);
-  const auto coloured =
-      test::runCommand(kRender +
-                       " --volume synthetic:sphere:20x20x20 --size 40x30 --eye 0.4,0.3,2"
-                       " --tf 0:0:0:0:0,0.5:0:0:1:0.5,1:1:0.5:0:1 --out " +
-                       dir.file("c.png") + " --stats " + dir.file("c.json"));
-  ASSERT_EQ(coloured.status, 0) << coloured.output;
-  const nlohmann::json colouredStats = nlohmann::json::parse(test::readBytes(dir.file("c.json")));
+  const nlohmann::json colouredStats = sphereStats("c", "--tf 0:0:0:0:0,0.5:0:0:1:0.5,1:1:0.5:0:1");
   EXPECT_EQ(colouredStats["classified_colour_channels"], 3);
   EXPECT_EQ(colouredStats["intermediate_layout"], "rgba");
   const auto bad = test::runCommand(
