@@ -143,6 +143,32 @@ struct RayTables {
   size_t stride;
 };
 
+// A ray's bin offset and its offset from the bin's centre (opacity_tables.h), remembering the
+// last bin looked up: neighbouring rays share their bin.
+class RayBinCache {
+ public:
+  struct Ray {
+    int32_t offset;
+    float delta;
+  };
+  explicit RayBinCache(const OpacityTables& opacity) : mOpacity(opacity) {}
+  Ray of(float e) {
+    const int b = OpacityTables::binOf(e);
+    if (b != mBin) {
+      mBin = b;
+      mOffset = mOpacity.offsetOf(b);
+      mCentre = OpacityTables::centreOf(b);
+    }
+    return {mOffset, e / mCentre - 1.0f};
+  }
+
+ private:
+  const OpacityTables& mOpacity;
+  int mBin = -1;
+  int32_t mOffset = -1;
+  float mCentre = 1.0f;
+};
+
 // Fills the ray tables of rows [first, first + rows) in `scratch`, which is kept per thread
 // across calls: every element is written here before it is read, so growing the vectors is
 // the only cost (no allocation or zeroing per call). The ray step's i component depends on u
@@ -162,24 +188,30 @@ RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool 
   const RayLengthTerms terms(f, spacing);
   double* columnTerm = scratch.columnTerm.data();
   for (int x = 0; x < width; ++x) columnTerm[x] = terms.column(x + 0.5);
-  int lastBin = -1;
-  int32_t lastOffset = -1;
+  // Parallel projection (shearW = 0) or no correction: every ray has the same length, so one
+  // exponent, bin and offset serve the whole range (the per-pixel square root and divisions
+  // were a sixth of compositeRows' own time in perf).
+  const bool uniform = !opacityCorrection || f.shearW == 0.0;
+  RayBinCache cache(opacity);
+  if (uniform) {
+    const float e = opacityCorrection ? terms.exponent(terms.column(0.5), terms.row(0.5)) : 1.0f;
+    const RayBinCache::Ray ray = cache.of(e);
+    std::fill(rayBin, rayBin + pixels, ray.offset);
+    std::fill(rayDelta, rayDelta + pixels, ray.delta);
+    std::fill(rayExponent, rayExponent + pixels, e);
+  }
   for (int r = 0; r < rows; ++r) {
+    int* links = nextOpen + static_cast<size_t>(r) * stride;
+    for (int x = 0; x <= width; ++x) links[x] = x;
+    if (uniform) continue;
     const double rowTerm = terms.row(first + r + 0.5);
-    for (int x = 0; x <= width; ++x)
-      nextOpen[static_cast<size_t>(r) * stride + static_cast<size_t>(x)] = x;
+    const size_t rowAt = static_cast<size_t>(r) * static_cast<size_t>(width);
     for (int x = 0; x < width; ++x) {
-      const float e = opacityCorrection ? terms.exponent(columnTerm[x], rowTerm) : 1.0f;
-      const int b = OpacityTables::binOf(e);
-      if (b != lastBin) {
-        lastBin = b;
-        lastOffset = opacity.offsetOf(b);
-      }
-      const size_t at =
-          static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(x);
-      rayBin[at] = lastOffset;
-      rayDelta[at] = e / OpacityTables::centreOf(b) - 1.0f;
-      rayExponent[at] = e;
+      const float e = terms.exponent(columnTerm[x], rowTerm);
+      const RayBinCache::Ray ray = cache.of(e);
+      rayBin[rowAt + static_cast<size_t>(x)] = ray.offset;
+      rayDelta[rowAt + static_cast<size_t>(x)] = ray.delta;
+      rayExponent[rowAt + static_cast<size_t>(x)] = e;
     }
   }
   return {rayBin, rayDelta, rayExponent, nextOpen, stride};
@@ -339,6 +371,25 @@ struct ScalarRow {
   return processed;
 }
 
+// The voxel row a few intermediate rows further down this slice will read as its lower
+// corner row, fetched into the cache over the span of this row's runs (neighbouring rows'
+// runs nearly coincide). perf put a third of the SIMD kernel's time behind the load of that
+// row: consecutive slice rows touch a line or two of rows 512 bytes apart, a pattern the
+// hardware prefetchers do not follow (docs/performance.md).
+constexpr int64_t kPrefetchRows = 3;
+[[gnu::always_inline]] inline void prefetchRowAhead(const ClassifiedVolume& classified, int64_t k,
+                                                    int64_t j0, const CellRun* runsBegin,
+                                                    const CellRun* runsEnd) {
+  const int64_t ahead = j0 + 1 + kPrefetchRows;
+  if (runsBegin == runsEnd || ahead >= classified.nj()) return;
+  const uint16_t* row = classified.row(k, ahead);
+  constexpr uint32_t kLine = 64 / sizeof(uint16_t);
+  const uint32_t last =
+      std::min<uint32_t>((runsEnd - 1)->end + 1, static_cast<uint32_t>(classified.ni() - 1));
+  for (uint32_t i = runsBegin->begin & ~(kLine - 1); i <= last; i += kLine)
+    __builtin_prefetch(row + i);
+}
+
 // Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
 // and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
 // read.
@@ -392,6 +443,7 @@ struct ScalarRow {
   int64_t visited = 0;
   const CellRun* runsBegin = classified.runsBegin(slice.kOriginal, j0);
   const CellRun* runsEnd = classified.runsEnd(slice.kOriginal, j0);
+  prefetchRowAhead(classified, slice.kOriginal, j0, runsBegin, runsEnd);
   for (const CellRun* run = runsBegin; run != runsEnd; ++run) {
     const double iBegin = std::max<double>(run->begin, iLow);
     const double iEnd = std::min<double>(run->end, iHigh);
