@@ -22,4 +22,17 @@ void OpacityTables::build(const TfTable& table, float eMin, float eMax) {
   }
 }
 
+void buildShadeTable(const TfTable& table, int hue, const OpacityEntry* bin, float delta,
+                     std::vector<ShadeEntry>& out) {
+  const size_t entries = static_cast<size_t>(table.size) + 1;
+  out.resize(entries);
+  for (size_t i = 0; i < entries; ++i) {
+    const TfEntry& e = table.entries[i];
+    out[i] = {hue == 0   ? e.red
+              : hue == 1 ? e.green
+                         : e.blue,
+              1.0f - transparencyFromBin(bin[i], delta)};
+  }
+}
+
 }  // namespace sw::compositor

@@ -12,7 +12,8 @@
 // 1.3e-8 for every L0 <= 0 (the maximum, at L0 ~ -4, is 0.2 d^4 e^(d)); with the float
 // rounding of T0, d and P the whole error stays below 2e-7 (1.1e-7 measured by
 // opacity_tables_test), under the 3e-7 of the exponential it replaces (opacity_math.h). In
-// parallel projection every ray has the same e, so d = 0 and T = T0.
+// parallel projection every ray has the same e, so the same bin and d: the shade table
+// below folds them into one entry per table index.
 //
 // The grid is fixed, so a bin's table stays valid across frames (until the transfer function
 // changes) and a rotating camera builds each bin once. Bins are built only for the lengths a
@@ -76,5 +77,21 @@ inline float transparencyFromBin(const OpacityEntry& entry, float delta) {
   const float x = delta * entry.logTransparency;
   return entry.transparency * (1.0f + x * (1.0f + x * (0.5f + x * (1.0f / 6.0f))));
 }
+
+// A range whose rays all share one bin and one offset d (parallel projection, or opacity
+// correction off) and whose picture has one hue needs only two numbers per table entry: the
+// intensity (the entry's colour in the hue channel) and the opacity 1 - T0 P(d L0). One
+// 64-bit load per sample instead of a colour load, a bin load and the cubic
+// (docs/performance.md, "the shade table"); the values are those the bins give, so the
+// picture is the same.
+struct ShadeEntry {
+  float intensity;
+  float opacity;
+};
+
+// The shade table of `table` (table.size + 1 entries) for rays of bin entries `bin` and
+// offset `delta`, intensities from channel `hue` (0, 1, 2).
+void buildShadeTable(const TfTable& table, int hue, const OpacityEntry* bin, float delta,
+                     std::vector<ShadeEntry>& out);
 
 }  // namespace sw::compositor

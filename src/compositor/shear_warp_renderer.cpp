@@ -32,6 +32,7 @@ struct RowScratch {
   std::vector<float> rayDelta, rayExponent;
   std::vector<int> nextOpen;
   std::vector<double> columnTerm;
+  std::vector<ShadeEntry> shades;
   void reserve(size_t pixels, size_t links, size_t columns) {
     if (rayBin.size() < pixels) {
       rayBin.resize(pixels);
@@ -141,6 +142,7 @@ struct RayTables {
   const float* rayExponent;
   int* nextOpen;
   size_t stride;
+  bool uniform;  // one ray length (and so one bin and offset) for the whole range
 };
 
 // A ray's bin offset and its offset from the bin's centre (opacity_tables.h), remembering the
@@ -214,7 +216,7 @@ RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool 
       rayExponent[rowAt + static_cast<size_t>(x)] = e;
     }
   }
-  return {rayBin, rayDelta, rayExponent, nextOpen, stride};
+  return {rayBin, rayDelta, rayExponent, nextOpen, stride, uniform};
 }
 
 // What every slice row of one compositeRows call shares. Luminance-alpha: one float of
@@ -223,6 +225,7 @@ RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool 
 struct RowsSetup {
   const TfEntry* colours;
   const OpacityEntry* bins;
+  const ShadeEntry* shades;  // or null: see opacity_tables.h
   float threshold;
   bool bilinear, simd, grey, luminance;
   int channels, hue;
@@ -328,6 +331,15 @@ struct ScalarRow {
   const float logT = entry.logTransparency;
   if (logT == 0.0f) return;
   const int32_t bin = row.rayBin[x];
+  if (setup.shades && row.unitWeight) {
+    // One hue: the intensity stands for every channel the layout keeps.
+    const ShadeEntry& shade = setup.shades[index];
+    const float weight = (1.0f - pixelAlpha) * shade.opacity;
+    for (int c = 0; c < setup.channels - 1; ++c) pixel[c] += weight * shade.intensity;
+    pixelAlpha += weight;
+    if (pixelAlpha >= setup.threshold) row.links[x] = x + 1;
+    return;
+  }
   const float alpha = row.unitWeight && bin >= 0
                           ? 1.0f - transparencyFromBin(setup.bins[bin + index], row.rayDelta[x])
                           : opacityFromLogTransparency(row.rayExponent[x] * row.sliceWeight * logT);
@@ -436,6 +448,7 @@ constexpr int64_t kPrefetchRows = 3;
                row.iLast,
                setup.colours,
                setup.bins,
+               setup.shades,
                setup.threshold,
                setup.grey || setup.luminance,
                setup.luminance,
@@ -496,6 +509,13 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
   setup.channels = image.channels();
   setup.hue = setup.luminance ? mTable->hueChannel : 0;
+  setup.shades = nullptr;
+  if (rays.uniform && rows > 0 && f.imageWidth > 0 && rays.rayBin[0] >= 0 &&
+      (setup.luminance || setup.grey)) {
+    buildShadeTable(*mTable, setup.hue, setup.bins + rays.rayBin[0], rays.rayDelta[0],
+                    scratch.shades);
+    setup.shades = scratch.shades.data();
+  }
   int64_t runsRead = 0;
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
   // the whole row range. Every pixel still meets its slices front to back, in the same

@@ -180,6 +180,22 @@ __attribute__((target("avx2,fma"), always_inline)) inline __m256 binnedAlpha(con
   return _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(t0, p));
 }
 
+// Intensity and opacity per lane from the shade table: one 64-bit gather per four lanes,
+// taken in the order (0, 1, 4, 5), (2, 3, 6, 7) so that de-interleaving leaves lane order.
+__attribute__((target("avx2,fma"), always_inline)) inline void shadedSample(const SpanRow& row,
+                                                                            __m256i index,
+                                                                            __m256& intensity,
+                                                                            __m256& opacity) {
+  const long long* shades = reinterpret_cast<const long long*>(row.shades);
+  const __m256i at = _mm256_permutevar8x32_epi32(index, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+  const __m256 pairsA =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(shades, _mm256_castsi256_si128(at), 8));
+  const __m256 pairsB =
+      _mm256_castsi256_ps(_mm256_i32gather_epi64(shades, _mm256_extracti128_si256(at, 1), 8));
+  intensity = _mm256_shuffle_ps(pairsA, pairsB, 0x88);
+  opacity = _mm256_shuffle_ps(pairsA, pairsB, 0xDD);
+}
+
 // Early termination: active pixels whose alpha `a` reached the threshold link to their right
 // neighbour.
 template <bool kLuminance>
@@ -199,7 +215,7 @@ __attribute__((target("avx2,fma"), always_inline)) inline void linkFinished(cons
 
 // Eight pixels from x: lanes, sample indices, classification, opacity, compositing and
 // early termination. Returns the pixels composited, or -1 to leave x to the scalar loop.
-template <bool kLuminance>
+template <bool kLuminance, bool kShaded>
 __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
                                                                              int x, int last) {
   static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
@@ -209,19 +225,26 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
   const int lanes = activeLanes(row, x, last, laneOrder, active, binsInOrder);
   if (lanes <= 0) return lanes;
   const unsigned activeBits = static_cast<unsigned>(lanes);
-  const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
   const __m256i index = sampleIndices(row, x, laneOrder);
 
   const float* colours = reinterpret_cast<const float*>(row.colours);
   const __m256i colourAt = _mm256_slli_epi32(index, 2);
-  const __m256 red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
-  const __m256 alpha = binnedAlpha(row, index, binsInOrder, delta);
+  __m256 red, alpha;
+  if constexpr (kShaded) {
+    shadedSample(row, index, red, alpha);
+  } else {
+    const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
+    red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
+    alpha = binnedAlpha(row, index, binsInOrder, delta);
+  }
   __m256 a;
   if constexpr (kLuminance) {
     compositeLuminance(row.pixels + 2 * static_cast<int64_t>(x), red, alpha, active, a);
   } else {
-    const __m256 green = row.grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
-    const __m256 blue = row.grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
+    // A shade table exists only for a grey RGBA picture: green and blue equal red.
+    const bool grey = kShaded || row.grey;
+    const __m256 green = grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
+    const __m256 blue = grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
     compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active, a);
   }
   linkFinished<kLuminance>(row, x, activeBits, a);
@@ -230,9 +253,12 @@ __attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(con
 
 __attribute__((target("avx2,fma"))) int compositeSpans(const SpanRow& row, int x, int last,
                                                        int width, int64_t& taken) {
+  const bool shaded = row.shades != nullptr;
   while (x <= last && x + 7 < width) {
-    const int count =
-        row.luminance ? compositeChunk<true>(row, x, last) : compositeChunk<false>(row, x, last);
+    const int count = row.luminance ? (shaded ? compositeChunk<true, true>(row, x, last)
+                                              : compositeChunk<true, false>(row, x, last))
+                                    : (shaded ? compositeChunk<false, true>(row, x, last)
+                                              : compositeChunk<false, false>(row, x, last));
     if (count < 0) return x;
     taken += count;
     x = firstOpenAtOrAfter(row.links, x + 8);

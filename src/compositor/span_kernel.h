@@ -11,7 +11,8 @@
 // slow on the CPUs measured (perf put half the kernel's time behind the corner gathers), so
 // the corner samples come from one 16-sample load per voxel row and register permutes
 // whenever the eight pixels span fewer than 14 voxels (q >~ 0.5), and each bin entry
-// (T0, L0) is one 64-bit gather. It differs
+// (T0, L0) is one 64-bit gather; with a shade table (opacity_tables.h) intensity and opacity
+// are one 64-bit gather instead of the colour, the bin entry and the cubic. It differs
 // only in rounding: sample positions are stepped in float from the span's first pixel
 // (the scalar loop computes each in double) and products are fused, so an interpolated
 // index can round to the neighbouring entry where the value lies within ~1e-4 of a
@@ -43,6 +44,9 @@ struct SpanRow {
   int64_t iLast;                 // ni - 2: the last i0 with a right neighbour
   const TfEntry* colours;
   const OpacityEntry* bins;
+  // The range's shade table (opacity_tables.h) where every ray shares one bin and offset and
+  // the picture has one hue, else null: then intensity and opacity are one load per sample.
+  const ShadeEntry* shades;
   float threshold;
   bool grey;       // r == g == b in every table entry: one colour gather instead of three
   bool luminance;  // pixels are (l, a) pairs accumulating the entries' channel `hue`

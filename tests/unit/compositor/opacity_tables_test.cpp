@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "volume/transfer_function.h"
 
@@ -52,6 +53,33 @@ TEST(OpacityTables, TransparencyMatchesTheExponential) {
     }
   }
   std::printf("worst absolute transparency error %.3g\n", worst);
+}
+
+// The shade table of a one-hue TF: every entry's intensity is its colour in the hue channel and
+// its opacity 1 - (1 - a)^e within the bins' bound, for a ray length e off its bin's centre.
+TEST(OpacityTables, ShadeTableGivesTheHueAndTheCorrectedOpacity) {
+  const volume::TransferFunction tf =
+      volume::TransferFunction::parse("0:0:0:0:0,0.4:0:0.2:0.1:0.05,1:0:1:0.5:0.9");
+  const TfTable table(tf, tableSizeFor(volume::SampleType::kUint8));
+  ASSERT_TRUE(table.oneHue);
+  ASSERT_EQ(table.hueChannel, 1);
+  const float e = 1.2345f;  // a rotated parallel view: between bin centres
+  OpacityTables tables;
+  tables.build(table, e, e);
+  const int b = OpacityTables::binOf(e);
+  ASSERT_GE(tables.offsetOf(b), 0);
+  const float delta = e / OpacityTables::centreOf(b) - 1.0f;
+  ASSERT_NE(delta, 0.0f);
+  std::vector<ShadeEntry> shades;
+  buildShadeTable(table, table.hueChannel, tables.entries() + tables.offsetOf(b), delta, shades);
+  ASSERT_EQ(shades.size(), static_cast<size_t>(table.size) + 1);
+  for (int i = 0; i < table.size; ++i) {
+    const double v = static_cast<double>(i) / (table.size - 1);
+    const glm::dvec4 c = tf.evaluate(v);
+    ASSERT_NEAR(shades[static_cast<size_t>(i)].intensity, c.g, 1e-6) << "entry " << i;
+    const double exact = 1.0 - std::pow(1.0 - c.a, static_cast<double>(e));
+    ASSERT_NEAR(shades[static_cast<size_t>(i)].opacity, exact, 3e-7) << "entry " << i;
+  }
 }
 
 TEST(OpacityTables, BuildsOnlyTheBinsAskedForAndReusesThem) {
