@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -41,6 +42,33 @@ IoStatus pollFor(int fd, short events, int timeoutMs) {
     if (n > 0) return IoStatus::kOk;
     if (n == 0) return IoStatus::kTimeout;
     if (errno != EINTR) return IoStatus::kError;
+  }
+}
+
+std::atomic<AcceptCall> gAcceptCall{nullptr};
+
+// accept4 failures that concern one connection or one call, not the listener: the next
+// call may well succeed (accept(2) lists the network errors Linux passes on this way).
+bool transientAcceptError(int error) {
+  switch (error) {
+    case EAGAIN:
+#if EWOULDBLOCK != EAGAIN
+    case EWOULDBLOCK:
+#endif
+    case EINTR:
+    case ECONNABORTED:
+    case EPROTO:
+    case ENETDOWN:
+    case ENOPROTOOPT:
+    case EHOSTDOWN:
+    case ENONET:
+    case EHOSTUNREACH:
+    case EOPNOTSUPP:
+    case ENETUNREACH:
+    case EPERM:  // a firewall rule refused this one connection
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -161,6 +189,26 @@ IoStatus TcpSocket::receiveAll(void* data, size_t size, int timeoutMs, std::stri
   return IoStatus::kOk;
 }
 
+IoStatus TcpSocket::receiveAvailable(void* data, size_t size, size_t& received,
+                                     std::string* error) {
+  received = 0;
+  auto* p = static_cast<uint8_t*>(data);
+  while (received < size) {
+    if (mFd < 0) return IoStatus::kClosed;
+    const ssize_t n = ::recv(mFd, p + received, size - received, MSG_DONTWAIT);
+    if (n > 0) {
+      received += static_cast<size_t>(n);
+      continue;
+    }
+    if (n == 0) return IoStatus::kClosed;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return IoStatus::kOk;
+    if (errno == EINTR) continue;
+    if (error) *error = std::strerror(errno);
+    return errno == ECONNRESET ? IoStatus::kClosed : IoStatus::kError;
+  }
+  return IoStatus::kOk;
+}
+
 IoStatus TcpSocket::waitReadable(int timeoutMs) {
   if (mFd < 0) return IoStatus::kClosed;
   return pollFor(mFd, POLLIN, timeoutMs);
@@ -185,6 +233,11 @@ std::string TcpSocket::peerName() const {
   return std::string(text) + ":" + std::to_string(ntohs(address.sin_port));
 }
 
+std::string TcpSocket::peerHost() const {
+  const std::string name = peerName();
+  return name.substr(0, name.rfind(':'));
+}
+
 TcpListener::TcpListener(int port, const std::string& address) : mAddress(address) {
   const std::string where = "listen " + address + ":" + std::to_string(port);
   if (port < 0 || port > 65535) fail(where, "port must be 0..65535");
@@ -195,7 +248,9 @@ TcpListener::TcpListener(int port, const std::string& address) : mAddress(addres
   addrinfo* found = nullptr;
   const int rc = ::getaddrinfo(address.c_str(), std::to_string(port).c_str(), &hints, &found);
   if (rc != 0) fail(where, std::string("cannot resolve address: ") + ::gai_strerror(rc));
-  mFd = ::socket(found->ai_family, found->ai_socktype | SOCK_CLOEXEC, 0);
+  // Non-blocking: a connection the peer abandons between poll() and accept4() must not
+  // leave accept4() waiting for the next one.
+  mFd = ::socket(found->ai_family, found->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (mFd < 0) {
     ::freeaddrinfo(found);
     fail(where, std::string("socket: ") + std::strerror(errno));
@@ -204,7 +259,9 @@ TcpListener::TcpListener(int port, const std::string& address) : mAddress(addres
   ::setsockopt(mFd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   const int b = ::bind(mFd, found->ai_addr, found->ai_addrlen);
   ::freeaddrinfo(found);
-  if (b != 0 || ::listen(mFd, 16) != 0) {
+  // The kernel's largest backlog: a burst of connections (stray or hostile) waits in the
+  // queue for the handshake gate instead of being dropped and retried by SYN backoff.
+  if (b != 0 || ::listen(mFd, SOMAXCONN) != 0) {
     const std::string reason = std::strerror(errno);
     ::close(mFd);
     mFd = -1;
@@ -220,12 +277,29 @@ TcpListener::~TcpListener() {
   if (mFd >= 0) ::close(mFd);
 }
 
-std::optional<TcpSocket> TcpListener::accept(int timeoutMs) {
-  if (pollFor(mFd, POLLIN, timeoutMs) != IoStatus::kOk) return std::nullopt;
-  const int fd = ::accept4(mFd, nullptr, nullptr, SOCK_CLOEXEC);
-  if (fd < 0) return std::nullopt;
-  return TcpSocket(fd);
+std::optional<TcpSocket> TcpListener::acceptQueued() {
+  const AcceptCall call = gAcceptCall.load();
+  const int fd = call ? call(mFd, nullptr, nullptr, SOCK_CLOEXEC)
+                      : ::accept4(mFd, nullptr, nullptr, SOCK_CLOEXEC);
+  if (fd >= 0) return TcpSocket(fd);
+  if (transientAcceptError(errno)) return std::nullopt;
+  fail("accept on " + mAddress + ":" + std::to_string(mPort), std::strerror(errno));
 }
+
+std::optional<TcpSocket> TcpListener::accept(int timeoutMs) {
+  const auto deadline = deadlineAfter(timeoutMs);
+  for (;;) {
+    const IoStatus ready = pollFor(mFd, POLLIN, remainingMs(deadline));
+    if (ready == IoStatus::kError)
+      fail("accept on " + mAddress + ":" + std::to_string(mPort), std::strerror(errno));
+    if (ready == IoStatus::kOk) {
+      if (std::optional<TcpSocket> socket = acceptQueued()) return socket;
+    }
+    if (deadline && Clock::now() >= *deadline) return std::nullopt;
+  }
+}
+
+void setAcceptCallForTesting(AcceptCall call) { gAcceptCall.store(call); }
 
 Endpoint parseEndpoint(const std::string& text, const std::string& where, bool listening) {
   const size_t colon = text.rfind(':');
