@@ -9,6 +9,7 @@
 #include "core/stopwatch.h"
 #include "net/framing.h"
 #include "net/handshake.h"
+#include "net/handshake_gate.h"
 #include "volume/transfer_function.h"
 #include "volume/volume_description.h"
 #include "volume/volume_stream.h"
@@ -67,24 +68,15 @@ CompositorConnection::~CompositorConnection() { close(); }
 
 CompositorConnection CompositorConnection::accept(TcpListener& listener, const SessionToken& token,
                                                   const ConnectionOptions& options) {
-  const Stopwatch clock;
-  for (;;) {
-    const int left = options.handshakeTimeoutMs - static_cast<int>(clock.elapsedMs());
-    if (left <= 0)
-      fail("listen " + listener.address() + ":" + std::to_string(listener.port()),
-           "no compositor group connected within " + std::to_string(options.handshakeTimeoutMs) +
-               " ms (is `mpirun ... sw-compositor --connect` running with this run's token?)");
-    std::optional<TcpSocket> socket = listener.accept(left);
-    if (!socket) continue;
-    try {
-      Hello hello =
-          welcome(*socket, token, Role::kCompositor, Role::kDisplay, options.handshakeTimeoutMs);
-      return CompositorConnection(std::move(*socket), std::move(hello), options);
-    } catch (const Error& e) {
-      // A stray or wrong-token connection is refused and logged; keep waiting for ours.
-      std::fprintf(stderr, "shearwall: refused %s\n", e.what());
-    }
-  }
+  GateOptions gate;
+  gate.helloTimeoutMs = options.helloTimeoutMs;
+  HandshakeGate door(listener, token, Role::kCompositor, Role::kDisplay, gate);
+  std::optional<GreetedPeer> peer = door.next(options.handshakeTimeoutMs);
+  if (!peer)
+    fail("listen " + listener.address() + ":" + std::to_string(listener.port()),
+         "no compositor group connected within " + std::to_string(options.handshakeTimeoutMs) +
+             " ms (is `mpirun ... sw-compositor --connect` running with this run's token?)");
+  return CompositorConnection(std::move(peer->socket), std::move(peer->hello), options);
 }
 
 CompositorConnection CompositorConnection::connect(const Endpoint& endpoint,

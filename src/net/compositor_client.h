@@ -19,6 +19,7 @@
 #include "compositor/view_factorization.h"
 #include "net/codec.h"
 #include "net/framing.h"
+#include "net/hello_reader.h"
 #include "net/protocol.h"
 #include "net/session_token.h"
 #include "net/socket.h"
@@ -27,7 +28,9 @@
 namespace sw::net {
 
 struct ConnectionOptions {
-  int handshakeTimeoutMs = 10000;
+  int handshakeTimeoutMs = 10000;  // accept: for the group to dial in; connect: the whole handshake
+  // accept: each connection's own deadline for its hello (handshake_gate.h).
+  int helloTimeoutMs = kHelloTimeoutMs;
   int sendTimeoutMs = 30000;
   int volumeReadyTimeoutMs = 600000;  // loading and classifying a large volume takes a while
   size_t chunkBytes = size_t{4} << 20;
@@ -60,7 +63,8 @@ enum class FrameStatus {
 class CompositorConnection {
  public:
   // Waits up to options.handshakeTimeoutMs for a compositor group's root to dial in
-  // (sw-compositor --connect) with this run's token.
+  // (sw-compositor --connect) with this run's token. Other connections to the listener
+  // (idle, slow, wrong token) are handled beside it and cannot delay it (handshake_gate.h).
   static CompositorConnection accept(TcpListener& listener, const SessionToken& token,
                                      const ConnectionOptions& options = {});
   // Dials a group that listens (sw-compositor --listen).

@@ -1,6 +1,9 @@
 #include "net/framing.h"
 
+#include <algorithm>
+
 #include "core/check.h"
+#include "core/stopwatch.h"
 #include "net/wire.h"
 
 namespace sw::net {
@@ -65,20 +68,9 @@ uint32_t maxPayload(MessageType type) {
   return 0;
 }
 
-ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs) {
-  const IoStatus ready = socket.waitReadable(waitMs);
-  if (ready == IoStatus::kTimeout)
-    return {ReceiveStatus::kIdle, "no message within " + std::to_string(waitMs) + " ms"};
-  if (ready != IoStatus::kOk) return {ReceiveStatus::kError, ioStatusName(ready)};
-  uint8_t header[kHeaderBytes];
-  std::string error;
-  IoStatus s = socket.receiveAll(header, sizeof header, messageMs, &error);
-  if (s == IoStatus::kClosed) return {ReceiveStatus::kClosed, "connection closed by peer"};
-  if (s == IoStatus::kTimeout)
-    return {ReceiveStatus::kTimeout,
-            "message header incomplete after " + std::to_string(messageMs) + " ms"};
-  if (s != IoStatus::kOk) return {ReceiveStatus::kError, "receive: " + error};
-  WireReader reader(header, sizeof header, "message header");
+ReceiveResult decodeHeader(const uint8_t* bytes, MessageHeader& header,
+                           std::initializer_list<MessageType> accepted) {
+  WireReader reader(bytes, kHeaderBytes, "message header");
   const uint32_t magic = reader.u32("magic");
   const uint16_t version = reader.u16("version");
   const auto type = static_cast<MessageType>(reader.u16("type"));
@@ -91,13 +83,48 @@ ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, in
   if (maxPayload(type) == 0 && type != MessageType::kBye)
     return {ReceiveStatus::kMalformed,
             "unknown message type " + std::to_string(static_cast<unsigned>(type))};
+  if (accepted.size() > 0 && std::find(accepted.begin(), accepted.end(), type) == accepted.end()) {
+    std::string expected;
+    for (const MessageType t : accepted)
+      expected += (expected.empty() ? "" : " or ") + std::string(messageTypeName(t));
+    return {ReceiveStatus::kMalformed, "expected " + expected + ", got " + messageTypeName(type) +
+                                           " (" + std::to_string(length) +
+                                           " bytes announced, none read)"};
+  }
   if (length > maxPayload(type))
     return {ReceiveStatus::kMalformed, std::string(messageTypeName(type)) + " of " +
                                            std::to_string(length) + " bytes is over its limit of " +
                                            std::to_string(maxPayload(type))};
+  header = {type, length};
+  return {};
+}
+
+ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs,
+                             std::initializer_list<MessageType> accepted) {
+  const IoStatus ready = socket.waitReadable(waitMs);
+  if (ready == IoStatus::kTimeout)
+    return {ReceiveStatus::kIdle, "no message within " + std::to_string(waitMs) + " ms"};
+  if (ready != IoStatus::kOk) return {ReceiveStatus::kError, ioStatusName(ready)};
+  // One deadline for the whole message: a peer sending a byte at a time cannot stretch it.
+  const Stopwatch clock;
+  const auto leftMs = [&] {
+    return messageMs < 0 ? -1 : std::max(0, messageMs - static_cast<int>(clock.elapsedMs()));
+  };
+  uint8_t bytes[kHeaderBytes];
+  std::string error;
+  IoStatus s = socket.receiveAll(bytes, sizeof bytes, messageMs, &error);
+  if (s == IoStatus::kClosed) return {ReceiveStatus::kClosed, "connection closed by peer"};
+  if (s == IoStatus::kTimeout)
+    return {ReceiveStatus::kTimeout,
+            "message header incomplete after " + std::to_string(messageMs) + " ms"};
+  if (s != IoStatus::kOk) return {ReceiveStatus::kError, "receive: " + error};
+  MessageHeader header;
+  const ReceiveResult checked = decodeHeader(bytes, header, accepted);
+  if (!checked.ok()) return checked;
+  const MessageType type = header.type;
   message.type = type;
-  message.payload.resize(length);
-  s = socket.receiveAll(message.payload.data(), length, messageMs, &error);
+  message.payload.resize(header.length);
+  s = socket.receiveAll(message.payload.data(), header.length, leftMs(), &error);
   if (s == IoStatus::kClosed)
     return {ReceiveStatus::kClosed,
             std::string(messageTypeName(type)) + " truncated: connection closed"};

@@ -6,6 +6,7 @@
 // anything, so a stray or malicious peer can make it allocate at most one message's limit.
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,22 @@ struct ReceiveResult {
   bool ok() const { return status == ReceiveStatus::kOk; }
 };
 
+struct MessageHeader {
+  MessageType type = MessageType::kError;
+  uint32_t length = 0;
+};
+// Checks the 12 header bytes: magic, version, a known type, the length within the type's
+// limit and, when `accepted` is not empty, a type in `accepted`. kOk or kMalformed with why.
+ReceiveResult decodeHeader(const uint8_t* bytes, MessageHeader& header,
+                           std::initializer_list<MessageType> accepted = {});
+
 // waitMs bounds the wait for the first byte (-1: forever, for an idle server); once a
-// message has started, the rest must arrive within messageMs.
-ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs);
+// message has started, all of it (header and payload together) must arrive within
+// messageMs. `accepted` (when not empty): the only types taken; any other is kMalformed
+// from its header alone, before its payload is allocated (a peer that has not shown the
+// token can then cost no more than the expected message's small limit).
+ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, int messageMs,
+                             std::initializer_list<MessageType> accepted = {});
 // The payload must be within maxPayload(type) (a programming error otherwise).
 IoStatus sendMessage(TcpSocket& socket, MessageType type, const std::vector<uint8_t>& payload,
                      int timeoutMs, std::string* error = nullptr);

@@ -13,6 +13,7 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -26,6 +27,7 @@
 #include "core/parse.h"
 #include "net/compositor_server.h"
 #include "net/handshake.h"
+#include "net/handshake_gate.h"
 #include "net/session_token.h"
 #include "net/socket.h"
 #include "sw-compositor/group_layout.h"
@@ -92,17 +94,16 @@ sw::net::TcpSocket openPipe(const Options& options, const sw::net::Endpoint& end
       std::printf("%s: group %d listening on %s:%d\n", kProgram, slot.group,
                   listener.address().c_str(), listener.port());
       std::fflush(stdout);
-      for (;;) {
-        std::optional<sw::net::TcpSocket> socket = listener.accept(options.timeoutMs * 10);
-        if (!socket) sw::fail("listen", "no display connected");
-        try {
-          sw::net::welcome(*socket, token, sw::net::Role::kDisplay, sw::net::Role::kCompositor,
-                           options.timeoutMs);
-          return std::move(*socket);
-        } catch (const sw::Error& e) {
-          std::fprintf(stderr, "%s: group %d refused %s\n", kProgram, slot.group, e.what());
-        }
-      }
+      // Displays, and whatever else reaches the port, are handled in parallel: an idle or
+      // slow connection cannot hold up the real display (handshake_gate.h).
+      sw::net::GateOptions gate;
+      gate.helloTimeoutMs = std::min(options.timeoutMs, sw::net::kHelloTimeoutMs);
+      gate.name = std::string(kProgram) + " group " + std::to_string(slot.group);
+      sw::net::HandshakeGate door(listener, token, sw::net::Role::kDisplay,
+                                  sw::net::Role::kCompositor, gate);
+      std::optional<sw::net::GreetedPeer> peer = door.next(options.timeoutMs * 10);
+      if (!peer) sw::fail("listen", "no display connected");
+      return std::move(peer->socket);
     }
     sw::net::TcpSocket socket =
         sw::net::TcpSocket::connect(endpoint.host, endpoint.port, options.timeoutMs);
