@@ -11,6 +11,7 @@
 
 #include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
+#include "compositor/view_spec.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -145,6 +146,10 @@ class GroupSession {
   // be carried out.
   void apply(Command command, const uint8_t* payload, size_t size);
   void frame(const FrameRequest& request, const Stopwatch& arrived);
+  // Throws sw::Error (on every rank alike: planning is deterministic) for a view whose
+  // intermediate image the display could not take (protocol.h kMaxPartPixels), before
+  // anything is allocated for it. The session goes on: the reply carries the error.
+  void checkIntermediateImages(const FrameRequest& request, double quality) const;
   // Root: the reply to a finished upload (a failure to send is kept in mSendError).
   void sendVolumeReady();
   std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
@@ -191,7 +196,11 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
       } else {
         volume::checkMemoryBudget(begin.dims, begin.type, load.memoryBudgetBytes,
                                   "volume " + begin.spec);
-        mVolume = std::make_unique<volume::Volume>(begin.type, begin.dims, begin.spacing);
+        // Not zero-filled: the chunks must cover every byte (consecutive offsets, and volume
+        // end checks the count) before a renderer is made, so nothing reads an unwritten one;
+        // an upload that stops short costs only what it sent.
+        mVolume = std::make_unique<volume::Volume>(begin.type, begin.dims, begin.spacing,
+                                                   volume::Volume::ForOverwrite{});
         mVolume->info = begin.info;
         if (mGroup.rank() == 0)
           mProgress = std::make_unique<Progress>("receiving " + volume::baseName(begin.spec),
@@ -306,6 +315,23 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
   return w.take();
 }
 
+void GroupSession::checkIntermediateImages(const FrameRequest& request, double quality) const {
+  const swc::FramePlan plan =
+      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), quality);
+  for (const swc::Factorization& f : plan.plan.parts) {
+    const int64_t pixels = int64_t{f.imageWidth} * f.imageHeight;
+    if (f.imageWidth <= kMaxImageExtent && f.imageHeight <= kMaxImageExtent &&
+        pixels <= kMaxPartPixels)
+      continue;
+    fail("frame " + std::to_string(request.frameId),
+         "intermediate image " + std::to_string(f.imageWidth) + "x" +
+             std::to_string(f.imageHeight) + " (" + std::to_string(pixels) +
+             " pixels) is over the limit of " + std::to_string(kMaxPartPixels) + " pixels and " +
+             std::to_string(kMaxImageExtent) + " per side; lower the quality (now " +
+             std::to_string(quality) + ")");
+  }
+}
+
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
   swc::ParallelSettings settings;
   settings.quality = mParameters.quality;
@@ -325,6 +351,7 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   };
   std::vector<uint8_t> payload;
   try {
+    checkIntermediateImages(request, settings.quality);
     const swc::ParallelFrame& f =
         mParallel->compositeFrame(request.view, request.screenWindow, settings,
                                   mParameters.encodeOnRanks ? &encoder : nullptr);

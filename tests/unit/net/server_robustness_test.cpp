@@ -5,6 +5,7 @@
 // rank's exit status. The handshake refuses a wrong token before reading anything else.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cstdio>
 
@@ -12,6 +13,7 @@
 #include "local_session.h"
 #include "net/framing.h"
 #include "net/wire.h"
+#include "test_support.h"
 
 namespace sw::net {
 namespace {
@@ -151,6 +153,71 @@ TEST(ServerRobustness, ABadViewIsAnErrorReplyAndTheSessionGoesOn) {
   EXPECT_TRUE(frame.error.empty()) << frame.error;
   EXPECT_EQ(frame.frameId, 2u);
   for (int s : session.finish()) EXPECT_EQ(s, 0);
+}
+
+TEST(ServerRobustness, AnOversizedIntermediateImageIsAnErrorReplyAndTheSessionGoesOn) {
+  // A 300x300x8 plate seen along z at quality 16 needs an intermediate image of about
+  // 4800x4800 pixels, over the display's limit (kMaxPartPixels, 4096^2): the group must say
+  // so in the reply, naming the size and the limit, instead of sending what the display
+  // would refuse (which loses the pipe). Quality 1 then renders as usual.
+  test::LocalSession session(2);
+  CompositorConnection& link = session.connection();
+  link.uploadVolume("synthetic:sphere:300x300x8", {});
+  RenderParameters p;
+  p.quality = 16.0;
+  link.setParameters(p);
+  FrameRequest request{1, compositor::viewSpecOf(CameraSpec{}, 64, 64), {}};
+  ASSERT_TRUE(link.requestFrame(request));
+  ReceivedFrame frame;
+  ASSERT_EQ(link.receiveFrame(frame, 30000), FrameStatus::kOk) << link.lastError();
+  EXPECT_NE(frame.error.find("over the limit of " + std::to_string(kMaxPartPixels) + " pixels"),
+            std::string::npos)
+      << frame.error;
+  EXPECT_NE(frame.error.find("intermediate image 4"), std::string::npos) << frame.error;
+  p.quality = 1.0;
+  link.setParameters(p);
+  request.frameId = 2;
+  ASSERT_TRUE(link.requestFrame(request));
+  ASSERT_EQ(link.receiveFrame(frame, 30000), FrameStatus::kOk) << link.lastError();
+  EXPECT_TRUE(frame.error.empty()) << frame.error;
+  EXPECT_EQ(frame.frameId, 2u);
+  for (int s : session.finish()) EXPECT_EQ(s, 0);
+}
+
+TEST(ServerRobustness, AnAnnouncedVolumeIsNotZeroFilledBeforeItsBytesArrive) {
+  // A volume begin announcing 512 MiB, then a volume end with no chunks: the group refuses
+  // the short upload, and the announcement alone must not have cost the memory (the volume
+  // is allocated for overwriting, not zero-filled). Oracle: the child's peak memory, bounded
+  // at 200 MB (the test needs a few tens).
+  const test::ChildResult child = test::runInChild(
+      [] {
+        std::FILE* log = std::tmpfile();
+        std::string told = "nothing";
+        {
+          test::LocalSession session(1, test::LocalSession::Client::kRawSocket, log);
+          const uint64_t bytes = uint64_t{1024} * 1024 * 512;
+          const VolumeBegin begin{
+              false, "big.raw", volume::SampleType::kUint8, {1024, 1024, 512}, glm::dvec3(1.0),
+              {},    bytes};
+          sendMessage(session.raw(), MessageType::kVolumeBegin, encodeVolumeBegin(begin), 5000);
+          sendMessage(session.raw(), MessageType::kVolumeEnd, encodeVolumeEnd({bytes, 0}), 5000);
+          Message reply;
+          if (receiveMessage(session.raw(), reply, 20000, 20000).ok() &&
+              reply.type == MessageType::kError)
+            told = decodeError(reply.payload);
+          session.finish();
+        }
+        std::fclose(log);
+        struct rusage usage {};
+        ::getrusage(RUSAGE_SELF, &usage);
+        return std::to_string(usage.ru_maxrss) + "|" + told;
+      },
+      60);
+  ASSERT_TRUE(child.exited()) << child.output;
+  const size_t bar = child.output.find('|');
+  ASSERT_NE(bar, std::string::npos) << child.output;
+  EXPECT_NE(child.output.find("received 0 of 536870912 bytes"), std::string::npos) << child.output;
+  EXPECT_LT(std::stol(child.output.substr(0, bar)), 200 * 1024) << child.output;
 }
 
 TEST(Handshake, WrongTokenIsRefusedBeforeAnythingElse) {
