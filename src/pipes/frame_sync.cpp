@@ -27,6 +27,7 @@ struct FrameSync::Worker {
   bool started = false;        // the GL warp is open (or fell back)
   std::optional<PipeJob> job;  // posted, not yet taken
   uint64_t jobFrame = 0;
+  int jobReplyMs = 0;     // how long the job may wait for its reply
   bool busy = false;      // taken and running
   bool finished = false;  // finished jobFrame, not yet reported
   PipeResult result = PipeResult::kDone;
@@ -83,10 +84,11 @@ void FrameSync::work(size_t p) {
     if (mStopping) return;
     const PipeJob job = *w.job;
     const uint64_t frameId = w.jobFrame;
+    const int replyMs = w.jobReplyMs;
     w.job.reset();
     w.busy = true;
     lock.unlock();
-    const PipeResult result = pipe.render(frameId, job.camera, job.culled, mReplyTimeoutMs);
+    const PipeResult result = pipe.render(frameId, job.camera, job.culled, replyMs);
     lock.lock();
     w.busy = false;
     w.finished = true;
@@ -105,6 +107,16 @@ void FrameSync::work(size_t p) {
 }
 
 FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs) {
+  return runWithin(frameId, jobs, mBarrierTimeoutMs, mReplyTimeoutMs);
+}
+
+FrameReport FrameSync::warmUp(uint64_t frameId, const std::vector<PipeJob>& jobs,
+                              int setupTimeoutMs) {
+  return runWithin(frameId, jobs, setupTimeoutMs, setupTimeoutMs);
+}
+
+FrameReport FrameSync::runWithin(uint64_t frameId, const std::vector<PipeJob>& jobs, int barrierMs,
+                                 int replyMs) {
   SW_CHECK_EQ(jobs.size(), mPipes.size());
   FrameReport report;
   report.frameId = frameId;
@@ -119,11 +131,11 @@ FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jo
     w.frameClock.restart();
     w.job = jobs[p];
     w.jobFrame = frameId;
+    w.jobReplyMs = replyMs;
     posted[p] = true;
   }
   mChanged.notify_all();
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(mBarrierTimeoutMs);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(barrierMs);
   mChanged.wait_until(lock, deadline, [&] {
     for (size_t p = 0; p < mPipes.size(); ++p)
       if (posted[p] && !(mWorkers[p]->finished && !mWorkers[p]->busy && !mWorkers[p]->job))
@@ -157,10 +169,9 @@ FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jo
       any = true;
     } else {
       r.status = PipeStatus::kStale;
-      r.note =
-          done ? w.error
-               : (posted[p] ? "missed the barrier (" + std::to_string(mBarrierTimeoutMs) + " ms)"
-                            : "still on an earlier frame");
+      r.note = done ? w.error
+                    : (posted[p] ? "missed the barrier (" + std::to_string(barrierMs) + " ms)"
+                                 : "still on an earlier frame");
     }
     if (!posted[p] && w.job) w.job.reset();
     switch (r.status) {

@@ -64,6 +64,12 @@ class FrameSync {
 
   // jobs: one per pipe. Returns when the barrier is released.
   FrameReport runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs);
+  // Setup, before the first frame is due: every pipe renders `jobs` (the first frame's
+  // views) as frame `frameId`, with setupTimeoutMs for the barrier and for its reply. What
+  // only a pipe's first request costs (its compositors classifying the volume for the new
+  // transfer function, the warp's first use) is then not taken for a missed frame. The
+  // report is the setup's: a pipe stale in it did not finish within setupTimeoutMs.
+  FrameReport warmUp(uint64_t frameId, const std::vector<PipeJob>& jobs, int setupTimeoutMs);
   // The published image of pipe `p` (valid until the next runFrame).
   const Image& image(size_t p) const;
   const DisplayPipe& pipe(size_t p) const { return *mPipes[p]; }
@@ -72,6 +78,8 @@ class FrameSync {
  private:
   struct Worker;
   void work(size_t p);
+  FrameReport runWithin(uint64_t frameId, const std::vector<PipeJob>& jobs, int barrierMs,
+                        int replyMs);
 
   std::vector<DisplayPipe*> mPipes;
   int mBarrierTimeoutMs, mReplyTimeoutMs;

@@ -460,7 +460,7 @@ void printRunSummary(const RunTotals& t, int frames, size_t pipes, double runMs,
 }
 
 void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int frames, size_t pipes,
-                   double runMs, double uploadMs, const Options& o) {
+                   double runMs, double uploadMs, double setupMs, const Options& o) {
   const nlohmann::json out = {
       {"config", config.sourcePath},
       {"volume", o.volume.spec},
@@ -476,9 +476,32 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
       {"composited_rows", t.compositedRows},
       {"stale_pipe_frames", t.stalePipes},
       {"upload_ms", uploadMs},
+      {"setup_ms", setupMs},
       {"per_frame", t.frameStats}};
   sw::writeFileAtomically(o.stats,
                           [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
+}
+
+// Setup before the first frame is due: every pipe renders frame 0's view once, with the
+// upload's generous deadline, so that its compositors classify the volume for the transfer
+// function (and the warp starts) outside the barrier; frame 0 then runs like any other and a
+// pipe is stale only for a frame it really missed. A pipe that fails here says why on stderr;
+// its frames report it. Returns the milliseconds it took.
+double warmUpPipes(swp::FrameSync& sync,
+                   const std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes,
+                   const sws::DisplayConfig& config, const Plan& plan) {
+  const sw::Stopwatch clock;
+  const swp::FrameReport setup =
+      sync.warmUp(0, jobsOfFrame(config, plan, 0), swn::ConnectionOptions{}.volumeReadyTimeoutMs);
+  for (size_t p = 0; p < pipes.size(); ++p) {
+    const swp::PipeReport& r = setup.pipes[p];
+    if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost)
+      std::fprintf(stderr, "%s: setup: pipe %s %s: %s\n", kProgram, pipes[p]->name().c_str(),
+                   swp::pipeStatusName(r.status), r.note.c_str());
+  }
+  const double ms = clock.elapsedMs();
+  std::printf("%s: setup (classification, first warp) in %.0f ms\n", kProgram, ms);
+  return ms;
 }
 
 int runDisplay(sws::DisplayConfig config, const Options& o) {
@@ -500,6 +523,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(),
                 pipes[p]->height(), pipes[p]->warpDescription().c_str());
 
+  const double setupMs = warmUpPipes(sync, pipes, config, plan);
+
   RunTotals totals;
   const sw::Stopwatch runClock;
   for (int f = 0; f < plan.frames; ++f) {
@@ -511,7 +536,7 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   const double runMs = runClock.elapsedMs();
   printRunSummary(totals, plan.frames, pipes.size(), runMs, o);
   if (!o.stats.empty())
-    writeRunStats(config, totals, plan.frames, pipes.size(), runMs, uploadMs, o);
+    writeRunStats(config, totals, plan.frames, pipes.size(), runMs, uploadMs, setupMs, o);
   for (auto& p : pipes) p->link().close();
   for (auto& job : compositors.jobs)
     if (!job->wait(30000))
