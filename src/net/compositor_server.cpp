@@ -318,6 +318,8 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
 void GroupSession::checkIntermediateImages(const FrameRequest& request, double quality) const {
   const swc::FramePlan plan =
       swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), quality);
+  char qualityText[32];
+  std::snprintf(qualityText, sizeof qualityText, "%g", quality);
   for (const swc::Factorization& f : plan.plan.parts) {
     const int64_t pixels = int64_t{f.imageWidth} * f.imageHeight;
     if (f.imageWidth <= kMaxImageExtent && f.imageHeight <= kMaxImageExtent &&
@@ -328,7 +330,7 @@ void GroupSession::checkIntermediateImages(const FrameRequest& request, double q
              std::to_string(f.imageHeight) + " (" + std::to_string(pixels) +
              " pixels) is over the limit of " + std::to_string(kMaxPartPixels) + " pixels and " +
              std::to_string(kMaxImageExtent) + " per side; lower the quality (now " +
-             std::to_string(quality) + ")");
+             std::string(qualityText) + ")");
   }
 }
 
