@@ -1,4 +1,5 @@
 add_subdirectory(common)
+add_subdirectory(process)
 add_subdirectory(sw-render)
 add_subdirectory(sw-compare)
 add_subdirectory(sw-bench)

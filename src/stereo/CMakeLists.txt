@@ -17,7 +17,8 @@ add_library(sw_stereo
   tracker_recording.cpp
   volume_placement.cpp
   volume_visibility.cpp
-  wall_grid.cpp)
+  wall_grid.cpp
+  window_config.cpp)
 target_include_directories(sw_stereo PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sw_stereo PUBLIC sw_core glm::glm PRIVATE tomlplusplus::tomlplusplus)
 sw_set_warnings(sw_stereo)

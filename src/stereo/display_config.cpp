@@ -17,6 +17,7 @@
 #include "stereo/orientation.h"
 #include "stereo/screen_seams.h"
 #include "stereo/wall_grid.h"
+#include "stereo/window_tables.h"
 
 namespace sw::stereo {
 
@@ -496,10 +497,11 @@ std::map<std::string, size_t> indexScreenNames(const std::vector<ScreenEntry>& e
 // One [[pipe]] table: its name (unique, recorded in pipeByName), screen, eye, size and group.
 Pipe readPipe(ConfigTable& table, const std::map<std::string, size_t>& screenByName,
               const std::vector<Screen>& screens,
-              std::map<std::string, const ConfigTable*>& pipeByName) {
+              std::map<std::string, const ConfigTable*>& pipeByName,
+              const std::map<std::string, size_t>& windowByName) {
   Pipe pipe;
   pipe.name = readName(table, "pipe");
-  table.allowOnly({"name", "screen", "eye", "size", "group"});
+  table.allowOnly({"name", "screen", "eye", "size", "group", "output", "window"});
   if (const auto [it, fresh] = pipeByName.emplace(pipe.name, &table); !fresh)
     table.failKey("name", "the name '" + pipe.name + "' is already used by the pipe at " +
                               lineText(*it->second));
@@ -519,6 +521,7 @@ Pipe readPipe(ConfigTable& table, const std::map<std::string, size_t>& screenByN
   pipe.height = static_cast<int>(size[1]);
   pipe.group = table.has("group") ? static_cast<int>(table.integer("group", 0, kMaxGroup)) : 0;
   pipe.outputFile = pipe.name + ".png";
+  detail::readPipeOutput(table, windowByName, pipe);
   return pipe;
 }
 
@@ -535,6 +538,20 @@ int checkGroupNumbers(const std::map<int, const ConfigTable*>& firstPipeOfGroup)
     ++expected;
   }
   return expected;
+}
+
+// The [[window]] tables, before the pipes that name them; names unique.
+std::vector<Window> readWindows(std::vector<ConfigTable>& tables,
+                                std::map<std::string, size_t>& windowByName) {
+  std::vector<Window> windows;
+  for (ConfigTable& table : tables) {
+    const std::string name = readName(table, "window");
+    if (const auto [it, fresh] = windowByName.emplace(name, windows.size()); !fresh)
+      table.failKey("name", "the name '" + name + "' is already used by the window at " +
+                                lineText(tables[it->second]));
+    windows.push_back(detail::readWindow(table, name));
+  }
+  return windows;
 }
 
 HeadPath readPath(const ConfigTable& root, const DisplayConfig& config,
@@ -594,7 +611,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   const LengthUnit unit = readUnit(ConfigTable(document, sourcePath, "", LengthUnit{}));
   config.metresPerUnit = unit.metresPerUnit;
   const ConfigTable root(document, sourcePath, "", unit);
-  root.allowOnly({"units", "observer", "volume", "screen", "pipe", "path"});
+  root.allowOnly({"units", "observer", "volume", "screen", "window", "pipe", "path"});
   config.observer = readObserver(root);
   config.volume = readVolume(root);
 
@@ -608,18 +625,23 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   config.seamPairsCompared = checkSeams(entries);
   for (ScreenEntry& entry : entries) config.screens.push_back(entry.screen);
 
+  std::vector<ConfigTable> windowTables = root.tableArray("window", "[[window]]");
+  std::map<std::string, size_t> windowByName;
+  config.windows = readWindows(windowTables, windowByName);
+
   root.require("pipe");
   std::vector<ConfigTable> pipeTables = root.tableArray("pipe", "[[pipe]]");
   std::map<std::string, const ConfigTable*> pipeByName;
   std::map<int, const ConfigTable*> firstPipeOfGroup;
   for (ConfigTable& table : pipeTables) {
-    Pipe pipe = readPipe(table, screenByName, config.screens, pipeByName);
+    Pipe pipe = readPipe(table, screenByName, config.screens, pipeByName, windowByName);
     firstPipeOfGroup.emplace(pipe.group, &table);
     config.pipes.push_back(std::move(pipe));
   }
   if (config.pipes.empty())
     root.failKey("pipe", "the configuration has no [[pipe]]: nothing would be displayed");
   config.groupCount = checkGroupNumbers(firstPipeOfGroup);
+  detail::attachWindowPipes(config.windows, windowTables, config.pipes, pipeTables);
   config.path = readPath(root, config, sourcePath);
   return config;
 }

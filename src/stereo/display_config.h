@@ -21,6 +21,7 @@
 #include "stereo/observer.h"
 #include "stereo/screen.h"
 #include "stereo/volume_placement.h"
+#include "stereo/window_config.h"
 
 namespace sw::stereo {
 
@@ -39,6 +40,11 @@ struct Pipe {
   int height = 1;
   int group = 0;           // compositor group, 0..groupCount-1
   std::string outputFile;  // "<name>.png"
+  // Offscreen only (the default), or also shown in the [[window]] `window` (windowIndex in
+  // DisplayConfig::windows).
+  PipeOutput output = PipeOutput::kOffscreen;
+  std::string window;
+  size_t windowIndex = 0;
 };
 
 struct DisplayConfig {
@@ -48,6 +54,7 @@ struct DisplayConfig {
   VolumePlacement volume;
   std::vector<Screen> screens;  // in file order, a wall's tiles in row-major order
   std::vector<Pipe> pipes;      // in file order
+  std::vector<Window> windows;  // in file order; empty when every pipe is offscreen
   int groupCount = 1;
   HeadPath path;  // fixed when the file has no [path]
   // How many screen pairs the seam check compared edge by edge (for tests: it grows with the

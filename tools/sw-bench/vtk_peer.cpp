@@ -34,9 +34,9 @@ std::string findScript(const std::string& given) {
 }
 
 std::optional<std::string> findPython(const std::string& given) {
-  if (!given.empty()) return findExecutable(given);
-  if (auto debian = findExecutable("/usr/bin/python3")) return debian;
-  return findExecutable("python3");
+  if (!given.empty()) return process::findExecutable(given);
+  if (auto debian = process::findExecutable("/usr/bin/python3")) return debian;
+  return process::findExecutable("python3");
 }
 
 std::string triple(double x, double y, double z) {
@@ -129,7 +129,7 @@ std::unique_ptr<VtkPeer> VtkPeer::start(const volume::Volume& volume,
     whyNot = "the VTK peer expects a little-endian host";
     return nullptr;
   }
-  if (!findExecutable("Xvfb")) {
+  if (!process::findExecutable("Xvfb")) {
     whyNot = "Xvfb not found (Debian: apt-get install xvfb)";
     return nullptr;
   }
@@ -141,15 +141,15 @@ std::unique_ptr<VtkPeer> VtkPeer::start(const volume::Volume& volume,
     peer->mFolder = std::make_unique<TempDirectory>("sw-bench-vtk");
     const std::string raw = peer->mFolder->file("volume.raw");
     writeRaw(volume, raw);
-    peer->mX = std::make_unique<XvfbServer>(options.width, options.height,
-                                            peer->mFolder->file("xvfb.log"), 15.0);
-    ChildOptions child;
+    peer->mX = std::make_unique<process::XvfbServer>(options.width, options.height,
+                                                     peer->mFolder->file("xvfb.log"), 15.0);
+    process::ChildOptions child;
     child.argv = scriptArguments(*python, script, raw, volume, tf, options);
     child.env = {"DISPLAY=" + peer->mX->display()};
     child.pipeStdin = true;
     child.pipeStdout = true;
     child.stderrPath = peer->mFolder->file("python.log");
-    peer->mScript = std::make_unique<ChildProcess>(child);
+    peer->mScript = std::make_unique<process::ChildProcess>(child);
   } catch (const Error& e) {
     whyNot = e.what();
     return nullptr;
@@ -183,7 +183,7 @@ void VtkPeer::markFailed(const std::string& why) {
   mFailure = why;
   if (mScript) mScript->stop(0.5);
   if (!mFolder) return;
-  const std::string log = lastLogLine(mFolder->file("python.log"));
+  const std::string log = process::lastLogLine(mFolder->file("python.log"));
   if (!log.empty()) mFailure += " (python: " + log + ")";
 }
 

@@ -17,9 +17,9 @@
 #include <string>
 
 #include "core/image.h"
-#include "sw-bench/child_process.h"
+#include "process/child_process.h"
+#include "process/xvfb_server.h"
 #include "sw-bench/temp_directory.h"
-#include "sw-bench/xvfb_server.h"
 #include "volume/transfer_function.h"
 #include "volume/volume.h"
 
@@ -81,8 +81,8 @@ class VtkPeer {
   VtkPeerOptions mOptions;
   VtkPeerInfo mInfo;
   std::unique_ptr<TempDirectory> mFolder;
-  std::unique_ptr<XvfbServer> mX;
-  std::unique_ptr<ChildProcess> mScript;
+  std::unique_ptr<process::XvfbServer> mX;
+  std::unique_ptr<process::ChildProcess> mScript;
   std::string mFailure;
 };
 

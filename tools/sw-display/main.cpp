@@ -49,6 +49,7 @@
 #include "stereo/off_axis_camera.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
+#include "sw-display/display_windows.h"
 #include "volume/volume_description.h"
 
 namespace {
@@ -79,6 +80,7 @@ struct Options {
   int syncTimeoutMs = 2000;
   int connectTimeoutMs = 60000;
   std::string stats;
+  bool captureWindows = false;  // with --out: what each window shows, per frame
 };
 
 std::string frameFolder(int frame) {
@@ -342,6 +344,9 @@ std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Pl
 struct RunTotals {
   nlohmann::json frameStats = nlohmann::json::array();
   std::vector<double> frameMs, skewMs, compositeMs, decodeMs, warpMs, roundTripMs;
+  std::vector<double> swapSkewMs;  // with windows: first to last buffer swap of each frame
+  size_t windows = 0;
+  std::string hardwareSwapGroup = "absent";
   int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
 };
 
@@ -457,6 +462,11 @@ void printRunSummary(const RunTotals& t, int frames, size_t pipes, double runMs,
       static_cast<long long>(t.compositedRows), static_cast<long long>(t.planRows),
       100.0 * savedRows, static_cast<long long>(t.stalePipes),
       o.out.empty() ? "" : " (PNG writing included in frame times)");
+  if (t.windows > 0)
+    std::printf(
+        "windows: %zu, swapped together after the barrier: median swap skew %.2f ms; "
+        "hardware swap group: %s\n",
+        t.windows, median(t.swapSkewMs), t.hardwareSwapGroup.c_str());
 }
 
 void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int frames, size_t pipes,
@@ -476,13 +486,37 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
       {"composited_rows", t.compositedRows},
       {"stale_pipe_frames", t.stalePipes},
       {"upload_ms", uploadMs},
+      {"windows", t.windows},
+      {"median_swap_skew_ms", t.swapSkewMs.empty() ? 0.0 : median(t.swapSkewMs)},
+      {"hardware_swap_group", t.hardwareSwapGroup},
       {"per_frame", t.frameStats}};
   sw::writeFileAtomically(o.stats,
                           [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
 }
 
+// The windows' lines of the start-up report.
+void printWindows(const sw::display::DisplayWindows& windows) {
+  for (const std::string& line : windows.descriptions()) std::printf("  %s\n", line.c_str());
+  if (!windows.empty())
+    std::printf("  hardware swap group: %s\n", windows.hardwareSwapGroup().c_str());
+}
+
+// Frame f on the windows (after the barrier), its swap skew in the totals, and with
+// --capture-windows what each window shows under --out.
+void showFrame(sw::display::DisplayWindows& windows, const swp::FrameSync& sync, const Options& o,
+               int f, RunTotals& totals) {
+  if (windows.empty()) return;
+  const double swapSkewMs = windows.present(sync);
+  totals.swapSkewMs.push_back(swapSkewMs);
+  totals.frameStats.back()["swap_skew_ms"] = swapSkewMs;
+  if (o.captureWindows) windows.capture(o.out + "/" + frameFolder(f));
+}
+
 int runDisplay(sws::DisplayConfig config, const Options& o) {
   const Plan plan = planRun(config, o);
+  if (o.captureWindows && o.out.empty()) sw::fail("--capture-windows", "needs --out DIR");
+  // Before any compositor starts: a missing X display or monitor is the one error.
+  sw::display::DisplayWindows windows(config);
   // Only once every input has been checked, so a bad flag or volume leaves no folder behind.
   if (!o.out.empty()) fs::create_directories(o.out);
   Compositors compositors;
@@ -499,19 +533,24 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   for (size_t p = 0; p < pipes.size(); ++p)
     std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(),
                 pipes[p]->height(), pipes[p]->warpDescription().c_str());
+  printWindows(windows);
 
   RunTotals totals;
+  totals.windows = windows.size();
+  totals.hardwareSwapGroup = windows.hardwareSwapGroup();
   const sw::Stopwatch runClock;
-  for (int f = 0; f < plan.frames; ++f) {
+  int frames = 0;
+  while (frames < plan.frames && !windows.closeRequested()) {
+    const int f = frames++;
     const swp::FrameReport report =
         sync.runFrame(static_cast<uint64_t>(f), jobsOfFrame(config, plan, f));
     recordFrame(report, pipes, f, totals);
     if (!o.out.empty()) writeFramePngs(config, sync, o, f);
+    showFrame(windows, sync, o, f, totals);
   }
   const double runMs = runClock.elapsedMs();
-  printRunSummary(totals, plan.frames, pipes.size(), runMs, o);
-  if (!o.stats.empty())
-    writeRunStats(config, totals, plan.frames, pipes.size(), runMs, uploadMs, o);
+  printRunSummary(totals, frames, pipes.size(), runMs, o);
+  if (!o.stats.empty()) writeRunStats(config, totals, frames, pipes.size(), runMs, uploadMs, o);
   for (auto& p : pipes) p->link().close();
   for (auto& job : compositors.jobs)
     if (!job->wait(30000))
@@ -547,6 +586,8 @@ void addDisplayFlags(CLI::App& app, Options& o) {
                  "wait for local compositors (default 60000)")
       ->check(CLI::Range(100, 3600000));
   app.add_option("--stats", o.stats, "per-frame, per-pipe timings as JSON");
+  app.add_flag("--capture-windows", o.captureWindows,
+               "with --out: what each window shows, as f0000/window-<name>.png (X screenshot)");
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // XvfbServer: see xvfb_server.h.
 
-#include "sw-bench/xvfb_server.h"
+#include "process/xvfb_server.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,7 +13,7 @@
 
 #include "core/error.h"
 
-namespace sw::bench {
+namespace sw::process {
 
 XvfbServer::XvfbServer(int width, int height, const std::string& logPath, double timeoutS) {
   if (!findExecutable("Xvfb")) fail("Xvfb", "not found on PATH (Debian: apt-get install xvfb)");
@@ -75,4 +75,4 @@ XvfbServer::~XvfbServer() {
   if (mProcess) mProcess->stop(0.0);
 }
 
-}  // namespace sw::bench
+}  // namespace sw::process

@@ -1,8 +1,8 @@
 #pragma once
-// ChildProcess: a helper program (Xvfb, the python VTK peer) started by the benchmark, with
-// its stdin and stdout as line pipes, its stderr into a log file, and every wait bounded by
-// a timeout, so that a peer that hangs or dies costs the benchmark a skipped column, never a
-// hung or crashed run. POSIX only (fork/exec, poll).
+// ChildProcess: a helper program (Xvfb, the python VTK peer) started by a benchmark or a test,
+// with its stdin and stdout as line pipes, its stderr into a log file, and every wait bounded
+// by a timeout, so that a peer that hangs or dies costs sw-bench a skipped column (a test a
+// clear failure), never a hung or crashed run. POSIX only (fork/exec, poll).
 //
 // The child runs in its own process group, and stop() signals that group: whatever the
 // child started goes with it, and nothing else is touched. The destructor stops a child that
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace sw::bench {
+namespace sw::process {
 
 struct ChildOptions {
   std::vector<std::string> argv;  // argv[0] is the program: a path, or a name on PATH
@@ -67,4 +67,4 @@ std::optional<std::string> findExecutable(const std::string& name);
 // characters; empty when there is none.
 std::string lastLogLine(const std::string& path);
 
-}  // namespace sw::bench
+}  // namespace sw::process

@@ -2,7 +2,7 @@
 // async-signal-safe functions (the benchmark may have worker threads), so every string the
 // child needs is built before fork.
 
-#include "sw-bench/child_process.h"
+#include "process/child_process.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -26,7 +26,7 @@
 
 extern char** environ;
 
-namespace sw::bench {
+namespace sw::process {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -288,4 +288,4 @@ std::optional<int> ChildProcess::stop(double graceS) {
   return WEXITSTATUS(mStatus);
 }
 
-}  // namespace sw::bench
+}  // namespace sw::process

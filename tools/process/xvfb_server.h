@@ -1,6 +1,7 @@
 #pragma once
 // XvfbServer: a private virtual X server for a peer that can only render through an X
-// display (Debian's VTK opens a GLX window even for its CPU ray caster). Started with
+// display (Debian's VTK opens a GLX window even for its CPU ray caster) and for the window
+// tests (tests/window), one screen of at least 1024x768, 24 bits deep. Started with
 // -displayfd, so Xvfb itself takes the first free display number and reports it once it
 // accepts connections: no guessed number, no race with another server starting beside us.
 // The server goes when the object goes.
@@ -8,9 +9,9 @@
 #include <memory>
 #include <string>
 
-#include "sw-bench/child_process.h"
+#include "process/child_process.h"
 
-namespace sw::bench {
+namespace sw::process {
 
 class XvfbServer {
  public:
@@ -29,4 +30,4 @@ class XvfbServer {
   std::string mDisplay;
 };
 
-}  // namespace sw::bench
+}  // namespace sw::process
