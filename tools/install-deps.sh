@@ -2,8 +2,8 @@
 # Installs the Debian 12 packages shearwall needs to build, test and compare, and nothing
 # else; packages already present are not touched, so a second run is instant and offline.
 # --peers also installs the optional benchmark peers that nothing builds against: VTK's
-# Python bindings and the X server they need (sw-bench --vtk; without them the VTK column is
-# skipped with a line saying why).
+# Python bindings (sw-bench --vtk, under the Xvfb the main list installs; without them the VTK
+# column is skipped with a line saying why).
 set -euo pipefail
 
 packages=(
@@ -15,13 +15,16 @@ packages=(
   liblz4-dev libzstd-dev                     # intermediate-image codecs
   libtomlplusplus-dev                        # display configurations (config/)
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GLES 3 (Mesa llvmpipe)
+  libglfw3-dev libx11-dev libglx-mesa0       # windowed pipes (src/pipes/window_output.*): GLFW
+                                             # windows, GLX through Mesa, XGetImage screenshots
+  xvfb                                       # the X server the window tests start (tests/window)
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz
 )
 
 if [ "${1:-}" = "--peers" ]; then
-  packages+=(python3-vtk9 xvfb)
+  packages+=(python3-vtk9)
 elif [ $# -gt 0 ]; then
   echo "usage: $0 [--peers]" >&2
   exit 2
