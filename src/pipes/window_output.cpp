@@ -112,7 +112,8 @@ std::string monitorNameAt(int x, int y) {
       return name ? name : "";
     }
   }
-  return count ? glfwGetMonitorName(monitors[0]) : "none";
+  const char* primary = count ? glfwGetMonitorName(monitors[0]) : nullptr;
+  return primary ? primary : "none";
 }
 
 void setWindowHints(const WindowSpec& spec, const GLFWvidmode* mode) {

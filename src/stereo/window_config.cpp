@@ -128,14 +128,15 @@ void orderStereoPipes(Window& window, const ConfigTable& windowTable,
         "eye", std::string("the window '") + window.name + "' already shows a " +
                    eyeName(pipes[window.pipes[0]].eye) + " eye; a " + mode +
                    " window needs one left and one right");
-  if (pipes[window.pipes[0]].eye == Eye::kRight) std::swap(window.pipes[0], window.pipes[1]);
-  const Pipe& left = pipes[window.pipes[0]];
-  const Pipe& right = pipes[window.pipes[1]];
-  if (left.width != right.width || left.height != right.height)
+  // The later pipe of the file is the one to change.
+  const Pipe& first = pipes[window.pipes[0]];
+  const Pipe& second = pipes[window.pipes[1]];
+  if (first.width != second.width || first.height != second.height)
     pipeTables[window.pipes[1]].failKey(
         "size", "the two eyes of window '" + window.name + "' differ in size (" +
-                    std::to_string(left.width) + "x" + std::to_string(left.height) + " and " +
-                    std::to_string(right.width) + "x" + std::to_string(right.height) + ")");
+                    std::to_string(first.width) + "x" + std::to_string(first.height) + " and " +
+                    std::to_string(second.width) + "x" + std::to_string(second.height) + ")");
+  if (first.eye == Eye::kRight) std::swap(window.pipes[0], window.pipes[1]);
 }
 
 }  // namespace

@@ -102,6 +102,37 @@ glm::dvec3 halfDomainOf(const sw::tools::VolumeChoices& choices) {
          (2.0 * longest);
 }
 
+// "fullscreen on monitor 'DP-1'", "fullscreen on monitor 0" or "at 10,20 (natural size)".
+std::string placementText(const sws::Window& w) {
+  if (!w.monitor.empty()) return "fullscreen on monitor '" + w.monitor + "'";
+  if (w.monitorNumber >= 0) return "fullscreen on monitor " + std::to_string(w.monitorNumber);
+  return "at " + std::to_string(w.x) + "," + std::to_string(w.y) +
+         (w.width > 0 ? ", " + std::to_string(w.width) + "x" + std::to_string(w.height)
+                      : std::string(" (natural size)"));
+}
+
+nlohmann::json windowsJson(const sws::DisplayConfig& config) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const sws::Window& w : config.windows) {
+    nlohmann::json pipes = nlohmann::json::array();
+    for (size_t p : w.pipes) pipes.push_back(config.pipes[p].name);
+    windows.push_back({{"window", w.name},
+                       {"stereo", sws::windowStereoName(w.stereo)},
+                       {"placement", placementText(w)},
+                       {"pipes", pipes}});
+  }
+  return windows;
+}
+
+void printWindowsOfConfig(const sws::DisplayConfig& config) {
+  for (const sws::Window& w : config.windows) {
+    std::string pipes;
+    for (size_t p : w.pipes) pipes += (pipes.empty() ? "" : ", ") + config.pipes[p].name;
+    std::printf("  window %-15s %-12s %s: %s\n", w.name.c_str(), sws::windowStereoName(w.stereo),
+                placementText(w).c_str(), pipes.c_str());
+  }
+}
+
 int runCheck(const sws::DisplayConfig& config, const Options& o) {
   std::vector<sws::PipeCheck> checks = sws::checkReport(config, 0);
   // With --volume, whether each pipe sees that volume's own box, as the display culls.
@@ -129,7 +160,8 @@ int runCheck(const sws::DisplayConfig& config, const Options& o) {
     const nlohmann::json out = {{"config", config.sourcePath},
                                 {"frame", 0},
                                 {"groups", config.groupCount},
-                                {"pipes", pipes}};
+                                {"pipes", pipes},
+                                {"windows", windowsJson(config)}};
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
@@ -144,6 +176,7 @@ int runCheck(const sws::DisplayConfig& config, const Options& o) {
         c.pipe.c_str(), c.screen.c_str(), sws::eyeName(c.eye), c.width, c.height, c.group,
         c.eyeDistance, c.anglesDeg.left, c.anglesDeg.right, c.anglesDeg.bottom, c.anglesDeg.top,
         c.seesVolume ? "" : ", does not see the volume");
+  printWindowsOfConfig(config);
   return 0;
 }
 

@@ -1,4 +1,4 @@
-// The five configurations shipped in config/: each loads, expands to the stated pipes and
+// The seven configurations shipped in config/: each loads, expands to the stated pipes and
 // screens, and every pipe sees the volume at frame 0 (the configs place it so). The CAVE
 // walls are written with exact corners, so shared edges are compared bit for bit.
 
@@ -54,7 +54,9 @@ INSTANTIATE_TEST_SUITE_P(Config, ShippedConfig,
                                            Expected{"desktop-stereo.toml", 2, 1},
                                            Expected{"powerwall-2x2-stereo.toml", 8, 4},
                                            Expected{"cave-4wall-stereo.toml", 8, 4},
-                                           Expected{"cave-5wall-stereo.toml", 10, 5}),
+                                           Expected{"cave-5wall-stereo.toml", 10, 5},
+                                           Expected{"desktop-stereo-window.toml", 2, 1},
+                                           Expected{"powerwall-2x2-window.toml", 8, 4}),
                          [](const ::testing::TestParamInfo<Expected>& param) {
                            std::string name = param.param.file;
                            name = name.substr(0, name.find('.'));
