@@ -16,6 +16,7 @@
 #include "stereo/config_table.h"
 #include "stereo/orientation.h"
 #include "stereo/screen_seams.h"
+#include "stereo/tracker_table.h"
 #include "stereo/wall_grid.h"
 
 namespace sw::stereo {
@@ -585,6 +586,22 @@ HeadPath readPath(const ConfigTable& root, const DisplayConfig& config,
                             "\" is not a path; use \"fixed\", \"rotation\", \"orbit\", \"walk\", "
                             "or tracker = \"FILE.csv\"");
 }
+// [tracker]: a live source moves the head over whatever [path] does to the volume; a replay
+// is the path itself.
+void readTracker(const ConfigTable& root, const std::string& sourcePath, DisplayConfig& config) {
+  if (!root.has("tracker")) return;
+  const ConfigTable table = root.subtable("tracker");
+  config.tracker = detail::readTrackerTable(table, sourcePath);
+  if (root.has("path") && !config.tracker->live())
+    table.failKey("source", "a replay is the head path: remove [path] (at line " +
+                                std::to_string(root.lineOf("path")) + ") or use its tracker key");
+  if (root.has("path") && root.subtable("path").has("tracker"))
+    table.failKey("source",
+                  "[path] already follows a tracker recording; a live tracker moves "
+                  "the head, so [path] may only move the volume (rotation) or be "
+                  "removed");
+  if (!config.tracker->live()) config.path = detail::replayPath(*config.tracker, config.volume);
+}
 }  // namespace
 
 DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourcePath) {
@@ -594,7 +611,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   const LengthUnit unit = readUnit(ConfigTable(document, sourcePath, "", LengthUnit{}));
   config.metresPerUnit = unit.metresPerUnit;
   const ConfigTable root(document, sourcePath, "", unit);
-  root.allowOnly({"units", "observer", "volume", "screen", "pipe", "path"});
+  root.allowOnly({"units", "observer", "volume", "screen", "pipe", "path", "tracker"});
   config.observer = readObserver(root);
   config.volume = readVolume(root);
 
@@ -621,6 +638,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
     root.failKey("pipe", "the configuration has no [[pipe]]: nothing would be displayed");
   config.groupCount = checkGroupNumbers(firstPipeOfGroup);
   config.path = readPath(root, config, sourcePath);
+  readTracker(root, sourcePath, config);
   return config;
 }
 

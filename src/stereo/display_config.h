@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "stereo/head_path.h"
 #include "stereo/observer.h"
 #include "stereo/screen.h"
+#include "stereo/tracker_settings.h"
 #include "stereo/volume_placement.h"
 
 namespace sw::stereo {
@@ -49,7 +51,9 @@ struct DisplayConfig {
   std::vector<Screen> screens;  // in file order, a wall's tiles in row-major order
   std::vector<Pipe> pipes;      // in file order
   int groupCount = 1;
-  HeadPath path;  // fixed when the file has no [path]
+  HeadPath path;  // fixed when the file has no [path]; a [tracker] replay's recording
+  // [tracker], when the file has one; a live source's head replaces the path's each frame.
+  std::optional<TrackerSettings> tracker;
   // How many screen pairs the seam check compared edge by edge (for tests: it grows with the
   // screens that are near each other, not with the square of the screen count).
   size_t seamPairsCompared = 0;

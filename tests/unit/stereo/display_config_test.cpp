@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -350,6 +351,91 @@ TEST_F(DisplayConfigTest, Paths) {
   EXPECT_NEAR(observerAtFrame(c, 5).head.positionRoom.z, 1.1, 1e-12);
   test::writeText(path, kBase + "\n[path]\nname = \"rotation\"\n");
   EXPECT_EQ(loadDisplayConfig(path).path.frameCount(), 180);
+}
+
+TEST_F(DisplayConfigTest, TrackerSectionDefaultsAndKeys) {
+  const std::string path = mDir.file("live.toml");
+  test::writeText(path, kBase + "\n[tracker]\nsource = \"dtrack\"\n");
+  const DisplayConfig plain = loadDisplayConfig(path);
+  ASSERT_TRUE(plain.tracker);
+  EXPECT_EQ(plain.tracker->source, TrackerSource::kDTrack);
+  EXPECT_EQ(plain.tracker->bindAddress, "127.0.0.1");  // loopback unless configured
+  EXPECT_EQ(plain.tracker->port, 5000);
+  EXPECT_EQ(plain.tracker->body, 0);
+  EXPECT_EQ(plain.tracker->metresPerUnit, 0.001);  // DTrack sends millimetres
+  EXPECT_EQ(plain.tracker->lostAfterMs, 250);
+  EXPECT_FALSE(plain.tracker->lockstep);
+  test::writeText(path, kBase +
+                            "\n[path]\nname = \"rotation\"\n[tracker]\nsource = \"dtrack\"\n"
+                            "address = \"0.0.0.0\"\nport = 5001\nbody = 3\nunits = \"cm\"\n"
+                            "lost_after_ms = 500\nlockstep = true\n"
+                            "room_from_tracker_translation = [1, 0, 2]\n"
+                            "room_from_tracker_rotation = [0.70710678, -0.70710678, 0, 0]\n"
+                            "body_from_head_rotation = [0, 0, 1, 0]\n");
+  const DisplayConfig c = loadDisplayConfig(path);
+  EXPECT_EQ(c.path.kind(), PathKind::kRotation);  // a live head over a turning volume
+  EXPECT_EQ(c.tracker->bindAddress, "0.0.0.0");
+  EXPECT_EQ(c.tracker->port, 5001);
+  EXPECT_EQ(c.tracker->body, 3);
+  EXPECT_EQ(c.tracker->metresPerUnit, 0.01);
+  EXPECT_EQ(c.tracker->lostAfterMs, 500);
+  EXPECT_TRUE(c.tracker->lockstep);
+  EXPECT_EQ(c.tracker->roomFromTrackerTranslation, glm::dvec3(1, 0, 2));
+  EXPECT_NEAR(c.tracker->roomFromTrackerRotation.x, -std::sqrt(0.5), 1e-8);
+  EXPECT_EQ(c.tracker->bodyFromHead, glm::dquat(0, 0, 1, 0));
+  // udp-lines positions default to metres.
+  test::writeText(path, kBase + "\n[tracker]\nsource = \"udp-lines\"\n");
+  EXPECT_EQ(loadDisplayConfig(path).tracker->metresPerUnit, 1.0);
+}
+
+TEST_F(DisplayConfigTest, TrackerSectionErrors) {
+  const std::string t = kBase + "\n[tracker]\n";
+  expectError(t + "port = 5000\n", "[tracker]", "tracker.source", "missing");
+  expectError(t + "source = \"vrpn\"\n", "vrpn", "tracker.source", "not a tracker source");
+  expectError(t + "source = \"dtrack\"\nport = 70000\n", "70000", "tracker.port", "");
+  expectError(t + "source = \"dtrack\"\nbdy = 1\n", "bdy", "tracker.bdy", "unknown key");
+  expectError(t + "source = \"udp-lines\"\nbody = 1\n", "body = 1", "tracker.body", "dtrack");
+  expectError(t + "source = \"udp-lines\"\nlockstep = true\n", "lockstep", "tracker.lockstep",
+              "frame counter");
+  expectError(t + "source = \"dtrack\"\nlockstep = 1\n", "lockstep", "tracker.lockstep",
+              "true or false");
+  expectError(t + "source = \"dtrack\"\nunits = \"ft\"\n", "units = \"ft\"", "tracker.units",
+              "not a unit");
+  expectError(t + "source = \"dtrack\"\nlost_after_ms = 0\n", "lost_after_ms",
+              "tracker.lost_after_ms", "");
+  expectError(t + "source = \"dtrack\"\nroom_from_tracker_rotation = [1, 1, 0, 0]\n",
+              "room_from_tracker_rotation", "tracker.room_from_tracker_rotation",
+              "unit quaternion");
+  expectError(t + "source = \"replay\"\n", "[tracker]", "tracker.file", "missing");
+  expectError(t + "source = \"replay\"\nfile = \"h.csv\"\nport = 1\n", "port", "tracker.port",
+              "unknown key");
+  expectError(kBase +
+                  "\n[path]\nname = \"rotation\"\n[tracker]\nsource = \"replay\"\nfile = "
+                  "\"h.csv\"\n",
+              "source = \"replay\"", "tracker.source", "remove [path]");
+  test::writeText(mDir.file("h.csv"), "0,0,1.7,1.2,1,0,0,0\n");
+  expectError(kBase + "\n[path]\ntracker = \"h.csv\"\n[tracker]\nsource = \"dtrack\"\n",
+              "source = \"dtrack\"", "tracker.source", "already follows a tracker recording");
+}
+
+// source = "replay": today's recording, mapped through the configured transform. Oracle: a
+// Z-up recording in millimetres, tracker (x, y, z) -> room (x, z, -y) + (1, 0, 2) m by hand.
+TEST_F(DisplayConfigTest, TrackerReplayMapsTheRecordingIntoTheRoom) {
+  test::writeText(mDir.file("zup.csv"), "0,100,-1200,1700,1,0,0,0\n1,200,-1200,1700,1,0,0,0\n");
+  const std::string path = mDir.file("replay.toml");
+  test::writeText(path, kBase +
+                            "\n[tracker]\nsource = \"replay\"\nfile = \"zup.csv\"\nrate = 4\n"
+                            "units = \"mm\"\nroom_from_tracker_translation = [1, 0, 2]\n"
+                            "room_from_tracker_rotation = [0.70710678, -0.70710678, 0, 0]\n");
+  const DisplayConfig c = loadDisplayConfig(path);
+  EXPECT_EQ(c.path.kind(), PathKind::kTracker);
+  EXPECT_EQ(c.path.frameCount(), 5);
+  const glm::dvec3 last = observerAtFrame(c, 4).head.positionRoom;
+  EXPECT_NEAR(last.x, 1.2, 1e-7);
+  EXPECT_NEAR(last.y, 1.7, 1e-7);
+  EXPECT_NEAR(last.z, 3.2, 1e-7);
+  const glm::dvec3 up = observerAtFrame(c, 0).head.roomFromHead * glm::dvec3(0, 0, 1);
+  EXPECT_NEAR(up.y, 1.0, 1e-7);  // the recording's z axis is the room's up
 }
 
 TEST_F(DisplayConfigTest, DeepKeysAndNestingAreRefusedBeforeTheTomlParserSeesThem) {
