@@ -45,8 +45,10 @@
 #include "pipes/montage.h"
 #include "stereo/check_report.h"
 #include "stereo/display_config.h"
+#include "stereo/head_latch.h"
 #include "stereo/head_path.h"
 #include "stereo/off_axis_camera.h"
+#include "stereo/tracker_receiver.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
 #include "volume/volume_description.h"
@@ -321,11 +323,67 @@ double uploadVolume(std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes, const
   return uploadClock.elapsedMs();
 }
 
+// A live [tracker] source: its receiver thread and the once-per-frame latch.
+struct LiveHead {
+  sws::TrackerReceiver receiver;
+  sws::HeadLatch latch;
+  sws::TrackerSettings settings;
+  int64_t badReported = 0;  // bad datagrams already reported
+  int badReports = 0;       // frames that reported some
+  bool held = false;        // the previous frame was held
+
+  LiveHead(const sws::TrackerSettings& s, const sws::HeadPose& initial)
+      : receiver(s), latch(initial, s.lostAfterMs), settings(s) {}
+};
+
+// Bound before anything starts, so a port in use fails the run at once.
+std::unique_ptr<LiveHead> startTracker(const sws::DisplayConfig& config) {
+  if (!config.tracker || !config.tracker->live()) return nullptr;
+  auto live = std::make_unique<LiveHead>(*config.tracker, config.observer.head);
+  std::printf("%s: tracker %s listening on %s:%d (body %lld)%s\n", kProgram,
+              sws::trackerSourceName(live->settings.source), live->settings.bindAddress.c_str(),
+              live->receiver.port(), static_cast<long long>(live->settings.body),
+              live->settings.lockstep ? ", lockstep" : "");
+  return live;
+}
+
+// New bad datagrams since the last frame, on stderr; after 10 such frames only counted.
+void reportBadDatagrams(LiveHead& live, int f) {
+  constexpr int kMaxBadReports = 10;
+  const sws::BadDatagrams bad = live.receiver.bad();
+  if (bad.count == live.badReported) return;
+  if (live.badReports < kMaxBadReports)
+    std::fprintf(stderr, "%s: frame %d: tracker: %lld bad datagram(s) dropped, the latest: %s%s\n",
+                 kProgram, f, static_cast<long long>(bad.count - live.badReported),
+                 bad.latest.c_str(),
+                 live.badReports + 1 == kMaxBadReports ? " (further ones are only counted)" : "");
+  ++live.badReports;
+  live.badReported = bad.count;
+}
+
+// Frame f's head, latched once for every pipe before the frame-sync point: the live
+// tracker's newest sample (in lockstep, the first whose DTrack frame counter reaches f), or
+// the path's pose. A held frame says so on stderr when holding starts, and when it ends.
+sws::LatchedHead latchHead(const Plan& plan, LiveHead* live, int f) {
+  if (!live) return {plan.path.frame(f).head, false, "", std::nullopt};
+  const std::optional<sws::LiveSample> sample =
+      live->settings.lockstep
+          ? live->receiver.waitForCounter(static_cast<uint64_t>(f), live->settings.lostAfterMs)
+          : live->receiver.newest();
+  sws::LatchedHead head = live->latch.latch(sample, sws::TrackerClock::now());
+  reportBadDatagrams(*live, f);
+  if (head.held != live->held || (!head.held && !head.note.empty()))
+    std::fprintf(stderr, "%s: frame %d: %s\n", kProgram, f, head.note.c_str());
+  live->held = head.held;
+  return head;
+}
+
 // The head sample of frame f, latched once for every pipe: each pipe's view, or culled.
-std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Plan& plan, int f) {
+std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Plan& plan, int f,
+                                      const sws::HeadPose& head) {
   const sws::FrameState state = plan.path.frame(f);
   sws::Observer observer = config.observer;
-  observer.head = state.head;
+  observer.head = head;
   std::vector<swp::PipeJob> jobs;
   for (const sws::Pipe& spec : config.pipes) {
     const sws::Screen& screen = config.screens[spec.screenIndex];
@@ -343,7 +401,41 @@ struct RunTotals {
   nlohmann::json frameStats = nlohmann::json::array();
   std::vector<double> frameMs, skewMs, compositeMs, decodeMs, warpMs, roundTripMs;
   int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
+  nlohmann::json tracker;  // a live tracker's datagram and held-frame counts; null without
 };
+
+nlohmann::json vec3Json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+// Frame f's latched head and each pipe's eye (room frame, metres) into its stats entry.
+void recordHead(const sws::DisplayConfig& config, const sws::LatchedHead& head, RunTotals& totals) {
+  sws::Observer observer = config.observer;
+  observer.head = head.head;
+  const glm::dquat& q = head.head.roomFromHead;
+  nlohmann::json& frame = totals.frameStats.back();
+  frame["head"] = {{"position_room", vec3Json(head.head.positionRoom)},
+                   {"orientation", {q.w, q.x, q.y, q.z}},
+                   {"held", head.held},
+                   {"note", head.note}};
+  if (head.frameCounter) frame["head"]["tracker_frame"] = *head.frameCounter;
+  for (size_t p = 0; p < config.pipes.size(); ++p)
+    frame["pipes"][p]["eye_room"] = vec3Json(sws::eyeRoom(observer, config.pipes[p].eye));
+}
+
+// The live tracker's totals: a line for the summary and the --stats entry.
+void summariseTracker(const LiveHead& live, int frames, RunTotals& totals) {
+  const sws::BadDatagrams bad = live.receiver.bad();
+  std::printf("tracker: %lld datagrams, %lld bad%s%s; %lld of %d frames held the last pose\n",
+              static_cast<long long>(live.receiver.datagrams()), static_cast<long long>(bad.count),
+              bad.count > 0 ? " (the latest: " : "",
+              bad.count > 0 ? (bad.latest + ")").c_str() : "",
+              static_cast<long long>(live.latch.heldFrames()), frames);
+  totals.tracker = {{"source", sws::trackerSourceName(live.settings.source)},
+                    {"port", live.receiver.port()},
+                    {"datagrams", live.receiver.datagrams()},
+                    {"bad_datagrams", bad.count},
+                    {"latest_bad_datagram", bad.latest},
+                    {"held_pose_frames", live.latch.heldFrames()}};
+}
 
 nlohmann::json pipeJson(const std::string& name, const swp::PipeReport& r) {
   const swp::PipeTimings& t = r.timings;
@@ -476,6 +568,7 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
       {"composited_rows", t.compositedRows},
       {"stale_pipe_frames", t.stalePipes},
       {"upload_ms", uploadMs},
+      {"tracker", t.tracker},
       {"per_frame", t.frameStats}};
   sw::writeFileAtomically(o.stats,
                           [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
@@ -483,6 +576,7 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
 
 int runDisplay(sws::DisplayConfig config, const Options& o) {
   const Plan plan = planRun(config, o);
+  const std::unique_ptr<LiveHead> live = startTracker(config);
   // Only once every input has been checked, so a bad flag or volume leaves no folder behind.
   if (!o.out.empty()) fs::create_directories(o.out);
   Compositors compositors;
@@ -503,13 +597,16 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   RunTotals totals;
   const sw::Stopwatch runClock;
   for (int f = 0; f < plan.frames; ++f) {
+    const sws::LatchedHead head = latchHead(plan, live.get(), f);
     const swp::FrameReport report =
-        sync.runFrame(static_cast<uint64_t>(f), jobsOfFrame(config, plan, f));
+        sync.runFrame(static_cast<uint64_t>(f), jobsOfFrame(config, plan, f, head.head));
     recordFrame(report, pipes, f, totals);
+    recordHead(config, head, totals);
     if (!o.out.empty()) writeFramePngs(config, sync, o, f);
   }
   const double runMs = runClock.elapsedMs();
   printRunSummary(totals, plan.frames, pipes.size(), runMs, o);
+  if (live) summariseTracker(*live, plan.frames, totals);
   if (!o.stats.empty())
     writeRunStats(config, totals, plan.frames, pipes.size(), runMs, uploadMs, o);
   for (auto& p : pipes) p->link().close();
