@@ -17,11 +17,17 @@
 namespace sw::volume {
 
 // .nrrd (attached header) and .nhdr (detached, "data file:" relative to the header).
-// Encodings raw and gzip; "endian:" little or big; spacing from "spacings:" or the lengths of
-// "space directions:".
+// Encodings raw, gzip and ascii; "endian:" little or big; spacing from "spacings:" or the
+// lengths of "space directions:"; a 4-D file with a 4th axis longer than 1 is a series of
+// volumes along it, of which options.timepoint's is read.
 Volume readNrrd(const std::string& path, const LoadOptions& options);
-// .nii and .nii.gz (single-file NIfTI-1, either byte order), spacing from pixdim[1..3].
+// .nii and .nii.gz (single-file NIfTI-1 or NIfTI-2, either byte order), spacing from
+// pixdim[1..3]; a 4-D series (dim[4] > 1) gives options.timepoint's volume.
 Volume readNifti(const std::string& path, const LoadOptions& options);
+// .mha (header and samples in one file, "ElementDataFile = LOCAL") and .mhd (the samples in
+// the named file beside it): ITK's MetaImage, raw or zlib (CompressedData), either byte
+// order, NDims 2 to 4 (4: a time series), one channel. Spacing from ElementSpacing.
+Volume readMetaImage(const std::string& path, const LoadOptions& options);
 // VolPack .den (uint8, either byte order of the header); spacing 1,1,1.
 Volume readDen(const std::string& path, const LoadOptions& options);
 // Headerless samples described by options.raw (dims and type required).
@@ -30,6 +36,7 @@ Volume readRaw(const std::string& path, const LoadOptions& options);
 // The headers alone: readX(path, options) is readVolume(describeX(path, options), options).
 VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options);
 VolumeDescription describeNifti(const std::string& path, const LoadOptions& options);
+VolumeDescription describeMetaImage(const std::string& path, const LoadOptions& options);
 VolumeDescription describeDen(const std::string& path, const LoadOptions& options);
 VolumeDescription describeRaw(const std::string& path, const LoadOptions& options);
 

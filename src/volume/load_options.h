@@ -27,6 +27,8 @@ struct LoadOptions {
   uint64_t memoryBudgetBytes = defaultMemoryBudget();
   RawOptions raw;
   bool progress = true;  // on a terminal only, see core/progress.h
+  // Of a 4-D file (a time series), the volume to read: 0 to timepoints - 1 (--timepoint).
+  int64_t timepoint = 0;
 };
 
 }  // namespace sw::volume

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -18,7 +17,9 @@
 #include "core/error.h"
 #include "core/parse.h"
 #include "volume/byte_order.h"
+#include "volume/detached_data_file.h"
 #include "volume/formats.h"
+#include "volume/header_text.h"
 #include "volume/sample_reader.h"
 #include "volume/volume_loader.h"
 
@@ -30,24 +31,6 @@ constexpr size_t kMaxLineBytes = size_t{64} << 10;
 constexpr size_t kMaxHeaderBytes = size_t{1} << 20;
 // Bytes of a data file that "line skip" may step over.
 constexpr size_t kMaxLineSkipBytes = size_t{1} << 20;
-
-std::string lowercase(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::vector<std::string_view> words(std::string_view text) {
-  std::vector<std::string_view> out;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-    const size_t start = pos;
-    while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-    if (pos > start) out.push_back(text.substr(start, pos - start));
-  }
-  return out;
-}
 
 struct Field {
   std::string value;
@@ -306,23 +289,34 @@ ByteOrder readByteOrder(const RawHeader& header, const std::string& path, Stored
   fail(at(path, *endian, "endian"), "expected 'little' or 'big', got '" + endian->value + "'");
 }
 
-// The header's axes that become x, y, z: a 4-D header must have a size-1 axis to drop,
-// which `note` reports.
+// The header's axes that become x, y, z. A 4-D header drops a size-1 first or last axis
+// (which `note` reports), or else is a series of volumes along its last axis, whose length
+// `timepoints` gets; a first axis longer than 1 that "kinds" calls non-spatial interleaves
+// its values voxel by voxel and is refused.
 std::vector<int> keptAxes(const RawHeader& header, const std::string& path,
-                          const std::vector<int64_t>& sizes, std::string& note) {
+                          const std::vector<int64_t>& sizes, std::string& note,
+                          int64_t& timepoints) {
   std::vector<int> kept;
   for (int axis = 0; axis < static_cast<int>(sizes.size()); ++axis) kept.push_back(axis);
+  timepoints = 1;
   if (sizes.size() != 4) return kept;
-  if (sizes[3] == 1) {
-    kept.erase(kept.begin() + 3);
-  } else if (sizes[0] == 1) {
-    kept.erase(kept.begin());
-  } else {
-    fail(at(path, required(header, "sizes", path), "sizes"),
-         "a 4-D volume is supported only when its first or last axis has size 1");
+  if (sizes[3] == 1 || sizes[0] == 1) {
+    kept.erase(kept.begin() + (sizes[3] == 1 ? 3 : 0));
+    appendClause(
+        note, "4-D header: axis " + std::to_string(sizes[3] == 1 ? 3 : 0) + " of size 1 dropped");
+    return kept;
   }
-  appendClause(note,
-               "4-D header: axis " + std::to_string(sizes[3] == 1 ? 3 : 0) + " of size 1 dropped");
+  if (const Field* kinds = optionalField(header, "kinds")) {
+    const auto parts = words(kinds->value);
+    const std::string first = parts.empty() ? "" : lowercase(parts[0]);
+    if (first != "domain" && first != "space" && first != "time")
+      fail(at(path, *kinds, "kinds"),
+           "axis 0 (size " + std::to_string(sizes[0]) + ", kind '" + first +
+               "') interleaves its values voxel by voxel; only a 4-D series along the last "
+               "axis is supported (permute the axes, e.g. unu permute -p 1 2 3 0)");
+  }
+  kept.pop_back();
+  timepoints = sizes[3];
   return kept;
 }
 
@@ -379,42 +373,31 @@ std::string dataLocation(const RawHeader& header, const std::string& path, uint6
     fail(where, "the format-string form ('" + field->value +
                     "', samples split over several files) is not supported; "
                     "join the data into one file");
-  // The data must lie in the header's folder or below it: a header from elsewhere must not
-  // make the renderer read (and show) any file it can name (docs/rendering-contract.md).
-  const std::filesystem::path named(field->value);
-  const std::string quoted = "'" + printableExcerpt(field->value.data(), field->value.size()) + "'";
-  const std::string remedy =
-      "; detached data must lie in the header's folder or below it (move the data there)";
-  if (named.is_absolute()) fail(where, quoted + " is an absolute path" + remedy);
-  for (const auto& part : named)
-    if (part == "..") fail(where, quoted + " leads outside the header's folder" + remedy);
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  const std::string dataPath = (folder / named).string();
-  std::error_code error;
-  if (!std::filesystem::exists(dataPath, error))
-    fail(path, "detached data file '" + dataPath + "' (named on line " +
-                   std::to_string(field->line) + ") does not exist");
-  // Symbolic links are followed: where the file really is must be inside the folder too.
-  const auto realFolder = std::filesystem::canonical(folder.empty() ? "." : folder, error);
-  const auto realData =
-      error ? std::filesystem::path() : std::filesystem::canonical(dataPath, error);
-  if (error) fail(path, "cannot resolve detached data file '" + dataPath + "': " + error.message());
-  const auto folderEnd =
-      std::mismatch(realFolder.begin(), realFolder.end(), realData.begin(), realData.end()).first;
-  if (folderEnd != realFolder.end())
-    fail(where, quoted + " leads outside the header's folder (through a symbolic link, to " +
-                    printableExcerpt(realData.string().data(), realData.string().size(), 200) +
-                    ")" + remedy);
+  const std::string dataPath =
+      confinedDataFile(path, field->value, where, "on line " + std::to_string(field->line));
   start = 0;
   return dataPath;
 }
 
+// How the samples are stored: "encoding" raw, gzip (gz) or ascii (text, txt).
+enum class Encoding { kRaw, kGzip, kText };
+
+Encoding readEncoding(const RawHeader& header, const std::string& path) {
+  const Field& field = required(header, "encoding", path);
+  const std::string encoding = lowercase(field.value);
+  if (encoding == "raw") return Encoding::kRaw;
+  if (encoding == "gzip" || encoding == "gz") return Encoding::kGzip;
+  if (encoding == "ascii" || encoding == "text" || encoding == "txt") return Encoding::kText;
+  fail(at(path, field, "encoding"),
+       "unsupported encoding '" + field.value + "' (supported: raw, gzip, ascii)");
+}
+
 // "byte skip" (-1: the samples end at the end of the file, raw encoding only).
-int64_t readByteSkip(const RawHeader& header, const std::string& path, bool gzip) {
+int64_t readByteSkip(const RawHeader& header, const std::string& path, Encoding encoding) {
   const Field* field = optionalField(header, "byte skip");
   if (!field) return 0;
   const int64_t byteSkip = parseSkip(*field, path, "byte skip", -1);
-  if (byteSkip == -1 && gzip)
+  if (byteSkip == -1 && encoding != Encoding::kRaw)
     fail(at(path, *field, "byte skip"),
          "-1 (samples end at the end of the file) is allowed "
          "only with raw encoding");
@@ -423,11 +406,12 @@ int64_t readByteSkip(const RawHeader& header, const std::string& path, bool gzip
 
 // The samples' place in the data file: after `start` (the header or the skipped lines) and
 // the byte skip, or the file's last sampleBytes bytes for byte skip -1.
-SampleSource sampleSource(const std::string& dataPath, bool gzip, uint64_t start, int64_t byteSkip,
-                          uint64_t sampleBytes) {
+SampleSource sampleSource(const std::string& dataPath, Encoding encoding, uint64_t start,
+                          int64_t byteSkip, uint64_t sampleBytes) {
   SampleSource source;
   source.path = dataPath;
-  source.gzip = gzip;
+  source.gzip = encoding == Encoding::kGzip;
+  source.text = encoding == Encoding::kText;
   if (byteSkip == -1) {
     const uint64_t fileSize = regularFileSize(dataPath);
     if (fileSize < start + sampleBytes)
@@ -435,12 +419,12 @@ SampleSource sampleSource(const std::string& dataPath, bool gzip, uint64_t start
                          " bytes of samples, found " +
                          std::to_string(fileSize > start ? fileSize - start : 0));
     source.offset = fileSize - sampleBytes;
-  } else if (gzip) {
+  } else if (source.gzip) {
     source.offset = start;
     source.skip = static_cast<uint64_t>(byteSkip);
   } else {
     source.offset = start + static_cast<uint64_t>(byteSkip);
-    source.exactSize = true;
+    source.exactSize = !source.text;
   }
   return source;
 }
@@ -457,38 +441,44 @@ VolumeDescription describeNrrd(const std::string& path, const LoadOptions& optio
   if (dimension < 1 || dimension > 4)
     fail(at(path, dimensionField, "dimension"),
          "dimension " + std::to_string(dimension) +
-             " is not supported (1 to 3, or 4 when the first or last axis has size 1)");
+             " is not supported (1 to 3, or 4: a series of volumes along the last axis)");
   const int axes = static_cast<int>(dimension);
   const std::vector<int64_t> sizes = parseSizes(required(header, "sizes", path), path, axes);
-  const Field& encodingField = required(header, "encoding", path);
-  const std::string encoding = lowercase(encodingField.value);
-  if (encoding != "raw" && encoding != "gzip" && encoding != "gz")
-    fail(at(path, encodingField, "encoding"),
-         "unsupported encoding '" + encodingField.value + "' (supported: raw, gzip)");
-  const bool gzip = encoding != "raw";
+  const Encoding encoding = readEncoding(header, path);
 
   SampleLayout layout;
   layout.type = type;
-  layout.order = readByteOrder(header, path, type);
+  // Text samples are numbers; once read they are in host order.
+  layout.order = encoding == Encoding::kText ? hostByteOrder() : readByteOrder(header, path, type);
   std::string note;
-  const std::vector<int> kept = keptAxes(header, path, sizes, note);
+  int64_t timepoints = 1;
+  const std::vector<int> kept = keptAxes(header, path, sizes, note, timepoints);
   readGeometry(header, path, sizes, kept, layout, note);
   std::string orientation;
   for (const char* name : {"space", "space dimension", "space directions", "space origin"})
     if (const Field* field = optionalField(header, name))
       appendClause(orientation, std::string(name) + ": " + field->value);
-  const int64_t byteSkip = readByteSkip(header, path, gzip);
+  const int64_t byteSkip = readByteSkip(header, path, encoding);
   int64_t lineSkip = 0;
   if (const Field* field = optionalField(header, "line skip"))
     lineSkip = parseSkip(*field, path, "line skip", 0);
   uint64_t start = 0;
   const std::string dataPath = dataLocation(header, path, start);
 
-  checkVolumeBudget(layout.dims, loadedType(type), options.memoryBudgetBytes, path);
-  const uint64_t sampleBytes = static_cast<uint64_t>(layout.dims.count()) * storedBytes(type);
-  start += lineSkipBytes(dataPath, start, lineSkip, sampleBytes);
-  const SampleSource source = sampleSource(dataPath, gzip, start, byteSkip, sampleBytes);
-  return describeSamples(path, "nrrd", source, layout, options, orientation, note);
+  const uint64_t volumeBytes = storedSampleBytes(layout, options, path);
+  uint64_t seriesBytes = 0;
+  if (__builtin_mul_overflow(volumeBytes, static_cast<uint64_t>(timepoints), &seriesBytes))
+    fail(path, std::to_string(timepoints) + " volumes of " + std::to_string(volumeBytes) +
+                   " bytes are beyond any file size");
+  start += lineSkipBytes(dataPath, start, lineSkip, seriesBytes);
+  SampleSource source = sampleSource(dataPath, encoding, start, byteSkip, seriesBytes);
+  const std::string timepoint =
+      selectTimepoint(source, volumeBytes, timepoints, options.timepoint, path);
+  if (!timepoint.empty()) appendClause(note, timepoint);
+  VolumeDescription description =
+      describeSamples(path, "nrrd", source, layout, options, orientation, note);
+  description.timepoints = timepoints;
+  return description;
 }
 
 Volume readNrrd(const std::string& path, const LoadOptions& options) {

@@ -14,6 +14,7 @@
 #include "volume/byte_order.h"
 #include "volume/byte_stream.h"
 #include "volume/memory_budget.h"
+#include "volume/text_samples.h"
 
 namespace sw::volume {
 
@@ -99,6 +100,19 @@ struct OpenedSamples {
   uint64_t storedBytes = 0;
 };
 
+// Every value written as text takes a character and all but the last a separator: a file
+// too short for that is refused before anything is allocated.
+void checkTextSize(const SampleSource& source, uint64_t fileSize, size_t width, uint64_t total) {
+  const uint64_t values = (source.skip + total + source.trailingBytes) / width;
+  const uint64_t available = fileSize > source.offset ? fileSize - source.offset : 0;
+  uint64_t needed = 0;
+  if (__builtin_mul_overflow(values, uint64_t{2}, &needed) || available + 1 < needed)
+    fail(source.path, "truncated data: " + std::to_string(values) +
+                          " values written as text need at least " +
+                          std::to_string(values * 2 - 1) + " bytes, the file holds " +
+                          std::to_string(available) + " after the header");
+}
+
 // Every check that comes before reading a sample, in the order loading has always made
 // them, so that the first problem found is the one reported.
 OpenedSamples openSamples(const SampleSource& source, const SampleLayout& layout,
@@ -114,10 +128,12 @@ OpenedSamples openSamples(const SampleSource& source, const SampleLayout& layout
   opened.storedBytes = total;
 
   uint64_t offset = source.offset;
-  if (!source.gzip && __builtin_add_overflow(offset, source.skip, &offset))
+  if (!source.gzip && !source.text && __builtin_add_overflow(offset, source.skip, &offset))
     fail(source.path, "byte offset of the samples is beyond any file size");
   opened.stream = std::make_unique<ByteStream>(source.path, offset, source.gzip);
-  if (source.gzip) {
+  if (source.text) {
+    checkTextSize(source, opened.stream->fileSize(), width, total);
+  } else if (source.gzip) {
     // deflate expands at most 1032:1 (zlib's documented limit); 1040 leaves room for
     // rounding. A stream too short for what the header claims is refused before anything
     // is allocated for it.
@@ -137,12 +153,17 @@ OpenedSamples openSamples(const SampleSource& source, const SampleLayout& layout
     const uint64_t fileSize = opened.stream->fileSize();
     const uint64_t available = fileSize > offset ? fileSize - offset : 0;
     if (available < total) failTruncated(source.path, total, available, false);
-    if (source.exactSize && available > total)
+    const uint64_t trailing = source.exactSize ? source.trailingBytes : 0;
+    if (available - total < trailing)
+      failTruncated(source.path, total + trailing, available, false);
+    if (source.exactSize && available - total > trailing)
       fail(source.path,
            "header/size mismatch: the file is " + std::to_string(fileSize) + " bytes, but " +
                std::to_string(offset) + " bytes before the samples and " + std::to_string(total) +
                " bytes of " + dimsText(layout.dims) + " " + storedTypeName(layout.type) +
-               " samples add up to " + std::to_string(offset + total) + " bytes");
+               " samples" +
+               (trailing ? " and " + std::to_string(trailing) + " bytes of later timepoints" : "") +
+               " add up to " + std::to_string(offset + total + trailing) + " bytes");
   }
   return opened;
 }
@@ -227,6 +248,17 @@ uint64_t checkVolumeBudget(const Dims& dims, SampleType type, uint64_t budgetByt
   return checkMemoryBudget(dims, type, budgetBytes, where);
 }
 
+uint64_t storedSampleBytes(const SampleLayout& layout, const LoadOptions& options,
+                           const std::string& where) {
+  const SampleType type = loadedType(layout.type);
+  const uint64_t loaded = checkVolumeBudget(layout.dims, type, options.memoryBudgetBytes, where);
+  uint64_t stored = 0;
+  if (__builtin_mul_overflow(loaded / bytesPerSample(type),
+                             static_cast<uint64_t>(storedBytes(layout.type)), &stored))
+    fail(where, "the samples of a " + dimsText(layout.dims) + " volume need more than 16 EiB");
+  return stored;
+}
+
 uint64_t checkSamples(const SampleSource& source, const SampleLayout& layout,
                       const LoadOptions& options, const std::string& where) {
   return openSamples(source, layout, options, where).loadedBytes;
@@ -240,8 +272,15 @@ SampleReader::SampleReader(const SampleSource& source, const SampleLayout& layou
   mStream = std::move(opened.stream);
   mLoadedBytes = opened.loadedBytes;
   mStoredBytes = opened.storedBytes;
-  if (source.gzip && !mStream->skip(source.skip))
+  const size_t width = storedBytes(layout.type);
+  if (source.text) {
+    mText =
+        std::make_unique<TextSamples>(*mStream, layout.type, source.path,
+                                      (source.skip + mStoredBytes + source.trailingBytes) / width);
+    mText->skip(source.skip / width);
+  } else if (source.gzip && !mStream->skip(source.skip)) {
     failTruncated(source.path, mStoredBytes, 0, mStream->cutShort());
+  }
   if (options.progress) mProgress.emplace(progressLabel, mStoredBytes);
 }
 
@@ -261,8 +300,11 @@ void SampleReader::read(void* out, size_t bytes) {
     const size_t piece = static_cast<size_t>(std::min<uint64_t>(samples, kChunkBytes / width));
     const size_t want = piece * width;
     unsigned char* in = convert ? mScratch.data() : next;
-    const size_t got = mStream->read(in, want);
-    if (got < want) failTruncated(mSource.path, mStoredBytes, mDone + got, mStream->cutShort());
+    if (mText) {
+      mText->read(in, piece);
+    } else if (const size_t got = mStream->read(in, want); got < want) {
+      failTruncated(mSource.path, mStoredBytes, mDone + got, mStream->cutShort());
+    }
     if (convert) {
       mReport.overflowed += convertChunk(mLayout.type, in, piece, mLayout.order, next);
     } else {
@@ -277,9 +319,39 @@ void SampleReader::read(void* out, size_t bytes) {
 
 SampleReport SampleReader::finish() {
   SW_CHECK_EQ(mDone, mStoredBytes);
-  mStream->checkTrailer();
+  if (mText) {
+    mText->finish();
+  } else {
+    mStream->checkTrailer();
+  }
   if (mProgress) mProgress->finish();
   return mReport;
+}
+
+std::string selectTimepoint(SampleSource& source, uint64_t volumeBytes, int64_t timepoints,
+                            int64_t timepoint, const std::string& where) {
+  SW_CHECK_GE(timepoints, int64_t{1});
+  if (timepoint < 0 || timepoint >= timepoints)
+    fail(where,
+         "--timepoint " + std::to_string(timepoint) + " is out of range: the volume has " +
+             std::to_string(timepoints) +
+             (timepoints == 1 ? " timepoint (0)"
+                              : " timepoints (0 to " + std::to_string(timepoints - 1) + ")"));
+  if (timepoints == 1) return "";
+  // A plain file seeks to the volume; a decoded stream (gzip, text) steps over the others.
+  const bool decoded = source.gzip || source.text;
+  const auto before = static_cast<uint64_t>(timepoint);
+  const auto after = static_cast<uint64_t>(timepoints - 1 - timepoint);
+  uint64_t skipped = 0;
+  uint64_t trailing = 0;
+  if (__builtin_mul_overflow(before, volumeBytes, &skipped) ||
+      __builtin_mul_overflow(after, volumeBytes, &trailing) ||
+      __builtin_add_overflow(decoded ? source.skip : source.offset, skipped,
+                             decoded ? &source.skip : &source.offset))
+    fail(where, std::to_string(timepoints) + " timepoints of " + std::to_string(volumeBytes) +
+                    " bytes are beyond any file size");
+  source.trailingBytes = trailing;
+  return "timepoint " + std::to_string(timepoint) + " of " + std::to_string(timepoints);
 }
 
 std::string conversionClause(StoredType type) {

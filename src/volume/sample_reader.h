@@ -24,6 +24,7 @@
 namespace sw::volume {
 
 class ByteStream;
+class TextSamples;
 
 // Sample types as files store them. The first three load as they are; the others convert
 // to float32, which docs/rendering-contract.md then normalises by min/max (readers say so in
@@ -43,11 +44,17 @@ struct SampleSource {
   std::string path;     // the file holding the samples; named in every message about them
   uint64_t offset = 0;  // byte offset in the file where the stored (maybe gzip) stream starts
   bool gzip = false;    // the bytes from offset on are gzip or zlib data
-  uint64_t skip = 0;    // decoded bytes between the start of the stream and the first sample
+  // The samples are numbers written as text (text_samples.h), in host byte order once read;
+  // skip and trailingBytes then count the stored bytes of the values before and after them.
+  bool text = false;
+  uint64_t skip = 0;  // decoded bytes between the start of the stream and the first sample
   // Uncompressed only: the samples must end exactly at the end of the file. A file that is
   // longer than header + samples most likely has a wrong header (sizes or type), so it is a
   // "header/size mismatch" rather than a volume of shifted data.
   bool exactSize = false;
+  // With exactSize (or text): bytes that must follow the samples (the later timepoints of a 4-D
+  // file).
+  uint64_t trailingBytes = 0;
 };
 
 // What the samples are.
@@ -64,6 +71,11 @@ struct SampleLayout {
 uint64_t checkVolumeBudget(const Dims& dims, SampleType type, uint64_t budgetBytes,
                            const std::string& where);
 
+// Stored bytes of one volume of `layout`, after checkVolumeBudget() of the loaded volume
+// (errors name `where`): the size a reader steps over per timepoint.
+uint64_t storedSampleBytes(const SampleLayout& layout, const LoadOptions& options,
+                           const std::string& where);
+
 // Everything about the samples that is known before reading them, checked as reading them
 // would check it: the memory budget for the loaded volume (errors name `where`, the header
 // the dims came from), the file (it opens, is a regular file, the offset can be reached)
@@ -72,6 +84,16 @@ uint64_t checkVolumeBudget(const Dims& dims, SampleType type, uint64_t budgetByt
 // Returns the byte count of the loaded samples.
 uint64_t checkSamples(const SampleSource& source, const SampleLayout& layout,
                       const LoadOptions& options, const std::string& where);
+
+// A 4-D file holds `timepoints` volumes of `volumeBytes` stored bytes each, one after the
+// other; points `source` at volume `timepoint` (options.timepoint): a plain file is read from
+// that volume's first byte on (seeking, never reading the earlier ones), a gzip stream steps
+// over the earlier volumes' decoded bytes. An out-of-range timepoint is the sw::Error
+// "WHERE: --timepoint T is out of range: the volume has N timepoints (0 to N-1)". volumeBytes
+// must already be bounded (checkVolumeBudget). Returns the clause for info.note
+// ("timepoint T of N"), empty for a file of one volume.
+std::string selectTimepoint(SampleSource& source, uint64_t volumeBytes, int64_t timepoints,
+                            int64_t timepoint, const std::string& where);
 
 // What only reading the samples reveals (the header cannot say).
 struct SampleReport {
@@ -112,6 +134,7 @@ class SampleReader {
   uint64_t mStoredBytes = 0;  // what the header promises: samples times stored width
   uint64_t mDone = 0;         // stored bytes read so far
   std::unique_ptr<ByteStream> mStream;
+  std::unique_ptr<TextSamples> mText;   // text samples only
   std::vector<unsigned char> mScratch;  // stored samples awaiting conversion
   std::optional<Progress> mProgress;
   SampleReport mReport;

@@ -19,9 +19,7 @@ bool endsWith(const std::string& text, const std::string& suffix) {
   return tail == suffix;
 }
 
-}  // namespace
-
-VolumeDescription describeVolume(const std::string& spec, const LoadOptions& options) {
+VolumeDescription describeByFormat(const std::string& spec, const LoadOptions& options) {
   if (spec.rfind(kSyntheticPrefix, 0) == 0)
     return describeSynthetic(std::string_view(spec).substr(kSyntheticPrefix.size()), options);
   if (spec.empty()) fail("--volume", "no volume given");
@@ -35,10 +33,23 @@ VolumeDescription describeVolume(const std::string& spec, const LoadOptions& opt
     return describeRaw(spec, options);
   if (endsWith(spec, ".nrrd") || endsWith(spec, ".nhdr")) return describeNrrd(spec, options);
   if (endsWith(spec, ".nii") || endsWith(spec, ".nii.gz")) return describeNifti(spec, options);
+  if (endsWith(spec, ".mha") || endsWith(spec, ".mhd")) return describeMetaImage(spec, options);
   if (endsWith(spec, ".den")) return describeDen(spec, options);
   fail(spec,
-       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .den, or .raw with "
+       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .mha .mhd .den, or .raw with "
        "--raw-dims and --raw-type)");
+}
+
+}  // namespace
+
+VolumeDescription describeVolume(const std::string& spec, const LoadOptions& options) {
+  VolumeDescription description = describeByFormat(spec, options);
+  // Readers of 4-D files check the timepoint against their count; every other volume is one.
+  if (description.timepoints == 1 && options.timepoint != 0) {
+    SampleSource unused;
+    selectTimepoint(unused, 0, 1, options.timepoint, spec);
+  }
+  return description;
 }
 
 VolumeDescription describeSamples(const std::string& path, const std::string& format,

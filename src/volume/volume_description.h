@@ -26,6 +26,8 @@ struct VolumeDescription {
   VolumeInfo info;
   SampleSource source;  // files only: where the samples are and how they are stored
   SampleLayout layout;
+  // Volumes in the file (its 4-D axis); the description is of options.timepoint's alone.
+  int64_t timepoints = 1;
 
   // Bytes of the loaded samples: what Volume::byteSize() of the loaded volume is.
   uint64_t byteSize() const { return static_cast<uint64_t>(dims.count()) * bytesPerSample(type); }

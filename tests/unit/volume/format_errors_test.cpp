@@ -136,12 +136,12 @@ TEST(FormatErrors, NrrdTruncatedAndCorruptGzipData) {
 
 TEST(FormatErrors, NrrdUnsupportedEncoding) {
   test::ScratchDir dir;
-  for (const std::string encoding : {"ascii", "hex", "bzip2", "txt"}) {
+  for (const std::string encoding : {"hex", "bzip2", "base64"}) {
     const std::string path =
         nrrdWith(dir, "type: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: " + encoding + "\n");
     EXPECT_THAT(nrrdError(path),
-                AllOf(HasSubstr(path),
-                      HasSubstr("unsupported encoding '" + encoding + "' (supported: raw, gzip)")));
+                AllOf(HasSubstr(path), HasSubstr("unsupported encoding '" + encoding +
+                                                 "' (supported: raw, gzip, ascii)")));
   }
 }
 
@@ -257,7 +257,8 @@ TEST(FormatErrors, NrrdGarbageNumbers) {
            {"type: uchar\ndimension: 3\nsizes: 4 0 4\n", ":4: sizes: each size must be at least 1"},
            {"type: uchar\ndimension: three\nsizes: 4 4 4\n", ":3: dimension: expected an integer"},
            {"type: uchar\ndimension: 5\nsizes: 4 4 4 1 1\n", "dimension 5 is not supported"},
-           {"type: uchar\ndimension: 4\nsizes: 4 4 2 2\n", "first or last axis has size 1"},
+           {"type: uchar\ndimension: 4\nsizes: 2 4 4 2\nkinds: vector domain domain domain\n",
+            ":5: kinds: axis 0 (size 2, kind 'vector') interleaves its values"},
            {"type: uchar\ndimension: 3\nsizes: 4 4 4\nbyte skip: 1e3\n",
             ":5: byte skip: expected an integer, got '1e3'"},
            {"type: uchar\ndimension: 3\nsizes: 4 4 4\nbyte skip: -2\n",
@@ -404,11 +405,11 @@ TEST(FormatErrors, NiftiBadPixdimAndDims) {
   const std::string inf =
       niftiWith(dir, [](auto& b) { putFloat(b, 76 + 12, std::numeric_limits<float>::infinity()); });
   EXPECT_THAT(niftiError(inf), AllOf(HasSubstr(inf), HasSubstr("pixdim[3]")));
-  const std::string series = niftiWith(dir, [](auto& b) {
-    put16(b, 40, 4);
-    put16(b, 48, 10);
+  const std::string vectors = niftiWith(dir, [](auto& b) {
+    put16(b, 40, 5);
+    put16(b, 50, 3);
   });
-  EXPECT_THAT(niftiError(series), AllOf(HasSubstr(series), HasSubstr("dim[4] is 10")));
+  EXPECT_THAT(niftiError(vectors), AllOf(HasSubstr(vectors), HasSubstr("dim[5] is 3")));
   const std::string rank = niftiWith(dir, [](auto& b) { put16(b, 40, 9); });
   EXPECT_THAT(niftiError(rank), AllOf(HasSubstr(rank), HasSubstr("dim[0] is 9")));
   const std::string negative = niftiWith(dir, [](auto& b) { put16(b, 44, -4); });
