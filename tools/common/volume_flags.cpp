@@ -46,28 +46,32 @@ volume::SampleType rawType(const std::string& text) {
   }
 }
 
-uint64_t rawOffset(const std::string& text) {
-  const std::string expected = "a byte count >= 0";
-  int64_t bytes = 0;
+// A whole number >= 0 for `flag`, described as `expected` in its error.
+int64_t countFlag(const std::string& text, const char* flag, const std::string& expected) {
+  int64_t count = 0;
   try {
-    bytes = parseInt(text, "--raw-offset");
+    count = parseInt(text, flag);
   } catch (const Error&) {
-    badValue("--raw-offset", expected, text);
+    badValue(flag, expected, text);
   }
-  if (bytes < 0) badValue("--raw-offset", expected, text);
-  return static_cast<uint64_t>(bytes);
+  if (count < 0) badValue(flag, expected, text);
+  return count;
 }
 
 }  // namespace
 
 void VolumeFlags::add(CLI::App& app, const std::string& defaultSpec, bool required) {
   mSpec = defaultSpec;
-  CLI::Option* volume =
-      app.add_option("--volume", mSpec,
-                     "PATH (.nrrd .nhdr .nii .nii.gz .den .raw) or synthetic:NAME[:NXxNYxNZ], "
-                     "NAME one of engine, marschner-lobb, sphere, fog, shepp-logan");
+  CLI::Option* volume = app.add_option(
+      "--volume", mSpec,
+      "PATH (.nrrd .nhdr .nii .nii.gz .mha .mhd .den .raw) or synthetic:NAME[:NXxNYxNZ], "
+      "NAME one of engine, marschner-lobb, sphere, fog, shepp-logan");
   if (!defaultSpec.empty()) volume->capture_default_str();
   if (required) volume->required();
+  addLoading(app);
+}
+
+void VolumeFlags::addLoading(CLI::App& app) {
   addMemoryBudget(app, "largest volume to load, GiB (default 3/4 of RAM)");
   app.add_option("--raw-dims", mRawDims, "raw volume size NXxNYxNZ");
   app.add_option("--raw-type", mRawType, "raw sample type uint8 | uint16 | float32");
@@ -75,6 +79,8 @@ void VolumeFlags::add(CLI::App& app, const std::string& defaultSpec, bool requir
       ->capture_default_str();
   app.add_option("--raw-endian", mRawEndian, "raw byte order little | big")->capture_default_str();
   app.add_option("--raw-offset", mRawOffset, "raw header bytes to skip")->capture_default_str();
+  app.add_option("--timepoint", mTimepoint, "the volume of a 4-D series to read, from 0")
+      ->capture_default_str();
 }
 
 void VolumeFlags::addMemoryBudget(CLI::App& app, const std::string& help) {
@@ -97,7 +103,9 @@ VolumeChoices VolumeFlags::resolve() const {
   raw.byteOrder = oneOf(mRawEndian, "--raw-endian", {"little", "big"}) == 0
                       ? volume::ByteOrder::kLittle
                       : volume::ByteOrder::kBig;
-  raw.headerBytes = rawOffset(mRawOffset);
+  raw.headerBytes =
+      static_cast<uint64_t>(countFlag(mRawOffset, "--raw-offset", "a byte count >= 0"));
+  c.load.timepoint = countFlag(mTimepoint, "--timepoint", "a timepoint index >= 0");
   return c;
 }
 

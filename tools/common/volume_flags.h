@@ -6,6 +6,8 @@
 //   --raw-dims NXxNYxNZ, each in [1, 2^31]   --raw-type uint8 | uint16 | float32
 //   --raw-spacing X,Y,Z, each > 0            --raw-endian little | big
 //   --raw-offset BYTES >= 0                  header bytes to skip
+//   --timepoint T >= 0                       the volume of a 4-D series to read (default 0;
+//                                            past the end: an error naming the count)
 // sw-compositor takes --memory-budget alone (the volume arrives over the socket).
 
 #include <CLI/CLI.hpp>
@@ -27,6 +29,9 @@ class VolumeFlags {
   // --volume and the --raw-* flags, with --memory-budget. An empty defaultSpec makes --volume
   // required; `required` false with an empty default leaves it optional (sw-display --check).
   void add(CLI::App& app, const std::string& defaultSpec, bool required);
+  // The same without --volume, for a tool that takes the volume as an argument (sw-volume);
+  // resolve() then leaves the spec empty for the tool to fill.
+  void addLoading(CLI::App& app);
   // --memory-budget alone; `help` says what it bounds.
   void addMemoryBudget(CLI::App& app, const std::string& help);
 
@@ -34,8 +39,8 @@ class VolumeFlags {
   VolumeChoices resolve() const;
 
  private:
-  std::string mSpec, mMemoryBudget, mRawDims, mRawType, mRawSpacing = "1,1,1",
-                                                        mRawEndian = "little", mRawOffset = "0";
+  std::string mSpec, mMemoryBudget, mRawDims, mRawType,
+      mRawSpacing = "1,1,1", mRawEndian = "little", mRawOffset = "0", mTimepoint = "0";
   const CLI::Option* mMemoryBudgetOption = nullptr;
 };
 

@@ -36,8 +36,8 @@ struct Tool {
 };
 
 const std::set<std::string> kVolumeFlags = {
-    "--volume",     "--memory-budget", "--raw-dims", "--raw-type", "--raw-spacing",
-    "--raw-endian", "--raw-offset",    "--tf",       "--tf-file"};
+    "--volume",     "--memory-budget", "--raw-dims",  "--raw-type", "--raw-spacing",
+    "--raw-endian", "--raw-offset",    "--timepoint", "--tf",       "--tf-file"};
 
 std::set<std::string> with(std::set<std::string> flags, std::initializer_list<const char*> more) {
   flags.insert(more.begin(), more.end());
@@ -58,6 +58,11 @@ std::vector<Tool> tools() {
                            "--luminance", "--threads"})},
       {"sw-volpack-bench", "--volume synthetic:fog:8x8x8 --frames 1 --size 8x8", kVolumeFlags},
       {"sw-compositor", "--connect 127.0.0.1:1", {"--memory-budget"}},
+      // The volume is its argument, not --volume.
+      {"sw-volume",
+       "info synthetic:fog:8x8x8",
+       {"--memory-budget", "--raw-dims", "--raw-type", "--raw-spacing", "--raw-endian",
+        "--raw-offset", "--timepoint", "--tf", "--tf-file"}},
   };
 }
 
@@ -93,6 +98,7 @@ const std::vector<BadValue> kBadValues = {
     {"--raw-dims", "--raw-dims 0x1x1",
      "--raw-dims: expected NXxNYxNZ with each size in [1, 2147483648], got '0x1x1'"},
     {"--raw-endian", "--raw-endian middle", "--raw-endian: expected little or big, got 'middle'"},
+    {"--timepoint", "--timepoint -1", "--timepoint: expected a timepoint index >= 0, got '-1'"},
 };
 
 TEST(SharedFlagsCli, EveryToolRefusesABadValueWithTheSameLine) {
