@@ -3,7 +3,8 @@
 # else; packages already present are not touched, so a second run is instant and offline.
 # --peers also installs the optional benchmark peers that nothing builds against: VTK's
 # Python bindings and the X server they need (sw-bench --vtk; without them the VTK column is
-# skipped with a line saying why).
+# skipped with a line saying why; the vtkNrrdReader check of `sw-volume convert`,
+# tests/formats, needs no X server and is skipped the same way).
 set -euo pipefail
 
 packages=(

@@ -24,7 +24,7 @@ function(sw_add_unit_tests folder)
     sw_set_warnings(${name})
     if(folder STREQUAL "tools")
       add_dependencies(${name} sw-render sw-compare sw-codec-bench sw-compositor-bench
-                       sw-compositor)
+                       sw-compositor sw-volume)
       # Built only with VolPack (tools/sw-bench/CMakeLists.txt).
       foreach(optional sw-bench sw-volpack-bench)
         if(TARGET ${optional})
