@@ -212,6 +212,24 @@ TEST(MetaImage, HeaderSizeSkipsBytesAndMinusOneReadsTheEnd) {
   }
 }
 
+TEST(MetaImage, LoadsLikeTheNrrdFileOfTheSameSamples) {
+  // The same big-endian uint16 samples behind a MetaImage header and a NRRD header.
+  test::ScratchDir dir;
+  const TypeCase& t = kTypes[2];
+  const std::vector<uint8_t> samples = encode(t, values(t, 24), true);
+  writeBytes(dir.file("v.mha"), concat(bytesOf(header(t, true, false, 0, "LOCAL")), samples));
+  writeBytes(dir.file("v.nrrd"),
+             concat(bytesOf("NRRD0004\ntype: ushort\ndimension: 3\nsizes: 4 3 2\n"
+                            "spacings: 0.5 1.25 2\nendian: big\nencoding: raw\n\n"),
+                    samples));
+  const Volume meta = loadVolume(dir.file("v.mha"), quiet());
+  const Volume nrrd = loadVolume(dir.file("v.nrrd"), quiet());
+  ASSERT_EQ(meta.type(), nrrd.type());
+  ASSERT_EQ(meta.dims(), nrrd.dims());
+  EXPECT_EQ(meta.spacing(), nrrd.spacing());
+  EXPECT_EQ(std::memcmp(meta.data(), nrrd.data(), nrrd.byteSize()), 0);
+}
+
 std::string metaError(const std::string& path, const LoadOptions& options = quiet()) {
   return errorOf([&] { readMetaImage(path, options); });
 }
