@@ -593,6 +593,28 @@ TEST(FormatErrors, TinyGzipFilesClaimingHugeVolumesAreRefusedBeforeAllocating) {
   EXPECT_GT(fromNifti.maxRssKiB, 0);
   EXPECT_LT(fromNifti.maxRssKiB, 200 * 1024);
 
+  // The same for a compressed MetaImage file, and for NRRD ascii data too short for its
+  // values (each needs a character and a separator).
+  const std::string mha = dir.file("huge.mha");
+  std::vector<uint8_t> meta = bytesOf(
+      "NDims = 3\nDimSize = 1024 1024 1024\nElementType = MET_UCHAR\nCompressedData = True\n"
+      "ElementDataFile = LOCAL\n");
+  meta.insert(meta.end(), packed.begin(), packed.end());
+  writeBytes(mha, meta);
+  const ChildLoad fromMeta = loadInChild([&] { readMetaImage(mha, quiet()); });
+  EXPECT_THAT(fromMeta.message, AllOf(HasSubstr(mha + ": truncated data: expected 1073741824"),
+                                      HasSubstr("at most")));
+  EXPECT_GT(fromMeta.maxRssKiB, 0);
+  EXPECT_LT(fromMeta.maxRssKiB, 200 * 1024);
+  const std::string ascii = dir.file("huge-ascii.nrrd");
+  writeBytes(ascii, bytesOf("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1024 1024 1024\n"
+                            "encoding: ascii\n\n1 2 3\n"));
+  const ChildLoad fromAscii = loadInChild([&] { readNrrd(ascii, quiet()); });
+  EXPECT_THAT(fromAscii.message,
+              HasSubstr(ascii + ": truncated data: 1073741824 values written as text"));
+  EXPECT_GT(fromAscii.maxRssKiB, 0);
+  EXPECT_LT(fromAscii.maxRssKiB, 200 * 1024);
+
   // Data that is plausible for its size but ends early: memory grows with the data, not
   // with the claim (1 MiB of random bytes could decode to 1 GiB, but holds only 1 MiB).
   std::vector<uint8_t> noise(kOneMiB);
