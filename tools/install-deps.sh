@@ -3,7 +3,8 @@
 # else; packages already present are not touched, so a second run is instant and offline.
 # --peers also installs the optional benchmark peers that nothing builds against: VTK's
 # Python bindings (sw-bench --vtk, under the Xvfb the main list installs; without them the VTK
-# column is skipped with a line saying why).
+# column is skipped with a line saying why; the vtkNrrdReader check of `sw-volume convert`,
+# tests/formats, is skipped the same way).
 set -euo pipefail
 
 packages=(
