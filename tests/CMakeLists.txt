@@ -9,3 +9,9 @@ add_subdirectory(lint)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden/CMakeLists.txt)
   add_subdirectory(golden)
 endif()
+
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): clang only, so the fuzz preset turns them on.
+option(SW_BUILD_FUZZ "Build the libFuzzer targets (needs clang; see the fuzz preset)" OFF)
+if(SW_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

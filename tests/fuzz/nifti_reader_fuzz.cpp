@@ -1,0 +1,18 @@
+// Fuzz target: A NIfTI-1 single file, plain or gzip (the reader looks at the magic bytes, not
+// the name),
+// read whole by the same call sw-render makes, under a small memory budget.
+#include "core/error.h"
+#include "fuzz_support.h"
+#include "volume/formats.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string path = sw::fuzz::writeInputFile("input.nii", data, size);
+  sw::volume::LoadOptions options;
+  options.memoryBudgetBytes = sw::fuzz::kFuzzMemoryBudget;
+  options.progress = false;
+  try {
+    (void)sw::volume::readNifti(path, options);
+  } catch (const sw::Error&) {
+  }
+  return 0;
+}
