@@ -1,5 +1,8 @@
 #include "net/framing.h"
 
+#include <algorithm>
+#include <chrono>
+
 #include "core/check.h"
 #include "net/wire.h"
 
@@ -7,6 +10,31 @@ namespace sw::net {
 
 namespace {
 constexpr uint32_t kKiB = 1024, kMiB = 1024 * 1024;
+
+// The payload grows with the bytes that have arrived, in steps of 1 MiB and then doubling, so
+// that a header alone, whatever length it announces, makes the receiver allocate at most
+// 1 MiB, and a sender holds at most twice what it sent: before, a 12-byte frame-reply header
+// allocated and zero-filled its type's whole limit (1 GiB) before a byte of payload came
+// (issue 13; tests/fuzz found it as a timeout). One deadline covers all steps, as one
+// receiveAll did; messageMs < 0 waits forever.
+IoStatus receivePayload(TcpSocket& socket, std::vector<uint8_t>& payload, uint32_t length,
+                        int messageMs, std::string* error) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline = Clock::now() + std::chrono::milliseconds(messageMs);
+  payload.clear();
+  while (payload.size() < length) {
+    const size_t have = payload.size();
+    payload.resize(std::min<size_t>(length, std::max<size_t>(kMiB, 2 * have)));
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const int waitMs = messageMs < 0 ? -1 : static_cast<int>(std::max<int64_t>(0, left.count()));
+    const IoStatus s =
+        socket.receiveAll(payload.data() + have, payload.size() - have, waitMs, error);
+    if (s != IoStatus::kOk) return s;
+  }
+  return IoStatus::kOk;
+}
+
 }  // namespace
 
 const char* messageTypeName(MessageType type) {
@@ -96,8 +124,7 @@ ReceiveResult receiveMessage(TcpSocket& socket, Message& message, int waitMs, in
                                            std::to_string(length) + " bytes is over its limit of " +
                                            std::to_string(maxPayload(type))};
   message.type = type;
-  message.payload.resize(length);
-  s = socket.receiveAll(message.payload.data(), length, messageMs, &error);
+  s = receivePayload(socket, message.payload, length, messageMs, &error);
   if (s == IoStatus::kClosed)
     return {ReceiveStatus::kClosed,
             std::string(messageTypeName(type)) + " truncated: connection closed"};
