@@ -3,6 +3,25 @@
 # reference is being changed; reference/ and tools/ link everything below them.
 include(GoogleTest)
 
+# sw_unit_tests builds every unit test and what it needs (the tools the tools/ tests run), and
+# nothing else: the asan preset builds only this. sw_tsan_tests builds the tests below that
+# run code on several threads (found by grep for std::thread, std::async, ThreadPool and
+# LocalGroup, the thread-backed compositor group); the tsan preset builds and runs just those
+# (docs/fuzzing.md). Their label is "unit-threads", one label because gtest_discover_tests
+# cannot pass a list: ctest -L takes a regular expression, so -L unit still selects them and
+# -L threads selects only them.
+add_custom_target(sw_unit_tests)
+add_custom_target(sw_tsan_tests)
+set(SW_THREADED_UNIT_TESTS
+    thread_pool_test         # core/thread_pool
+    partition_test           # compositing row ranges from several threads into one image
+    screen_warp_test         # the CPU warp on a ThreadPool
+    codec_test               # encoders run concurrently (they must be reentrant)
+    compositor_session_test  # LocalGroup ranks serving a client, pipelined replies
+    server_robustness_test   # the same, against misbehaving peers
+    session_token_file_test  # a reader refusing a FIFO on another thread
+    framing_memory_test      # a sender thread feeding a large message
+    frame_sync_test)         # pipes::FrameSync's workers, each pipe with a LocalGroup
 
 add_library(sw_test_support STATIC test_support.cpp)
 target_include_directories(sw_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -32,7 +51,13 @@ function(sw_add_unit_tests folder)
         endif()
       endforeach()
     endif()
-    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+    add_dependencies(sw_unit_tests ${name})
+    set(label unit)
+    if(name IN_LIST SW_THREADED_UNIT_TESTS)
+      add_dependencies(sw_tsan_tests ${name})
+      set(label unit-threads)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 
@@ -43,3 +68,5 @@ sw_add_unit_tests(net sw_net sw_compositor sw_volume sw_core)
 sw_add_unit_tests(tools sw_tool_flags sw_reference sw_volume sw_core)
 sw_add_unit_tests(stereo sw_stereo sw_core)
 sw_add_unit_tests(core sw_core)
+# pipes/ uses the CPU warp only: it links sw_pipes (and so EGL) but opens no GL context.
+sw_add_unit_tests(pipes sw_pipes sw_net sw_compositor sw_volume sw_core)
