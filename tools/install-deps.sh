@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages shearwall needs to build, test and compare, and nothing
-# else; packages already present are not touched, so a second run is instant and offline.
-# --peers also installs the optional benchmark peers that nothing builds against: VTK's
-# Python bindings (sw-bench --vtk, under the Xvfb the main list installs; without them the VTK
-# column is skipped with a line saying why; the vtkNrrdReader check of `sw-volume convert`,
-# tests/formats, is skipped the same way).
+# Installs the Debian 12 packages shearwall needs, and nothing else; packages already present
+# are not touched, so a second run is instant and offline. With no flag: what building and the
+# main job need (the README's first command). --tests adds what only the test suite needs (the
+# README's second command and .ci/run): Xvfb for the window tests, clang-14 and libFuzzer for
+# the fuzz targets, VTK's Python bindings for the vtkNrrdReader check of `sw-volume convert`.
+# --peers adds the benchmark peers nothing builds against: VTK's Python bindings and Xvfb
+# (sw-bench --vtk; without them the VTK column is skipped with a line saying why).
 set -euo pipefail
 
 packages=(
@@ -18,19 +19,27 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GLES 3 (Mesa llvmpipe)
   libglfw3-dev libx11-dev libglx-mesa0       # windowed pipes (src/pipes/window_output.*): GLFW
                                              # windows, GLX through Mesa, XGetImage screenshots
-  xvfb                                       # the X server the window tests start (tests/window)
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz
-  clang-14 libfuzzer-14-dev                  # the libFuzzer targets (tests/fuzz, fuzz preset)
 )
 
-if [ "${1:-}" = "--peers" ]; then
-  packages+=(python3-vtk9)
-elif [ $# -gt 0 ]; then
-  echo "usage: $0 [--peers]" >&2
-  exit 2
-fi
+# --tests: what only the test suite and CI need, not the main job.
+test_packages=(
+  xvfb                                       # the X server the window tests start (tests/window)
+  clang-14 libfuzzer-14-dev                  # the libFuzzer targets (tests/fuzz, fuzz preset)
+  python3-vtk9                               # vtkNrrdReader reads sw-volume's NRRD (tests/formats)
+)
+
+case "${1:-}" in
+  "") ;;
+  --tests) packages+=("${test_packages[@]}") ;;
+  --peers) packages+=(xvfb python3-vtk9) ;;
+  *)
+    echo "usage: $0 [--tests | --peers]" >&2
+    exit 2
+    ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,7 +1,7 @@
 # Window tests under Xvfb, label "window": each test process starts its own Xvfb
 # (tools/process/xvfb_server.h: -displayfd picks a free display number, every wait bounded)
-# and stops it at the end. They need xvfb and Mesa's GLX (tools/install-deps.sh); CI runs
-# them. RUN_SERIAL for the reason tests/egl gives (llvmpipe's threads per context).
+# and stops it at the end. They need xvfb (tools/install-deps.sh --tests) and Mesa's GLX
+# (tools/install-deps.sh); CI runs them. RUN_SERIAL for the reason tests/egl gives (llvmpipe's threads per context).
 include(GoogleTest)
 
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
