@@ -1,4 +1,4 @@
-#!/ usr / bin / env python3
+#!/usr/bin/env python3
 """VTK's fixed-point CPU ray caster (vtkFixedPointVolumeRayCastMapper) drawing docs/rendering-contract.md's
 picture of a raw volume, as a timing and image peer for sw-bench.
 
@@ -7,17 +7,16 @@ Two modes:
   JSON object with every frame's Render() time in milliseconds.
 - --serve: the protocol sw-bench drives (vtk_peer.h), so that VTK's frames interleave with
   the other renderers' and machine drift hits every column alike. After set-up and the
-  warm-up frame the script prints one JSON line {"ready": ...};
-then, one command per line on stdin,
-    one JSON line per reply on stdout
-    : frame K->{"frame" : K, "ms" : ...}(the Render() call alone)
-          capture K PATH->{"captured" : PATH}(frame K as an 8 - bit RGB PNG) quit->exit
-      0 Any failure is one line{"error" : "..."} and
-        a non - zero exit.Lines that do not start with "{" are not replies(VTK may print to stdout);
-the reader skips them.
+  warm-up frame the script prints one JSON line {"ready": ...}; then, one command per line
+  on stdin, one JSON line per reply on stdout:
+    frame K          -> {"frame": K, "ms": ...}        (the Render() call alone)
+    capture K PATH   -> {"captured": PATH}             (frame K as an 8-bit RGB PNG)
+    quit             -> exit 0
+  Any failure is one line {"error": "..."} and a non-zero exit. Lines that do not start
+  with "{" are not replies (VTK may print to stdout); the reader skips them.
 
-    Needs an X server(DISPLAY)
-    : Debian's VTK renders through GLX even though this mapper composites on the CPU; the finished image is drawn into the window as a texture, and that
+Needs an X server (DISPLAY): Debian's VTK renders through GLX even though this mapper
+composites on the CPU; the finished image is drawn into the window as a texture, and that
 draw is part of Render(), as it is for any VTK application.
 """
 
@@ -103,8 +102,8 @@ class VtkScene:
         sx, sy, sz = args.spacing
         extent = [nx * sx, ny * sy, nz * sz]
         m = max(extent)
-#Contract placement : voxel i's centre at (i + 0.5) s / m - E / (2m), the longest
-#edge 1 world unit; VTK puts voxel i at origin + i * spacing.
+        # Contract placement: voxel i's centre at (i + 0.5) s / m - E / (2m), the longest
+        # edge 1 world unit; VTK puts voxel i at origin + i * spacing.
         spacing = [sx / m, sy / m, sz / m]
         origin = [(0.5 * s - e / 2.0) / m for s, e in zip(args.spacing, extent)]
         d0 = min(spacing)  # the contract's one-voxel segment length, world units
@@ -117,7 +116,7 @@ class VtkScene:
         reader.SetDataOrigin(*origin)
         reader.SetNumberOfScalarComponents(1)
         reader.SetDataByteOrderToLittleEndian()
-#Rows are stored bottom(j = 0) first; VTK's default would flip j.
+        # Rows are stored bottom (j = 0) first; VTK's default would flip j.
         reader.SetFileLowerLeft(1)
         {"uint8": reader.SetDataScalarTypeToUnsignedChar,
          "uint16": reader.SetDataScalarTypeToUnsignedShort,
@@ -126,10 +125,10 @@ class VtkScene:
         if reader.GetOutput().GetNumberOfPoints() != nx * ny * nz:
             fail(f"could not read {nx}x{ny}x{nz} samples from {args.volume}")
 
-#The TF is piecewise linear in the normalised scalar v; VTK's functions are piecewise
-#linear in the stored scalar, so each control point moves to lo + v(hi - lo).VTK
-#keeps one point per position, so a step(two points at one v) is kept as two points
-#a hair apart.
+        # The TF is piecewise linear in the normalised scalar v; VTK's functions are piecewise
+        # linear in the stored scalar, so each control point moves to lo + v (hi - lo). VTK
+        # keeps one point per position, so a step (two points at one v) is kept as two points
+        # a hair apart.
         color = vtk["vtkColorTransferFunction"]()
         color.SetColorSpaceToRGB()
         opacity = vtk["vtkPiecewiseFunction"]()
@@ -148,17 +147,17 @@ class VtkScene:
         prop.SetScalarOpacity(opacity)
         prop.SetInterpolationTypeToLinear()  # trilinear scalar, then the TF: post-classified
         prop.ShadeOff()
-#The contract's alpha is the opacity of a segment one voxel long, d0 = min(s)/m world
-#units, and a segment of length d gets 1 - (1 - a) ^ (d / d0).VTK corrects each
-#sample's opacity by the same power law with d / (unit distance), so the unit
-#distance is d0 and VTK 's picture has the contract' s opacity at any sample distance.
+        # The contract's alpha is the opacity of a segment one voxel long, d0 = min(s)/m world
+        # units, and a segment of length d gets 1 - (1 - a)^(d / d0). VTK corrects each
+        # sample's opacity by the same power law with d / (unit distance), so the unit
+        # distance is d0 and VTK's picture has the contract's opacity at any sample distance.
         prop.SetScalarOpacityUnitDistance(d0)
 
         mapper = vtk["vtkFixedPointVolumeRayCastMapper"]()
         mapper.SetInputConnection(reader.GetOutputPort())
         mapper.SetNumberOfThreads(args.threads)
-#A fixed step(no interactive coarsening) and one ray per pixel, so every frame does
-#the same work; no depth - buffer read for intermixed geometry(there is none).
+        # A fixed step (no interactive coarsening) and one ray per pixel, so every frame does
+        # the same work; no depth-buffer read for intermixed geometry (there is none).
         mapper.AutoAdjustSampleDistancesOff()
         mapper.LockSampleDistanceToInputSpacingOff()
         mapper.SetSampleDistance(args.sample_distance_voxels * d0)
@@ -186,7 +185,7 @@ class VtkScene:
         self.unit_distance = d0
 
     def set_frame(self, frame):
-#The rotation path of tools / bench_support.h : eye distance*(sin a, 0, cos a).
+        # The rotation path of tools/bench_support.h: eye distance * (sin a, 0, cos a).
         a = math.radians(frame * self.args.step_deg)
         camera = self.renderer.GetActiveCamera()
         camera.SetPosition(self.args.distance * math.sin(a), 0.0,
@@ -200,9 +199,9 @@ class VtkScene:
         self.set_frame(frame)
         start = time.perf_counter()
         self.window.Render()
-#Until the GL work(Mesa's llvmpipe threads drawing the image into the window) is
-#done : left running, it overlapped the next renderer's frame and slowed shear-warp
-#at two threads by half(measured), and the image is not shown before it ends.
+        # Until the GL work (Mesa's llvmpipe threads drawing the image into the window) is
+        # done: left running, it overlapped the next renderer's frame and slowed shear-warp
+        # at two threads by half (measured), and the image is not shown before it ends.
         self.window.WaitForCompletion()
         return (time.perf_counter() - start) * 1000.0
 
@@ -221,34 +220,31 @@ class VtkScene:
 
 def import_vtk():
     try:
-        from vtkmodules
-              .vtkCommonCore import vtkMultiThreader,
-                  vtkVersion from
-                      vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction from
-                          vtkmodules.vtkIOImage import vtkImageReader2,
-                  vtkPNGWriter from vtkmodules
-                      .vtkRenderingCore
-                      import(vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                             vtkVolumeProperty, vtkWindowToImageFilter) from vtkmodules
-                      .vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
-#These register the OpenGL window and the ray cast image display helper; without
-#them the mapper has no way to show its image.
-                  import vtkmodules.vtkRenderingOpenGL2 #noqa
-                  : F401 import vtkmodules.vtkRenderingVolumeOpenGL2 #noqa
-                  : F401 except ImportError as e
-                  : fail(f "python cannot import vtk ({e}; Debian: apt-get install python3-vtk9)",
-                         3) classes = (vtkMultiThreader, vtkVersion, vtkPiecewiseFunction,
-                                       vtkImageReader2, vtkPNGWriter, vtkColorTransferFunction,
-                                       vtkRenderer, vtkRenderWindow, vtkVolume, vtkVolumeProperty,
-                                       vtkWindowToImageFilter,
-                                       vtkFixedPointVolumeRayCastMapper) return {c.__name__: c for c in classes
-              }
+        from vtkmodules.vtkCommonCore import vtkMultiThreader, vtkVersion
+        from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+        from vtkmodules.vtkIOImage import vtkImageReader2, vtkPNGWriter
+        from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer,
+                                                 vtkRenderWindow, vtkVolume,
+                                                 vtkVolumeProperty, vtkWindowToImageFilter)
+        from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
+        # These register the OpenGL window and the ray cast image display helper; without
+        # them the mapper has no way to show its image.
+        import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+        import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
+    except ImportError as e:
+        fail(f"python cannot import vtk ({e}; Debian: apt-get install python3-vtk9)", 3)
+    classes = (vtkMultiThreader, vtkVersion, vtkPiecewiseFunction,
+               vtkImageReader2, vtkPNGWriter, vtkColorTransferFunction, vtkRenderer,
+               vtkRenderWindow, vtkVolume, vtkVolumeProperty, vtkWindowToImageFilter,
+               vtkFixedPointVolumeRayCastMapper)
+    return {c.__name__: c for c in classes}
+
 
 def main():
     args = parse_args()
     vtk = import_vtk()
-#The mapper splits its image over a vtkMultiThreader; bound the global default too, so
-#nothing else VTK starts uses more threads than asked for.
+    # The mapper splits its image over a vtkMultiThreader; bound the global default too, so
+    # nothing else VTK starts uses more threads than asked for.
     vtk["vtkMultiThreader"].SetGlobalMaximumNumberOfThreads(args.threads)
     vtk["vtkMultiThreader"].SetGlobalDefaultNumberOfThreads(args.threads)
     scene = VtkScene(args, vtk)
@@ -267,7 +263,7 @@ def main():
         return
     info["ready"] = True
     print(json.dumps(info), flush=True)
-#readline, not iteration : each command must be answered as soon as its line arrives.
+    # readline, not iteration: each command must be answered as soon as its line arrives.
     while True:
         line = sys.stdin.readline()
         if not line:
