@@ -13,6 +13,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "core/error.h"
+
 namespace sw::test {
 
 ScratchDir::ScratchDir() {
@@ -106,6 +108,16 @@ ChildResult runInChild(const std::function<std::string()>& fn, unsigned alarmSec
   ::close(fds[0]);
   ::waitpid(pid, &result.waitStatus, 0);
   return result;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no sw::Error";
+  return {};
 }
 
 }  // namespace sw::test

@@ -30,6 +30,9 @@ void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes);
 std::vector<uint8_t> readBytes(const std::string& path);
 void writeText(const std::string& path, const std::string& text);
 
+// The message of the sw::Error that f throws, or a test failure (and "") if it throws none.
+std::string errorOf(const std::function<void()>& f);
+
 // Runs a shell command line, returns its exit status; stdout and stderr are captured.
 struct CommandResult {
   int status = -1;

@@ -26,6 +26,7 @@
 namespace sw::volume {
 namespace {
 
+using test::errorOf;
 using test::readBytes;
 using test::writeBytes;
 using test::writeText;
@@ -38,17 +39,6 @@ LoadOptions smallBudget() {
   LoadOptions options = quiet();
   options.memoryBudgetBytes = kOneMiB;
   return options;
-}
-
-// The message of the sw::Error that read throws, or a test failure if it throws none.
-std::string errorOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no sw::Error";
-  return {};
 }
 
 std::string nrrdError(const std::string& path, const LoadOptions& options = quiet()) {

@@ -24,21 +24,11 @@
 namespace sw::volume {
 namespace {
 
+using test::errorOf;
 using test::writeBytes;
 using test::writeText;
 using testing::AllOf;
 using testing::HasSubstr;
-
-// The message of the sw::Error that read throws, or a test failure if it throws none.
-std::string errorOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no sw::Error";
-  return {};
-}
 
 struct TypeCase {
   const char* metaType;

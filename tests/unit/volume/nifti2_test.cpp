@@ -21,19 +21,10 @@
 namespace sw::volume {
 namespace {
 
+using test::errorOf;
 using test::writeBytes;
 using testing::AllOf;
 using testing::HasSubstr;
-
-std::string errorOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no sw::Error";
-  return {};
-}
 
 void put(std::vector<uint8_t>& bytes, size_t offset, uint64_t value, int width, bool big) {
   for (int i = 0; i < width; ++i) {

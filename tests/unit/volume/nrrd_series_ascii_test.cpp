@@ -21,20 +21,11 @@
 namespace sw::volume {
 namespace {
 
+using test::errorOf;
 using test::writeBytes;
 using test::writeText;
 using testing::AllOf;
 using testing::HasSubstr;
-
-std::string errorOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no sw::Error";
-  return {};
-}
 
 std::vector<uint8_t> concat(const std::string& text, const std::vector<uint8_t>& b) {
   std::vector<uint8_t> a(text.begin(), text.end());
