@@ -110,6 +110,21 @@ ChildResult runInChild(const std::function<std::string()>& fn, unsigned alarmSec
   return result;
 }
 
+std::string replacedFirst(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+int lineOf(const std::string& text, const std::string& marker) {
+  const size_t at = text.find(marker);
+  EXPECT_NE(at, std::string::npos) << marker;
+  int line = 1;
+  for (size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
+
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();

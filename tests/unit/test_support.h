@@ -30,6 +30,11 @@ void writeBytes(const std::string& path, const std::vector<uint8_t>& bytes);
 std::vector<uint8_t> readBytes(const std::string& path);
 void writeText(const std::string& path, const std::string& text);
 
+// `text` with the first occurrence of `from` replaced by `to`; a test failure if there is none.
+std::string replacedFirst(std::string text, const std::string& from, const std::string& to);
+// The 1-based line of `text` on which `marker` first occurs; a test failure if it does not.
+int lineOf(const std::string& text, const std::string& marker);
+
 // The message of the sw::Error that f throws, or a test failure (and "") if it throws none.
 std::string errorOf(const std::function<void()>& f);
 

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 #include "test_support.h"
@@ -56,19 +57,10 @@ group = 1
 
 // kBase with the first occurrence of `from` replaced by `to` (which must exist).
 std::string edit(const std::string& from, const std::string& to, std::string text = kBase) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return test::replacedFirst(std::move(text), from, to);
 }
 
-int lineOf(const std::string& text, const std::string& marker) {
-  const size_t at = text.find(marker);
-  EXPECT_NE(at, std::string::npos) << marker;
-  int line = 1;
-  for (size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n';
-  return line;
-}
+using test::lineOf;
 
 class DisplayConfigTest : public ::testing::Test {
  protected:

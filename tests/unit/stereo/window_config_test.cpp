@@ -47,20 +47,10 @@ window = "desk"
 )";
 
 std::string edit(const std::string& from, const std::string& to) {
-  std::string text = kBase;
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
+  return test::replacedFirst(kBase, from, to);
 }
 
-int lineOf(const std::string& text, const std::string& marker) {
-  const size_t at = text.find(marker);
-  EXPECT_NE(at, std::string::npos) << marker;
-  int line = 1;
-  for (size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n';
-  return line;
-}
+using test::lineOf;
 
 class WindowConfigTest : public ::testing::Test {
  protected:
