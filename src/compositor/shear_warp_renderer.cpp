@@ -385,7 +385,7 @@ struct ScalarRow {
 
 // The voxel row a few intermediate rows further down this slice will read as its lower
 // corner row, fetched into the cache over the span of this row's runs (neighbouring rows'
-// runs nearly coincide). perf put a third of the SIMD kernel's time behind the load of that
+// runs nearly coincide). perf put a quarter of the SIMD kernel's time behind the load of that
 // row: consecutive slice rows touch a line or two of rows 512 bytes apart, a pattern the
 // hardware prefetchers do not follow (docs/performance.md).
 constexpr int64_t kPrefetchRows = 3;
