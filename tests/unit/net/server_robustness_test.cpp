@@ -187,14 +187,26 @@ TEST(ServerRobustness, AnOversizedIntermediateImageIsAnErrorReplyAndTheSessionGo
 TEST(ServerRobustness, AnAnnouncedVolumeIsNotZeroFilledBeforeItsBytesArrive) {
   // A volume begin announcing 512 MiB, then a volume end with no chunks: the group refuses
   // the short upload, and the announcement alone must not have cost the memory (the volume
-  // is allocated for overwriting, not zero-filled). Oracle: the child's peak memory, bounded
-  // at 200 MB (the test needs a few tens).
+  // is allocated for overwriting, not zero-filled). Oracle: how far the child's peak memory
+  // rises from the moment the session is up, bounded at 200 MB: zero-filling 512 MiB would
+  // lift the peak by at least 512 MiB less the difference between the peak and the memory in
+  // use when the session came up, far more than the bound.
+#if defined(__SANITIZE_THREAD__)
+  // ThreadSanitizer maps shadow memory for every allocation: this announcement alone raised
+  // the peak by 263 MB under the tsan preset, so there the number measures the tool. The ci
+  // and asan runs check the bound.
+  GTEST_SKIP() << "peak memory under ThreadSanitizer measures its shadow memory";
+#endif
   const test::ChildResult child = test::runInChild(
       [] {
         std::FILE* log = std::tmpfile();
         std::string told = "nothing";
+        long peakBefore = 0;
         {
           test::LocalSession session(1, test::LocalSession::Client::kRawSocket, log);
+          struct rusage before {};
+          ::getrusage(RUSAGE_SELF, &before);
+          peakBefore = before.ru_maxrss;
           const uint64_t bytes = uint64_t{1024} * 1024 * 512;
           const VolumeBegin begin{
               false, "big.raw", volume::SampleType::kUint8, {1024, 1024, 512}, glm::dvec3(1.0),
@@ -210,7 +222,7 @@ TEST(ServerRobustness, AnAnnouncedVolumeIsNotZeroFilledBeforeItsBytesArrive) {
         std::fclose(log);
         struct rusage usage {};
         ::getrusage(RUSAGE_SELF, &usage);
-        return std::to_string(usage.ru_maxrss) + "|" + told;
+        return std::to_string(usage.ru_maxrss - peakBefore) + "|" + told;
       },
       60);
   ASSERT_TRUE(child.exited()) << child.output;
