@@ -1,6 +1,7 @@
 #include "compositor/classified_volume.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,8 @@ TfTable::TfTable(const volume::TransferFunction& tf, int tableSize)
       opaquePrefix(static_cast<size_t>(tableSize) + 2),
       size(tableSize) {
   SW_CHECK(tableSize >= 2 && tableSize <= kFullTableSize);
+  static std::atomic<uint64_t> tablesMade{0};
+  generation = ++tablesMade;
   for (int i = 0; i < size; ++i) {
     const glm::dvec4 c = tf.evaluate(static_cast<double>(i) / (size - 1));
     entries[static_cast<size_t>(i)] = {static_cast<float>(c.r), static_cast<float>(c.g),

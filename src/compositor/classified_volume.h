@@ -57,6 +57,9 @@ struct TfTable {
   bool oneHue = true;
   glm::vec3 tint{1.0f};
   int hueChannel = 0;
+  // Unique to this table among every table the process makes (never 0): what a cache of
+  // values derived from the table is keyed on, since a new table may reuse an old address.
+  uint64_t generation = 0;
   TfTable(const volume::TransferFunction& tf, int size);
   uint16_t nanIndex() const { return static_cast<uint16_t>(size); }
   // Entry of a normalised value v: round(clamp(v, 0, 1) (size - 1)); NaN -> nanIndex().

@@ -1,6 +1,7 @@
 #include "compositor/shear_warp_renderer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -32,7 +33,13 @@ struct RowScratch {
   std::vector<float> rayDelta, rayExponent;
   std::vector<int> nextOpen;
   std::vector<double> columnTerm;
+  // The shade table and what it was built for (opacity_tables.h): a frame's row blocks on
+  // one thread share it, so it is built once per thread and view, not once per block.
   std::vector<ShadeEntry> shades;
+  uint64_t shadeGeneration = 0;  // TfTable::generation; 0: none built
+  int32_t shadeOffset = -1;
+  uint32_t shadeDeltaBits = 0;
+  int shadeHue = -1;
   void reserve(size_t pixels, size_t links, size_t columns) {
     if (rayBin.size() < pixels) {
       rayBin.resize(pixels);
@@ -170,6 +177,23 @@ class RayBinCache {
   int32_t mOffset = -1;
   float mCentre = 1.0f;
 };
+
+// The shade table of `table` for rays of bin offset `offset` and offset `delta`, from
+// `scratch` where it was built for exactly these, else built there now.
+const ShadeEntry* shadeTableFor(const TfTable& table, int hue, const OpacityEntry* bins,
+                                int32_t offset, float delta, RowScratch& scratch) {
+  const uint32_t deltaBits = std::bit_cast<uint32_t>(delta);
+  const bool built = scratch.shadeGeneration == table.generation && scratch.shadeOffset == offset &&
+                     scratch.shadeDeltaBits == deltaBits && scratch.shadeHue == hue;
+  if (!built) {
+    buildShadeTable(table, hue, bins + offset, delta, scratch.shades);
+    scratch.shadeGeneration = table.generation;
+    scratch.shadeOffset = offset;
+    scratch.shadeDeltaBits = deltaBits;
+    scratch.shadeHue = hue;
+  }
+  return scratch.shades.data();
+}
 
 // Fills the ray tables of rows [first, first + rows) in `scratch`, which is kept per thread
 // across calls: every element is written here before it is read, so growing the vectors is
@@ -511,11 +535,9 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   setup.hue = setup.luminance ? mTable->hueChannel : 0;
   setup.shades = nullptr;
   if (rays.uniform && rows > 0 && f.imageWidth > 0 && rays.rayBin[0] >= 0 &&
-      (setup.luminance || setup.grey)) {
-    buildShadeTable(*mTable, setup.hue, setup.bins + rays.rayBin[0], rays.rayDelta[0],
-                    scratch.shades);
-    setup.shades = scratch.shades.data();
-  }
+      (setup.luminance || setup.grey))
+    setup.shades =
+        shadeTableFor(*mTable, setup.hue, setup.bins, rays.rayBin[0], rays.rayDelta[0], scratch);
   int64_t runsRead = 0;
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
   // the whole row range. Every pixel still meets its slices front to back, in the same

@@ -21,7 +21,8 @@ set(SW_THREADED_UNIT_TESTS
     server_robustness_test   # the same, against misbehaving peers
     session_token_file_test  # a reader refusing a FIFO on another thread
     framing_memory_test      # a sender thread feeding a large message
-    frame_sync_test)         # pipes::FrameSync's workers, each pipe with a LocalGroup
+    frame_sync_test          # pipes::FrameSync's workers, each pipe with a LocalGroup
+    shade_table_test)        # a fresh renderer on its own thread as the oracle
 
 add_library(sw_test_support STATIC test_support.cpp)
 target_include_directories(sw_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
