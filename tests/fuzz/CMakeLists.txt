@@ -52,5 +52,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fuzz_targets.txt "${SW_FUZZ_TARGET_LIST}"
 # Writes the generated seeds of tests/fuzz/corpus (docs/fuzzing.md); not run by any test.
 add_executable(sw-fuzz-seeds seed_corpus.cpp)
 target_link_libraries(sw-fuzz-seeds PRIVATE sw_net sw_volume ZLIB::ZLIB)
+# The frame reply the protocol unit tests also start from (tests/unit/net/sample_frame_reply.h).
+target_include_directories(sw-fuzz-seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 sw_set_warnings(sw-fuzz-seeds)
 add_dependencies(sw_fuzz_targets sw-fuzz-seeds)

@@ -22,6 +22,7 @@
 #include "net/framing.h"
 #include "net/protocol.h"
 #include "net/wire.h"
+#include "unit/net/sample_frame_reply.h"
 #include "volume/formats.h"
 
 namespace {
@@ -170,32 +171,6 @@ void rawSeeds() {
   writeSeed("raw_reader_fuzz", "float32-2x2x1", f32);
 }
 
-swn::FrameReply sampleReply(swc::PixelLayout layout, swn::Codec codec) {
-  swn::FrameReply reply;
-  reply.frameId = 9;
-  swc::Factorization f;
-  f.imageWidth = 6;
-  f.imageHeight = 4;
-  f.shearI = 0.25;
-  f.screenFromIntermediate = glm::dmat3(2.0);
-  reply.plan.parts = {f};
-  reply.plan.single = true;
-  reply.plan.partOfPyramid = {0, -1, -1, -1, -1, -1};
-  reply.codec = codec;
-  reply.layout = layout;
-  swc::IntermediateImage image(6, 4, layout);
-  image.rowData(2)[3 * swc::channelsOf(layout)] = 0.5f;
-  image.rowData(2)[3 * swc::channelsOf(layout) + 1] = 0.75f;
-  swn::EncodedPart part{6, 4, {1, 1, 5, 3}, {}};
-  part.segments.push_back(encodeRegion(image, {1, 1, 5, 3}, codec, swn::PixelFormat::kFloat32));
-  reply.parts = {part};
-  swc::RankReport report;
-  report.rows = 4;
-  report.compositeMs = 1.5;
-  reply.reports = {report};
-  return reply;
-}
-
 // Every decodable message of the protocol, the way protocol_decode_fuzz.cpp numbers them.
 std::vector<std::pair<std::string, Bytes>> sampleMessages() {
   swn::Hello hello{std::string(32, 'a'), swn::Role::kCompositor, 1, 2, 2, "node1"};
@@ -225,9 +200,9 @@ std::vector<std::pair<std::string, Bytes>> sampleMessages() {
           {"volume-ready", swn::encodeVolumeReady(ready)},
           {"parameters", swn::encodeParameters(parameters)},
           {"frame-request", swn::encodeFrameRequest(request)},
-          {"frame-reply",
-           swn::encodeFrameReply(sampleReply(swc::PixelLayout::kRgba, swn::Codec::kRleWindow))},
-          {"frame-reply-reused", swn::encodeFrameReply(sampleReply(
+          {"frame-reply", swn::encodeFrameReply(swn::sampleFrameReply(swc::PixelLayout::kRgba,
+                                                                      swn::Codec::kRleWindow))},
+          {"frame-reply-reused", swn::encodeFrameReply(swn::sampleFrameReply(
                                      swc::PixelLayout::kLuminanceAlpha, swn::Codec::kZstdWindow))}};
 }
 

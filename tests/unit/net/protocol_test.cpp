@@ -12,6 +12,7 @@
 #include "compositor/camera_matrices.h"
 #include "core/error.h"
 #include "net/compositor_client.h"
+#include "net/sample_frame_reply.h"
 
 namespace sw::net {
 namespace {
@@ -160,41 +161,8 @@ TEST(Protocol, VolumeBeginChecksSizes) {
             std::string::npos);
 }
 
-FrameReply sampleReply(swc::PixelLayout layout = swc::PixelLayout::kRgba) {
-  FrameReply reply;
-  reply.frameId = 9;
-  swc::Factorization f;
-  f.imageWidth = 6;
-  f.imageHeight = 4;
-  f.shearI = 0.25;
-  f.screenFromIntermediate = glm::dmat3(2.0);
-  reply.plan.parts = {f};
-  reply.plan.single = true;
-  reply.plan.partOfPyramid = {0, -1, -1, -1, -1, -1};
-  reply.codec = Codec::kRaw;
-  reply.layout = layout;
-  EncodedPart part{6, 4, {1, 1, 5, 3}, {}};
-  swc::IntermediateImage image(6, 4, layout);
-  if (layout == swc::PixelLayout::kRgba) {
-    image.row(2)[3] = glm::vec4(0.5f, 0.25f, 0.125f, 0.75f);
-  } else {
-    reply.tint = {1.0f, 0.625f, 0.0f};
-    image.setTint(reply.tint);
-    image.rowData(2)[3 * 2] = 0.5f;
-    image.rowData(2)[3 * 2 + 1] = 0.75f;
-  }
-  part.segments.push_back(encodeRegion(image, {1, 1, 5, 3}, Codec::kRaw, PixelFormat::kFloat32));
-  reply.parts = {part};
-  swc::RankReport report;
-  report.rows = 4;
-  report.compositeMs = 1.5;
-  reply.reports = {report};
-  reply.groupMs = 3.0;
-  return reply;
-}
-
 TEST(Protocol, FrameReplyRoundTripAndBounds) {
-  const FrameReply reply = sampleReply();
+  const FrameReply reply = sampleFrameReply();
   const std::vector<uint8_t> bytes = encodeFrameReply(reply);
   const FrameReply back = decodeFrameReply(bytes);
   EXPECT_EQ(back.frameId, 9u);
@@ -235,7 +203,7 @@ TEST(Protocol, LuminanceAlphaReplyRoundTripsWithItsTint) {
   // Oracle: the reply as encoded; its segments come back marked with the reply's layout
   // (EncodedSegment::layout is not on the wire), and the byte limit is the layout's: a raw
   // 4x2 luminance-alpha window holds 8 x 8 = 64 bytes.
-  const FrameReply reply = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  const FrameReply reply = sampleFrameReply(swc::PixelLayout::kLuminanceAlpha);
   ASSERT_EQ(reply.parts[0].segments[0].bytes.size(), 64u);
   const std::vector<uint8_t> bytes = encodeFrameReply(reply);
   const FrameReply back = decodeFrameReply(bytes);
@@ -249,7 +217,7 @@ TEST(Protocol, LuminanceAlphaReplyRoundTripsWithItsTint) {
                            [](const std::vector<uint8_t>& b) { return decodeFrameReply(b); });
   // An RGBA reply decodes with RGBA segments and a white tint, into a reused reply too.
   FrameReply reused = back;
-  decodeFrameReply(encodeFrameReply(sampleReply()), reused);
+  decodeFrameReply(encodeFrameReply(sampleFrameReply()), reused);
   EXPECT_EQ(reused.layout, swc::PixelLayout::kRgba);
   EXPECT_EQ(reused.tint, glm::vec3(1.0f));
   EXPECT_EQ(reused.parts[0].segments[0].layout, swc::PixelLayout::kRgba);
@@ -265,7 +233,7 @@ TEST(Protocol, LuminanceAlphaReplyRoundTripsWithItsTint) {
 TEST(Protocol, FrameReplyRefusesBadLayoutOrTint) {
   // Oracle: the layout byte must name a PixelLayout; each tint channel must be finite and in
   // [0, 1]; the error names the field.
-  FrameReply badLayout = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  FrameReply badLayout = sampleFrameReply(swc::PixelLayout::kLuminanceAlpha);
   badLayout.layout = static_cast<swc::PixelLayout>(2);
   EXPECT_NE(messageOf([&] {
               decodeFrameReply(encodeFrameReply(badLayout));
@@ -279,14 +247,14 @@ TEST(Protocol, FrameReplyRefusesBadLayoutOrTint) {
   for (const glm::vec3 tint : {glm::vec3(1.5f, 0.0f, 0.0f), glm::vec3(0.0f, -0.25f, 1.0f),
                                glm::vec3(1.0f, 1.0f, 1.0001f), glm::vec3(NAN, 1.0f, 1.0f),
                                glm::vec3(1.0f, INFINITY, 1.0f), glm::vec3(0.5f, 0.5f, -INFINITY)}) {
-    FrameReply bad = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+    FrameReply bad = sampleFrameReply(swc::PixelLayout::kLuminanceAlpha);
     bad.tint = tint;
     const std::string message = messageOf([&] { decodeFrameReply(encodeFrameReply(bad)); });
     EXPECT_NE(message.find("frame reply"), std::string::npos) << message;
     EXPECT_NE(message.find("tint"), std::string::npos)
         << tint.x << " " << tint.y << " " << tint.z << ": " << message;
   }
-  FrameReply edges = sampleReply(swc::PixelLayout::kLuminanceAlpha);
+  FrameReply edges = sampleFrameReply(swc::PixelLayout::kLuminanceAlpha);
   edges.tint = {0.0f, 1.0f, 0.0f};
   EXPECT_EQ(decodeFrameReply(encodeFrameReply(edges)).tint, edges.tint);
 }
@@ -307,7 +275,7 @@ TEST(Protocol, DecodedImagesTakeTheReplysLayoutAndTint) {
     return image;
   };
   const auto replyOf = [](const swc::IntermediateImage& image, Codec codec) {
-    FrameReply reply = sampleReply(image.layout());
+    FrameReply reply = sampleFrameReply(image.layout());
     reply.codec = codec;
     reply.tint = image.layout() == swc::PixelLayout::kRgba ? glm::vec3(1.0f) : image.tint();
     reply.parts[0].region = {0, 0, 6, 4};
