@@ -1,11 +1,15 @@
 #include "compositor/screen_warp.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "core/check.h"
@@ -105,6 +109,117 @@ inline void filterPixel(const float* __restrict c00, const float* __restrict c10
     for (int c = 0; c < 4; ++c) out[c] = empty[c];
 }
 
+// filterPixel<2> for four pixels whose texels all lie in the image, one pixel per SSE2 lane:
+// each pixel's upper and lower texel pairs, (l, a, l, a), are one 16-byte load each,
+// transposed so that a register holds one texel channel of the four pixels. Each lane then
+// performs filterPixel<2>'s float operations in its order (no FMA in the SSE2 baseline, no
+// reassociation), so a pixel is bit-identical whichever of the two computes it, and a grey
+// image still warps to the bits of its RGBA form (docs/performance.md, "The warp in float").
+// The scalar form took 40-odd instructions a pixel, a sixth of a one-thread frame in `perf`.
+class LuminanceQuad {
+ public:
+  using Texels = std::pair<const float*, const float*>;  // upper and lower (l, a, l, a)
+
+  LuminanceQuad(const glm::vec3& tint, const glm::vec4& empty) {
+    for (int c = 0; c < 3; ++c) mTint[c] = _mm_set1_ps(tint[c]);
+    for (int c = 0; c < 4; ++c) mEmpty[c] = _mm_set1_ps(empty[c]);
+  }
+
+  void filter(const std::array<Texels, 4>& texels, const float* tx, const float* ty,
+              float* out) const {
+    __m128 upper[4], lower[4];  // after the transposes: l0, a0, l1, a1 of four pixels
+    for (int p = 0; p < 4; ++p) {
+      upper[p] = _mm_loadu_ps(texels[p].first);
+      lower[p] = _mm_loadu_ps(texels[p].second);
+    }
+    _MM_TRANSPOSE4_PS(upper[0], upper[1], upper[2], upper[3]);
+    _MM_TRANSPOSE4_PS(lower[0], lower[1], lower[2], lower[3]);
+    const __m128 wx = _mm_load_ps(tx), wy = _mm_load_ps(ty);
+    __m128 s[2];
+    for (int c = 0; c < 2; ++c) {
+      const __m128 up = lerp(upper[c], upper[c + 2], wx);
+      const __m128 low = lerp(lower[c], lower[c + 2], wx);
+      s[c] = lerp(up, low, wy);
+    }
+    const __m128 transmitted = _mm_sub_ps(_mm_set1_ps(1.0f), s[1]);
+    const __m128 keep = _mm_cmpgt_ps(s[1], _mm_setzero_ps());
+    __m128 rgba[4];
+    for (int c = 0; c < 4; ++c) {
+      const __m128 value = c < 3 ? _mm_mul_ps(mTint[c], s[0]) : s[1];
+      const __m128 composited = _mm_add_ps(value, _mm_mul_ps(transmitted, mEmpty[c]));
+      rgba[c] = _mm_or_ps(_mm_and_ps(keep, composited), _mm_andnot_ps(keep, mEmpty[c]));
+    }
+    _MM_TRANSPOSE4_PS(rgba[0], rgba[1], rgba[2], rgba[3]);
+    for (int p = 0; p < 4; ++p) _mm_storeu_ps(out + 4 * p, rgba[p]);
+  }
+
+ private:
+  // a + t (b - a), filterPixel's lerp.
+  static __m128 lerp(__m128 a, __m128 b, __m128 t) {
+    return _mm_add_ps(a, _mm_mul_ps(t, _mm_sub_ps(b, a)));
+  }
+  __m128 mTint[3], mEmpty[4];
+};
+
+// One anchor block's pixels as warpRun's first loop leaves them: pixel k samples cell
+// (x0 + cellX[k], y0 + cellY[k]) with weights (weightX[k], weightY[k]) if inside[k].
+struct AnchorCells {
+  int x0 = 0, y0 = 0;
+  alignas(16) float weightX[kAnchorPixels], weightY[kAnchorPixels];
+  alignas(16) int32_t cellX[kAnchorPixels], cellY[kAnchorPixels], inside[kAnchorPixels];
+};
+
+// The bilinear filter of the n pixels of one anchor block, given their cells (warpRun's first
+// loop), into out[0, n).
+template <int kChannels>
+void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n,
+                 const glm::vec4& empty, glm::vec4* out) {
+  const glm::vec3 tint = image.tint();
+  const unsigned lastCellX = static_cast<unsigned>(image.width() - 1);
+  const unsigned lastCellY = static_cast<unsigned>(image.height() - 1);
+  const int x0 = cells.x0, y0 = cells.y0;
+  const int32_t *cellX = cells.cellX, *cellY = cells.cellY, *inside = cells.inside;
+  const float *weightX = cells.weightX, *weightY = cells.weightY;
+  float edge[4 * kChannels];
+  // Texels (cx, cy), (cx + 1, cy) at top[0], top[1] and (cx, cy + 1), (cx + 1, cy + 1)
+  // at bottom[0], bottom[1]: in the image when 0 <= cx < w - 1 and 0 <= cy < h - 1.
+  const auto interior = [&](int k) {
+    return inside[k] && static_cast<unsigned>(x0 + cellX[k]) < lastCellX &&
+           static_cast<unsigned>(y0 + cellY[k]) < lastCellY;
+  };
+  const auto texelsAt = [&](int k) {
+    const int cx = x0 + cellX[k], cy = y0 + cellY[k];
+    return std::pair(image.rowData(cy) + static_cast<size_t>(cx) * kChannels,
+                     image.rowData(cy + 1) + static_cast<size_t>(cx) * kChannels);
+  };
+  const auto onePixel = [&](int k) {
+    if (!inside[k]) {
+      out[k] = empty;
+      return;
+    }
+    const float *top = edge, *bottom = edge + 2 * kChannels;
+    if (interior(k))
+      std::tie(top, bottom) = texelsAt(k);
+    else
+      edgeTexels<kChannels>(image, x0 + cellX[k], y0 + cellY[k], edge);
+    filterPixel<kChannels>(top, top + kChannels, bottom, bottom + kChannels, weightX[k], weightY[k],
+                           glm::value_ptr(empty), glm::value_ptr(tint), glm::value_ptr(out[k]));
+  };
+  int k = 0;
+  if constexpr (kChannels == 2) {
+    const LuminanceQuad quad(tint, empty);
+    for (; k + 4 <= n; k += 4) {
+      if (!(interior(k) && interior(k + 1) && interior(k + 2) && interior(k + 3))) {
+        for (int q = k; q < k + 4; ++q) onePixel(q);
+        continue;
+      }
+      quad.filter({texelsAt(k), texelsAt(k + 1), texelsAt(k + 2), texelsAt(k + 3)}, weightX + k,
+                  weightY + k, glm::value_ptr(out[k]));
+    }
+  }
+  for (; k < n; ++k) onePixel(k);
+}
+
 // How many pixels, at most `limit`, share the anchor h (position (ua, va)): the block is
 // halved until its last pixel lies within kMaxOffsetPx of the anchor's position and its h.z
 // within [kMinDepthRatio, kMaxDepthRatio] of the anchor's, the bounds of the error derivation.
@@ -134,7 +249,9 @@ inline void filterPixel(const float* __restrict c00, const float* __restrict c10
 // build gets eight per AVX2 register from the same source, with FMA contraction, which only
 // removes roundings the bound counts). The second loop gathers four RGBA texels per pixel,
 // which SSE2 cannot do across pixels (no gather); there each texel is one SSE2 register and
-// the lerps and the compositing are four channels wide (filterPixel). Every pixel goes
+// the lerps and the compositing are four channels wide (filterPixel); a two-channel
+// (luminance-alpha) texel would fill half a register, so there four interior pixels share
+// the registers instead, one per lane (LuminanceQuad, filterBlock). Every pixel goes
 // through the same float operations in the same order whether the vector body or the scalar
 // tail of a loop handles it (no -ffast-math), so a pixel does not depend on where its row,
 // run or block starts.
@@ -143,15 +260,13 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
              const glm::vec3& background) {
   const glm::dmat3& m = part.intermediateFromScreen;
   const IntermediateImage& image = *part.image;
-  const glm::vec3 tint = image.tint();
   const glm::dvec3 rowOrigin = m[1] * y + m[2];  // h at x = 0
   const glm::dvec3 step = m[0];                  // dh / dx
   const glm::vec4 empty(background, 0.0f);
-  float edge[4 * kChannels];
-  const unsigned lastCellX = static_cast<unsigned>(image.width() - 1);
-  const unsigned lastCellY = static_cast<unsigned>(image.height() - 1);
-  alignas(16) float weightX[kAnchorPixels], weightY[kAnchorPixels];
-  alignas(16) int32_t cellX[kAnchorPixels], cellY[kAnchorPixels], inside[kAnchorPixels];
+  AnchorCells cells;
+  float* weightX = cells.weightX;
+  float* weightY = cells.weightY;
+  int32_t *cellX = cells.cellX, *cellY = cells.cellY, *inside = cells.inside;
   int px = begin;
   while (px < end) {
     const glm::dvec3 h = rowOrigin + step * (px + 0.5);
@@ -166,7 +281,8 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
     const int n = anchorBlock(h, step, ua, va, std::min(kAnchorPixels, end - px));
     const double gxa = ua - 0.5, gya = va - 0.5;
     const double baseX = std::floor(gxa), baseY = std::floor(gya);
-    const int x0 = static_cast<int>(baseX), y0 = static_cast<int>(baseY);
+    const int x0 = cells.x0 = static_cast<int>(baseX);
+    const int y0 = cells.y0 = static_cast<int>(baseY);
     const float fu = static_cast<float>(gxa - baseX), fv = static_cast<float>(gya - baseY);
     const float c = static_cast<float>(step.z / h.z);
     const float ex = static_cast<float>((step.x - ua * step.z) / h.z);
@@ -190,26 +306,7 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
       weightY[k] = gy - static_cast<float>(fy);
       inside[k] = (gx > loX) & (gx < hiX) & (gy > loY) & (gy < hiY);
     }
-    glm::vec4* out = row + px;
-    for (int k = 0; k < n; ++k) {
-      if (!inside[k]) {
-        out[k] = empty;
-        continue;
-      }
-      // Texels (cx, cy), (cx + 1, cy) at top[0], top[1] and (cx, cy + 1), (cx + 1, cy + 1)
-      // at bottom[0], bottom[1]: in the image when 0 <= cx < w - 1 and 0 <= cy < h - 1.
-      const int cx = x0 + cellX[k], cy = y0 + cellY[k];
-      const float *top = edge, *bottom = edge + 2 * kChannels;
-      if (static_cast<unsigned>(cx) < lastCellX && static_cast<unsigned>(cy) < lastCellY) {
-        top = image.rowData(cy) + static_cast<size_t>(cx) * kChannels;
-        bottom = image.rowData(cy + 1) + static_cast<size_t>(cx) * kChannels;
-      } else {
-        edgeTexels<kChannels>(image, cx, cy, edge);
-      }
-      filterPixel<kChannels>(top, top + kChannels, bottom, bottom + kChannels, weightX[k],
-                             weightY[k], glm::value_ptr(empty), glm::value_ptr(tint),
-                             glm::value_ptr(out[k]));
-    }
+    filterBlock<kChannels>(image, cells, n, empty, row + px);
     px += n;
   }
 }
