@@ -18,6 +18,7 @@ void ThreadPool::resize(int threads) {
   if (wanted == this->threads()) return;
   stopWorkers();
   mStop = false;
+  mShares.assign(static_cast<size_t>(wanted), Share{});
   for (int w = 1; w < wanted; ++w) mWorkers.emplace_back([this, w] { workerLoop(w); });
 }
 
@@ -35,12 +36,27 @@ void ThreadPool::stopWorkers() {
 // handed out under the mutex: a task is a block of rows (tens of microseconds at least), so
 // one lock per task costs nothing measurable.
 void ThreadPool::drain(std::unique_lock<std::mutex>& lock, int worker) {
-  while (mNext < mTasks) {
-    const size_t task = mNext++;
+  for (;;) {
+    const size_t task = takeTask(static_cast<size_t>(worker));
+    if (task == mTasks) return;
     lock.unlock();
     (*mFn)(task, worker);
     lock.lock();
   }
+}
+
+// The next task of the worker's own share, else the last one of the share with the most
+// left (its owner works from the other end), else mTasks. Under mMutex.
+size_t ThreadPool::takeTask(size_t worker) {
+  Share& own = mShares[worker];
+  if (own.next < own.end) return own.next++;
+  Share* richest = nullptr;
+  for (Share& share : mShares)
+    if (share.end > share.next &&
+        (richest == nullptr || share.end - share.next > richest->end - richest->next))
+      richest = &share;
+  if (richest == nullptr) return mTasks;
+  return --richest->end;
 }
 
 template <typename Done>
@@ -66,7 +82,9 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int wor
     const std::lock_guard lock(mMutex);
     mFn = &fn;
     mTasks = tasks;
-    mNext = 0;
+    const size_t workers = mShares.size();
+    for (size_t w = 0; w < workers; ++w)
+      mShares[w] = {tasks * w / workers, tasks * (w + 1) / workers};
     mBusy = 1;  // the caller
     ++mGeneration;
   }
@@ -75,7 +93,7 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int wor
   drain(lock, 0);
   --mBusy;
   // Every task has been handed out; wait for the workers still finishing theirs. A worker
-  // that wakes after this point sees mNext == mTasks and does nothing.
+  // that wakes after this point finds every share empty and does nothing.
   if (mBusy != 0) {
     lock.unlock();
     spinUntil([this] { return mBusy.load(std::memory_order_acquire) == 0; });
@@ -101,7 +119,6 @@ void ThreadPool::workerLoop(int worker) {
     mWake.wait(lock, [&] { return mStop || mGeneration != seen; });
     if (mStop) return;
     seen = mGeneration;
-    if (mNext >= mTasks) continue;  // this run is already fully handed out
     ++mBusy;
     drain(lock, worker);
     if (--mBusy == 0) mDone.notify_all();

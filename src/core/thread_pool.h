@@ -10,8 +10,13 @@
 // wake-ups were 5 % of a two-thread frame. The caller waits for the last task the same way.
 //
 // run(tasks, fn) calls fn(task, worker) for every task in [0, tasks), spread over the
-// calling thread (worker 0) and the pool's threads (workers 1 .. threads - 1); tasks are
-// taken in increasing order from a shared counter, and run() returns when all are done.
+// calling thread (worker 0) and the pool's threads (workers 1 .. threads - 1), and returns
+// when all are done. Worker w owns the w-th contiguous share of the tasks and takes its own
+// in increasing order; a worker whose share is done takes the last task left of the share
+// with the most left. A frame's row blocks therefore land on the same thread frame after
+// frame (while the load stays balanced), so the rows it writes (intermediate and screen) are
+// still in that core's cache; with one shared counter they moved between the cores each
+// frame.
 // fn must not throw (the per-frame path does not throw, docs/architecture.md, "Errors"); the pool
 // is not re-entrant: fn must not call run() on the same pool.
 
@@ -56,12 +61,18 @@ class ThreadPool {
   void drain(std::unique_lock<std::mutex>& lock, int worker);
   void stopWorkers();
 
+  // Tasks [next, end) of a worker's share not yet handed out.
+  struct Share {
+    size_t next = 0, end = 0;
+  };
+  size_t takeTask(size_t worker);
+
   std::vector<std::thread> mWorkers;
   std::mutex mMutex;
   std::condition_variable mWake, mDone;
   const std::function<void(size_t, int)>* mFn = nullptr;
   size_t mTasks = 0;
-  size_t mNext = 0;  // next task to hand out (under mMutex)
+  std::vector<Share> mShares;  // one per worker (under mMutex)
   // Written under mMutex; atomic so that spinning threads can poll them without it.
   std::atomic<int> mBusy = 0;             // workers inside the current run's task loop
   std::atomic<uint64_t> mGeneration = 0;  // bumped for every run(), so each worker joins once

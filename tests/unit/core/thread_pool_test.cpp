@@ -1,5 +1,6 @@
 // The persistent thread pool: every task runs exactly once per run, on a worker id in range,
-// run after run with the same threads (no thread per frame), and tasks really run at the same
+// run after run with the same threads (no thread per frame), each worker starting on its own
+// share of the tasks, and tasks really run at the same
 // time (two tasks that wait for each other finish only if two workers hold them at once; the
 // wait has a timeout, so a serial pool fails instead of hanging).
 
@@ -62,6 +63,36 @@ TEST(ThreadPool, TasksRunConcurrently) {
     if (cv.wait_for(lock, std::chrono::seconds(10), [&] { return arrived == 2; })) ++met;
   });
   EXPECT_EQ(met.load(), 2);
+}
+
+// Each worker starts on its own contiguous share (the caller on [0, 32), the pool thread on
+// [32, 64)), and a worker with nothing left takes from the end of the fullest share: the
+// caller holds task 0 until the pool thread has started a task (10 s timeout), so the pool
+// thread's first task shows which rule handed it out (a shared counter gives task 1).
+TEST(ThreadPool, WorkersStartOnTheirOwnShareAndStealFromTheEnd) {
+  ThreadPool pool(2);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<std::vector<size_t>> taken(2);
+  pool.run(64, [&](size_t task, int worker) {
+    std::unique_lock lock(mutex);
+    taken[static_cast<size_t>(worker)].push_back(task);
+    cv.notify_all();
+    if (task == 0) cv.wait_for(lock, std::chrono::seconds(10), [&] { return !taken[1].empty(); });
+  });
+  ASSERT_FALSE(taken[1].empty());
+  EXPECT_EQ(taken[1].front(), 32u);
+  EXPECT_EQ(taken[0].front(), 0u);
+  std::set<size_t> all;
+  for (const auto& list : taken) all.insert(list.begin(), list.end());
+  EXPECT_EQ(all.size(), 64u);
+  // Taken from its own share in increasing order, then (if at all) stolen from the end of
+  // the other: the stolen tasks come in decreasing order.
+  for (const auto& list : taken) {
+    size_t own = 1;
+    while (own < list.size() && list[own] == list[own - 1] + 1) ++own;
+    for (size_t i = own + 1; i < list.size(); ++i) EXPECT_LT(list[i], list[i - 1]);
+  }
 }
 
 TEST(ThreadPool, ResizeAndZeroMeanHardware) {
