@@ -1,6 +1,7 @@
 #include "compositor/classified_volume.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -105,7 +106,122 @@ void permute(const volume::Volume& volume, const TfTable& table, int axis,
 
 }  // namespace
 
-ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& table, int axis)
+namespace {
+
+// Index range of cells, over the corners that are not NaN; lo > hi: none.
+struct CellRange {
+  uint16_t lo = UINT16_MAX, hi = 0;
+  bool nan = false;
+  void add(uint16_t v, uint16_t nanIndex) {
+    if (v == nanIndex) {
+      nan = true;
+      return;
+    }
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  void add(const CellRange& o) {
+    lo = std::min(lo, o.lo);
+    hi = std::max(hi, o.hi);
+  }
+};
+
+// Each cell's range becomes the union over the cells within ri along i and rj along j: a
+// running union along rows, then along columns (radius r costs 2 r + 1 unions a cell).
+void dilate(std::vector<CellRange>& cells, int64_t width, int64_t height, int64_t ri, int64_t rj) {
+  std::vector<CellRange> pass(cells.size());
+  for (int64_t j = 0; j < height; ++j)
+    for (int64_t i = 0; i < width; ++i) {
+      CellRange& out = pass[static_cast<size_t>(j * width + i)];
+      out = CellRange{};
+      for (int64_t d = std::max<int64_t>(0, i - ri); d <= std::min(width - 1, i + ri); ++d)
+        out.add(cells[static_cast<size_t>(j * width + d)]);
+    }
+  for (int64_t j = 0; j < height; ++j)
+    for (int64_t i = 0; i < width; ++i) {
+      CellRange& out = cells[static_cast<size_t>(j * width + i)];
+      out = CellRange{};
+      for (int64_t d = std::max<int64_t>(0, j - rj); d <= std::min(height - 1, j + rj); ++d)
+        out.add(pass[static_cast<size_t>(d * width + i)]);
+    }
+}
+
+// The cell ranges of a classified volume's slices, each slice's computed once while the
+// runs are built slice after slice (the slab criterion reads three neighbouring slices).
+class SliceRanges {
+ public:
+  SliceRanges(const ClassifiedVolume& volume, uint16_t nanIndex, const glm::dvec3& spacing,
+              RunCriterion criterion)
+      : mVolume(volume),
+        mCriterion(criterion),
+        mNanIndex(nanIndex),
+        mCellsI(std::max<int64_t>(1, volume.ni() - 1)),
+        mCellRows(std::max<int64_t>(1, volume.nj() - 1)) {
+    // Between slice k and a neighbour a ray inside its pyramid moves at most s_k / s_i voxels
+    // along i (its physical slope is at most 1) and s_k / s_j along j, so its samples there
+    // lie in the cells within those radii of its cell.
+    const int axis = volume.axis();
+    mRadiusI = static_cast<int64_t>(std::ceil(spacing[axis] / spacing[(axis + 1) % 3]));
+    mRadiusJ = static_cast<int64_t>(std::ceil(spacing[axis] / spacing[(axis + 2) % 3]));
+  }
+
+  // One flag per cell of slice k, rows after rows (RunCriterion).
+  void visibleCells(const TfTable& table, int64_t k, std::vector<uint8_t>& visible) {
+    // Slab criterion: this slice and both neighbours, within the radii; their NaN corners do
+    // not hide this cell (such samples count as outside the volume, transparent).
+    std::array<const std::vector<CellRange>*, 3> widen{};
+    if (mCriterion == RunCriterion::kSlab)
+      for (int64_t n = 0; n < 3; ++n)
+        if (k - 1 + n >= 0 && k - 1 + n < mVolume.nk())
+          widen[static_cast<size_t>(n)] = &slot(k - 1 + n).dilated;
+    const Slot& own = slot(k);
+    visible.resize(own.raw.size());
+    for (size_t c = 0; c < own.raw.size(); ++c) {
+      CellRange range = own.raw[c];
+      for (const std::vector<CellRange>* w : widen)
+        if (w != nullptr) range.add((*w)[c]);
+      visible[c] = !range.nan && range.lo <= range.hi && table.anyVisible(range.lo, range.hi);
+    }
+  }
+
+ private:
+  struct Slot {
+    int64_t slice = -1;
+    std::vector<CellRange> raw, dilated;
+  };
+
+  const Slot& slot(int64_t k) {
+    Slot& s = mSlots[static_cast<size_t>(k % 3)];
+    if (s.slice == k) return s;
+    s.slice = k;
+    const int64_t di = mVolume.ni() > 1 ? 1 : 0;
+    const int64_t dj = mVolume.nj() > 1 ? mVolume.ni() : 0;
+    s.raw.assign(static_cast<size_t>(mCellsI * mCellRows), CellRange{});
+    for (int64_t j = 0; j < mCellRows; ++j) {
+      const uint16_t* r = mVolume.row(k, j);
+      for (int64_t i = 0; i < mCellsI; ++i) {
+        CellRange& c = s.raw[static_cast<size_t>(j * mCellsI + i)];
+        for (const uint16_t v : {r[i], r[i + di], r[i + dj], r[i + di + dj]}) c.add(v, mNanIndex);
+      }
+    }
+    if (mCriterion == RunCriterion::kSlab) {
+      s.dilated = s.raw;
+      dilate(s.dilated, mCellsI, mCellRows, mRadiusI, mRadiusJ);
+    }
+    return s;
+  }
+
+  const ClassifiedVolume& mVolume;
+  RunCriterion mCriterion;
+  uint16_t mNanIndex;
+  int64_t mCellsI, mCellRows, mRadiusI = 1, mRadiusJ = 1;
+  std::array<Slot, 3> mSlots;
+};
+
+}  // namespace
+
+ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& table, int axis,
+                                   RunCriterion criterion)
     : mAxis(axis) {
   const volume::Dims& d = volume.dims();
   mNi = d[(axis + 1) % 3];
@@ -125,32 +241,31 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
   // Cells: [i, i+1] x [j, j+1]; a one-sample axis has one degenerate cell along it.
   const int64_t cellsI = std::max<int64_t>(1, mNi - 1);
   mCellRows = std::max<int64_t>(1, mNj - 1);
-  const int64_t di = mNi > 1 ? 1 : 0;
-  const int64_t dj = mNj > 1 ? mNi : 0;
   mRowStart.assign(static_cast<size_t>(mNk * mCellRows + 1), 0);
+  std::vector<uint8_t> visible;
+  SliceRanges ranges(*this, table.nanIndex(), volume.spacing(), criterion);
   for (int64_t k = 0; k < mNk; ++k) {
+    ranges.visibleCells(table, k, visible);
     for (int64_t j = 0; j < mCellRows; ++j) {
-      const uint16_t* r = row(k, j);
-      bool open = false;
-      uint32_t begin = 0;
-      for (int64_t i = 0; i < cellsI; ++i) {
-        const uint16_t a = r[i], b = r[i + di], c = r[i + dj], e = r[i + di + dj];
-        const uint16_t nanIndex = table.nanIndex();
-        const bool nan = a == nanIndex || b == nanIndex || c == nanIndex || e == nanIndex;
-        const bool visible =
-            !nan && table.anyVisible(std::min({a, b, c, e}), std::max({a, b, c, e}));
-        if (visible && !open) {
-          begin = static_cast<uint32_t>(i);
-          open = true;
-        } else if (!visible && open) {
-          mRuns.push_back({begin, static_cast<uint32_t>(i)});
-          open = false;
-        }
-      }
-      if (open) mRuns.push_back({begin, static_cast<uint32_t>(cellsI)});
+      appendRuns(visible.data() + j * cellsI, cellsI);
       mRowStart[static_cast<size_t>(k * mCellRows + j + 1)] = mRuns.size();
     }
   }
+}
+
+void ClassifiedVolume::appendRuns(const uint8_t* visible, int64_t cells) {
+  bool open = false;
+  uint32_t begin = 0;
+  for (int64_t i = 0; i < cells; ++i) {
+    if (visible[i] && !open) {
+      begin = static_cast<uint32_t>(i);
+      open = true;
+    } else if (!visible[i] && open) {
+      mRuns.push_back({begin, static_cast<uint32_t>(i)});
+      open = false;
+    }
+  }
+  if (open) mRuns.push_back({begin, static_cast<uint32_t>(cells)});
 }
 
 size_t ClassifiedVolume::memoryBytes() const {

@@ -77,9 +77,19 @@ struct CellRun {
   uint32_t begin, end;  // cells [begin, end) of the row are not transparent
 };
 
+// Which cells the runs keep. kCell: a cell is kept where the TF is visible somewhere in the
+// range of its four corners (one sample per slice, post-classification). kSlab, for
+// pre-integration (pre_integration.h): the slab a pixel composites at slice k runs from its
+// sample in the previous slice (k - 1 or k + 1, by the view's direction) to its sample in k,
+// and a ray moves at most one cell per slice inside its pyramid, so a cell is kept where the
+// TF is visible anywhere in the range of its corners and of the 3 x 3 cells around it in both
+// neighbouring slices: every slab that can be visible is visited, and skipping stays exact.
+enum class RunCriterion { kCell, kSlab };
+
 class ClassifiedVolume {
  public:
-  ClassifiedVolume(const volume::Volume& volume, const TfTable& table, int axis);
+  ClassifiedVolume(const volume::Volume& volume, const TfTable& table, int axis,
+                   RunCriterion criterion = RunCriterion::kCell);
 
   int axis() const { return mAxis; }
   int64_t ni() const { return mNi; }
@@ -99,6 +109,7 @@ class ClassifiedVolume {
 
  private:
   int64_t cellRow(int64_t k, int64_t j) const { return k * mCellRows + j; }
+  void appendRuns(const uint8_t* visible, int64_t cells);
 
   int mAxis;
   int64_t mNi, mNj, mNk, mCellRows;

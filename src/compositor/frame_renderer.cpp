@@ -30,7 +30,8 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
   result.plan = std::move(framePlan.plan);
   result.planMs = clock.elapsedMs();
   clock.restart();
-  for (const Factorization& f : result.plan.parts) renderer.prepare(f);
+  for (const Factorization& f : result.plan.parts)
+    renderer.prepare(f, settings.options);
   result.setupMs = clock.elapsedMs();
 
   CompositeOptions options = settings.options;

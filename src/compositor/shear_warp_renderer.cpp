@@ -63,6 +63,8 @@ void ShearWarpRenderer::setTransferFunction(const volume::TransferFunction& tf) 
   mTable = std::make_unique<TfTable>(tf, tableSizeFor(mVolume.type()));
   mOpacity->clear();
   for (auto& axis : mAxes) axis.reset();
+  for (auto& axis : mSlabAxes) axis.reset();
+  mPreIntegration.reset();
 }
 
 RayLengthTerms::RayLengthTerms(const Factorization& f, const glm::dvec3& spacing)
@@ -91,9 +93,19 @@ float rayLengthExponent(const Factorization& f, const glm::dvec3& spacing, doubl
   return terms.exponent(terms.column(u), terms.row(v));
 }
 
-const ClassifiedVolume& ShearWarpRenderer::prepare(const Factorization& f) {
-  auto& slot = mAxes[static_cast<size_t>(f.principalAxis)];
-  if (!slot) slot = std::make_unique<ClassifiedVolume>(mVolume, *mTable, f.principalAxis);
+bool compositesSlabs(const CompositeOptions& options) {
+  return options.classification == Classification::kPreIntegrated || options.sliceSamples > 1;
+}
+
+const ClassifiedVolume& ShearWarpRenderer::prepare(const Factorization& f,
+                                                   const CompositeOptions& options) {
+  const bool slab = compositesSlabs(options);
+  auto& slot = (slab ? mSlabAxes : mAxes)[static_cast<size_t>(f.principalAxis)];
+  if (!slot)
+    slot = std::make_unique<ClassifiedVolume>(mVolume, *mTable, f.principalAxis,
+                                              slab ? RunCriterion::kSlab : RunCriterion::kCell);
+  if (options.classification == Classification::kPreIntegrated && !mPreIntegration)
+    mPreIntegration = std::make_unique<PreIntegration>(*mTable);
   // The ray lengths of f's pixel centres: the step (di, dj) is affine in u alone and v
   // alone, so its length is largest at a corner and smallest where each component is
   // nearest zero within the image. e = 1 is what rays have without opacity correction.
@@ -116,15 +128,18 @@ const ClassifiedVolume& ShearWarpRenderer::prepare(const Factorization& f) {
 }
 
 size_t ShearWarpRenderer::classifiedMemoryBytes() const {
-  size_t bytes = mOpacity->memoryBytes();
-  for (const auto& axis : mAxes)
-    if (axis) bytes += axis->memoryBytes();
+  size_t bytes = mOpacity->memoryBytes() + (mPreIntegration ? mPreIntegration->memoryBytes() : 0);
+  for (const auto* axes : {&mAxes, &mSlabAxes})
+    for (const auto& axis : *axes)
+      if (axis) bytes += axis->memoryBytes();
   return bytes;
 }
 
 int ShearWarpRenderer::builtAxes() const {
-  return static_cast<int>(
-      std::count_if(mAxes.begin(), mAxes.end(), [](const auto& a) { return a != nullptr; }));
+  int built = 0;
+  for (int a = 0; a < 3; ++a)
+    built += mAxes[static_cast<size_t>(a)] || mSlabAxes[static_cast<size_t>(a)] ? 1 : 0;
+  return built;
 }
 
 PixelLayout ShearWarpRenderer::intermediateLayout(const CompositeOptions& options) const {
@@ -249,7 +264,11 @@ RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool 
 struct RowsSetup {
   const TfEntry* colours;
   const OpacityEntry* bins;
-  const ShadeEntry* shades;  // or null: see opacity_tables.h
+  const ShadeEntry* shades;   // or null: see opacity_tables.h
+  const PreIntegration* pre;  // or null: post-classification
+  bool slabs;                 // compositesSlabs(): slab by slab (compositeSlabSample)
+  int sliceSamples;           // CompositeOptions::sliceSamples
+  uint16_t nanIndex;          // TfTable::nanIndex
   float threshold;
   bool bilinear, simd, grey, luminance;
   int channels, hue;
@@ -264,6 +283,10 @@ struct SliceGeometry {
   // The domain length this slice stands for, in slices: half the gap to each neighbour,
   // none beyond the domain's last slice, and the lead-in from the eye for slice 0.
   float sliceWeight;
+  // Pre-integration: what slice ks adds in slices, the slab from the previous slice (1), or
+  // for slice 0 its sample over the lead-in from the eye (f.leadIn, 0 for a ray that starts
+  // outside); with the post weights' total.
+  float slabWeight;
   bool unitWeight;  // interior slices weigh exactly 1: their opacity comes from the bin tables
   bool useSpans;
   double a;             // pixels per voxel: q / w
@@ -279,6 +302,7 @@ struct SliceGeometry {
   g.w = 1.0 + f.shearW * g.kd;
   g.kOriginal = f.reversed ? f.sliceBase - ks : f.sliceBase + ks;
   g.sliceWeight = static_cast<float>((ks == 0 ? f.leadIn : 0.5) + (ks == f.nk - 1 ? 0.0 : 0.5));
+  g.slabWeight = static_cast<float>(ks == 0 ? f.leadIn : 1.0);
   g.unitWeight = g.sliceWeight == 1.0f;
   g.useSpans = simd && g.unitWeight;
   g.a = f.quality / g.w;
@@ -309,6 +333,24 @@ struct SliceGeometry {
   return true;
 }
 
+// Slab compositing's view of one intermediate row: where it meets the previous slice (front)
+// and this one (back). Along a ray the permuted position is linear in depth, so a point at
+// fraction t of the way is (1 - t) front + t back in i, j and the half-space value.
+struct SlabRow {
+  struct End {
+    int64_t kOriginal;
+    double jf, uOrigin, inverseScale;
+    double g0, gi;  // half-space value at i = 0 of this row, and per unit of i (0, 0: none)
+  };
+  bool hasFront = false;  // false for slice 0: its sample alone, over the lead-in
+  bool hasNext = false;   // false for the last slice
+  End front{}, back{}, next{};
+  const ClassifiedVolume* classified = nullptr;
+  int64_t ni = 0, nj = 0;
+  bool bilinear = true, halfSpace = false;
+  uint16_t nanIndex = 0;
+};
+
 // The scalar loop's per-row state: copies of the kernel's SpanRow fields it reads (kept in
 // locals: SpanRow's address escapes to the kernel) and the slice's weight.
 struct ScalarRow {
@@ -324,7 +366,30 @@ struct ScalarRow {
   int64_t iLast;
   float sliceWeight;
   bool unitWeight;
+  // Slab compositing only (compositesSlabs): the slab from the previous slice to this one.
+  float slabWeight = 0.0f;
+  const SlabRow* slab = nullptr;
 };
+
+// The table index at pixel x of a slice row (rows row0, row1 at height fy; i = (x + 0.5 -
+// uOrigin) inverseScale clamped to [iBegin, iEnd]): bilinear, rounded, or the nearest sample.
+[[gnu::always_inline]] inline uint16_t sampleIndexAt(const uint16_t* row0, const uint16_t* row1,
+                                                     float fy, double uOrigin, double inverseScale,
+                                                     int64_t iLast, bool bilinear, int x,
+                                                     double iBegin, double iEnd) {
+  const double iFloat = std::clamp((x + 0.5 - uOrigin) * inverseScale, iBegin, iEnd);
+  const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), iLast);
+  const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
+  if (bilinear) {
+    const float top = static_cast<float>(row0[i0]) +
+                      fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
+    const float bottom = static_cast<float>(row1[i0]) +
+                         fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
+    return static_cast<uint16_t>(top + fy * (bottom - top) + 0.5f);
+  }
+  const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
+  return (fy < 0.5f ? row0 : row1)[ix];
+}
 
 // Composites pixel x of a cell run [iBegin, iEnd] the way span_kernel.h's oracle does: the
 // sample interpolated in double position, its table entry, its opacity from the ray's bin
@@ -334,22 +399,8 @@ struct ScalarRow {
                                                    int64_t& samples) {
   float* pixel = row.out + static_cast<size_t>(x) * static_cast<size_t>(setup.channels);
   float& pixelAlpha = pixel[setup.channels - 1];
-  const double iFloat = std::clamp((x + 0.5 - row.uOrigin) * row.inverseScale, iBegin, iEnd);
-  const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), row.iLast);
-  const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
-  const uint16_t* row0 = row.row0;
-  const uint16_t* row1 = row.row1;
-  uint16_t index;
-  if (setup.bilinear) {
-    const float top = static_cast<float>(row0[i0]) +
-                      fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
-    const float bottom = static_cast<float>(row1[i0]) +
-                         fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
-    index = static_cast<uint16_t>(top + row.fy * (bottom - top) + 0.5f);
-  } else {
-    const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
-    index = (row.fy < 0.5f ? row0 : row1)[ix];
-  }
+  const uint16_t index = sampleIndexAt(row.row0, row.row1, row.fy, row.uOrigin, row.inverseScale,
+                                       row.iLast, setup.bilinear, x, iBegin, iEnd);
   ++samples;
   const TfEntry& entry = setup.colours[index];
   const float logT = entry.logTransparency;
@@ -380,6 +431,162 @@ struct ScalarRow {
   if (pixelAlpha >= setup.threshold) row.links[x] = x + 1;
 }
 
+// The table index (as a float, before rounding) at permuted (i, j) of slice k, (i, j)
+// clamped into the slice (callers clip to it first: only rounding can leave it), or -1 where
+// a corner it reads is NaN.
+inline float indexAt(const SlabRow& slab, int64_t k, double i, double j) {
+  i = std::clamp(i, 0.0, static_cast<double>(slab.ni - 1));
+  j = std::clamp(j, 0.0, static_cast<double>(slab.nj - 1));
+  const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(i), slab.ni - 2);
+  const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(j), slab.nj - 2);
+  const uint16_t* r0 = slab.classified->row(k, j0);
+  const uint16_t* r1 = slab.classified->row(k, j0 + 1);
+  const uint16_t c00 = r0[i0], c10 = r0[i0 + 1], c01 = r1[i0], c11 = r1[i0 + 1];
+  const uint16_t nan = slab.nanIndex;
+  if (c00 == nan || c10 == nan || c01 == nan || c11 == nan) return -1.0f;
+  const float fx = static_cast<float>(i - static_cast<double>(i0));
+  const float fy = static_cast<float>(j - static_cast<double>(j0));
+  if (!slab.bilinear)
+    return static_cast<float>(fy < 0.5f ? (fx < 0.5f ? c00 : c10) : (fx < 0.5f ? c01 : c11));
+  const float top = static_cast<float>(c00) + fx * (static_cast<float>(c10) - c00);
+  const float bottom = static_cast<float>(c01) + fx * (static_cast<float>(c11) - c01);
+  return top + fy * (bottom - top);
+}
+
+// One stretch of pixel x's ray between two slices: point a (t = 0) to point b (t = 1), each
+// a slice's end and the ray's i there.
+struct RayStretch {
+  const SlabRow::End* a;
+  const SlabRow::End* b;
+  double ia, ib;
+  // The part of [0, 1] inside the volume ([0, ni - 1] x [0, nj - 1]: i and j are linear in
+  // t) and in front of the near plane (so is the half-space value); empty: t0 > t1.
+  void clip(const SlabRow& slab, double& t0, double& t1) const {
+    t0 = 0.0;
+    t1 = 1.0;
+    const auto keep = [&](double at0, double at1, double low, double high) {
+      // value(t) = at0 + t (at1 - at0) within [low, high]
+      const double d = at1 - at0;
+      if (d == 0.0) {
+        if (!(at0 >= low && at0 <= high)) t0 = 2.0;
+        return;
+      }
+      double lo = (low - at0) / d, hi = (high - at0) / d;
+      if (lo > hi) std::swap(lo, hi);
+      t0 = std::max(t0, lo);
+      t1 = std::min(t1, hi);
+    };
+    keep(ia, ib, 0.0, static_cast<double>(slab.ni - 1));
+    keep(a->jf, b->jf, 0.0, static_cast<double>(slab.nj - 1));
+    if (slab.halfSpace) keep(a->g0 + a->gi * ia, b->g0 + b->gi * ib, 0.0, INFINITY);
+  }
+  // Trilinear at t: the two slices' bilinear samples at the ray's point, weighed by depth.
+  float indexAt(const SlabRow& slab, double t) const {
+    const double i = ia + t * (ib - ia), j = a->jf + t * (b->jf - a->jf);
+    const float front = t == 1.0 ? 0.0f : compositor::indexAt(slab, a->kOriginal, i, j);
+    const float back = t == 0.0 ? 0.0f : compositor::indexAt(slab, b->kOriginal, i, j);
+    if (front < 0.0f || back < 0.0f) return -1.0f;
+    const float w = static_cast<float>(t);
+    return (1.0f - w) * front + w * back;
+  }
+};
+
+// What slab compositing adds to one pixel: its weight per unit of opacity and the classified
+// values it composites, front to back.
+struct SlabPixel {
+  float* pixel;
+  const RowsSetup& setup;
+  // Composites `part` over `length` units d0; true once the pixel is finished.
+  bool add(float length, const PreIntegration::Slab& part) const {
+    if (!(part.extinction > 0.0f)) return false;
+    float& pixelAlpha = pixel[setup.channels - 1];
+    const float weight =
+        (1.0f - pixelAlpha) * opacityFromLogTransparency(-length * part.extinction);
+    if (setup.luminance) {
+      pixel[0] += weight * part.colour[setup.hue];
+    } else {
+      for (int c = 0; c < 3; ++c) pixel[c] += weight * part.colour[c];
+    }
+    pixelAlpha += weight;
+    return pixelAlpha >= setup.threshold;
+  }
+  PreIntegration::Slab entry(float index) const {
+    const TfEntry& t = setup.colours[static_cast<uint16_t>(index + 0.5f)];
+    return {-t.logTransparency, glm::vec3(t.red, t.green, t.blue)};
+  }
+};
+
+// The stretch's part inside the volume, e units d0 for the whole stretch, cut into `count`
+// sub-slabs: pre-integration classifies each between the trilinear samples at its ends (an
+// end on NaN takes the other's value), post takes the sample at its middle. True once the
+// pixel is finished.
+bool compositeStretch(const SlabRow& slab, const RayStretch& ray, const SlabPixel& out, float e,
+                      int count, int64_t& samples) {
+  double t0, t1;
+  ray.clip(slab, t0, t1);
+  if (!(t0 < t1)) return false;
+  const float length = e * static_cast<float>(t1 - t0) / static_cast<float>(count);
+  const auto at = [&](double fraction) { return t0 + (t1 - t0) * fraction; };
+  if (!out.setup.pre) {
+    for (int n = 0; n < count; ++n) {
+      const float v = ray.indexAt(slab, at((n + 0.5) / count));
+      ++samples;
+      if (v >= 0.0f && out.add(length, out.entry(v))) return true;
+    }
+    return false;
+  }
+  float previous = ray.indexAt(slab, at(0.0));
+  ++samples;
+  for (int n = 1; n <= count; ++n) {
+    const float next = ray.indexAt(slab, at(static_cast<double>(n) / count));
+    ++samples;
+    const float a = previous >= 0.0f ? previous : next, b = next >= 0.0f ? next : previous;
+    previous = next;
+    if (a >= 0.0f && out.add(length, out.setup.pre->slab(static_cast<uint16_t>(a + 0.5f),
+                                                         static_cast<uint16_t>(b + 0.5f))))
+      return true;
+  }
+  return false;
+}
+
+// Slab compositing (compositesSlabs) at pixel x of slice k: the stretch of its ray from the
+// previous slice to this one (for slice 0, its own sample over the lead-in from the eye), and,
+// where the ray has left the volume by the next slice, the stretch up to where it leaves, so
+// that every ray integrates the part of its length inside the volume. `count` sub-slabs a
+// stretch: CompositeOptions::sliceSamples, or one per d0 of the ray's slab length.
+[[gnu::always_inline]] inline void compositeSlabSample(const ScalarRow& row, const RowsSetup& setup,
+                                                       int x, double iBegin, double iEnd,
+                                                       int64_t& samples) {
+  const SlabPixel out{row.out + static_cast<size_t>(x) * static_cast<size_t>(setup.channels),
+                      setup};
+  const SlabRow& slab = *row.slab;
+  const float e = row.rayExponent[x];
+  const int count = setup.sliceSamples > 0 ? setup.sliceSamples
+                                           : std::clamp(static_cast<int>(e), 1, kMaxSliceSamples);
+  const auto iOf = [x](const SlabRow::End& end) {
+    return (x + 0.5 - end.uOrigin) * end.inverseScale;
+  };
+  bool finished = false;
+  if (!slab.hasFront) {
+    ++samples;
+    finished =
+        row.slabWeight > 0.0f &&
+        out.add(e * row.slabWeight,
+                out.entry(sampleIndexAt(row.row0, row.row1, row.fy, row.uOrigin, row.inverseScale,
+                                        row.iLast, setup.bilinear, x, iBegin, iEnd)));
+  } else {
+    const RayStretch ray{&slab.front, &slab.back, iOf(slab.front), iOf(slab.back)};
+    finished = compositeStretch(slab, ray, out, e, count, samples);
+  }
+  if (!finished && slab.hasNext) {
+    const RayStretch ray{&slab.back, &slab.next, iOf(slab.back), iOf(slab.next)};
+    double t0, t1;
+    ray.clip(slab, t0, t1);
+    if (t1 < 1.0) finished = compositeStretch(slab, ray, out, e, count, samples);
+  }
+  if (finished) row.links[x] = x + 1;
+}
+
 // Composites the open pixels x0 .. x1 of one cell run: eight at a time with the SIMD kernel
 // where the slice allows it, the rest (and whatever the kernel hands back) one by one.
 // Returns the pixels processed (the rest were skipped as opaque).
@@ -402,7 +609,10 @@ struct ScalarRow {
       if (x > x1) break;
     }
     ++processed;
-    compositeSample(row, setup, x, iBegin, iEnd, local.samples);
+    if (setup.slabs)
+      compositeSlabSample(row, setup, x, iBegin, iEnd, local.samples);
+    else
+      compositeSample(row, setup, x, iBegin, iEnd, local.samples);
   }
   return processed;
 }
@@ -426,13 +636,32 @@ constexpr int64_t kPrefetchRows = 3;
     __builtin_prefetch(row + i);
 }
 
+// Where intermediate row v meets `slice`, as one end of the slabs of slab compositing.
+SlabRow::End slabEnd(const Factorization& f, const CompositeOptions& options,
+                     const SliceGeometry& slice, double v) {
+  SlabRow::End end;
+  end.kOriginal = slice.kOriginal;
+  end.jf = (v - f.offsetV) * slice.w / f.quality - f.shearJ * slice.kd;
+  end.uOrigin = slice.uOrigin;
+  end.inverseScale = slice.inverseScale;
+  end.g0 = end.gi = 0.0;
+  if (options.halfSpace) {
+    const glm::dvec4& h = *options.halfSpace;
+    const glm::dvec4 origin = f.indexFromPermuted * glm::dvec4(0.0, end.jf, slice.kd, 1.0);
+    end.g0 = glm::dot(glm::dvec3(h), glm::dvec3(origin)) + h.w;
+    end.gi = glm::dot(glm::dvec3(h), glm::dvec3(f.indexFromPermuted[0]));
+  }
+  return end;
+}
+
 // Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
 // and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
-// read.
+// read. `previous`: the slice before it, for pre-integration (null for the first).
 [[gnu::always_inline]] inline int64_t compositeSliceRow(
     const Factorization& f, const CompositeOptions& options, const ClassifiedVolume& classified,
-    const SliceGeometry& slice, const RayTables& rays, const RowsSetup& setup, int first, int r,
-    IntermediateImage& image, CompositeStats& local) {
+    const SliceGeometry& slice, const SliceGeometry* previous, const SliceGeometry* next,
+    const RayTables& rays, const RowsSetup& setup, int first, int r, IntermediateImage& image,
+    CompositeStats& local) {
   const int64_t ni = f.ni, nj = f.nj;
   const int width = f.imageWidth;
   const double v = first + r + 0.5;
@@ -458,6 +687,22 @@ constexpr int64_t kPrefetchRows = 3;
   row.iLast = ni - 2;
   row.sliceWeight = slice.sliceWeight;
   row.unitWeight = slice.unitWeight;
+  SlabRow slab;
+  if (setup.slabs) {
+    row.slabWeight = slice.slabWeight;
+    slab.hasFront = previous != nullptr;
+    if (previous) slab.front = slabEnd(f, options, *previous, v);
+    slab.back = slabEnd(f, options, slice, v);
+    slab.hasNext = next != nullptr;
+    if (next) slab.next = slabEnd(f, options, *next, v);
+    slab.classified = &classified;
+    slab.ni = ni;
+    slab.nj = nj;
+    slab.bilinear = setup.bilinear;
+    slab.halfSpace = options.halfSpace.has_value();
+    slab.nanIndex = setup.nanIndex;
+    row.slab = &slab;
+  }
   SpanRow span{row.out,
                row.links,
                row.rayBin,
@@ -506,8 +751,12 @@ constexpr int64_t kPrefetchRows = 3;
 void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOptions& options,
                                       IntermediateImage& image, int first, int last,
                                       CompositeStats* stats) const {
-  const ClassifiedVolume* classified = mAxes[static_cast<size_t>(f.principalAxis)].get();
-  SW_CHECK(classified != nullptr);
+  const bool pre = options.classification == Classification::kPreIntegrated;
+  const bool slabs = compositesSlabs(options);
+  const ClassifiedVolume* classified =
+      (slabs ? mSlabAxes : mAxes)[static_cast<size_t>(f.principalAxis)].get();
+  SW_CHECK(classified != nullptr);  // prepare(f, options) first
+  SW_CHECK(!pre || mPreIntegration != nullptr);
   SW_CHECK_EQ(image.width(), f.imageWidth);
   SW_CHECK_EQ(image.height(), f.imageHeight);
   SW_CHECK(image.layout() == intermediateLayout(options));
@@ -528,13 +777,17 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   setup.bins = mOpacity->entries();
   setup.threshold = options.earlyTermination;
   setup.bilinear = options.interpolation == Interpolation::kBilinear;
-  setup.simd = options.simd && setup.bilinear && spanKernelAvailable();
+  setup.pre = pre ? mPreIntegration.get() : nullptr;
+  setup.slabs = slabs;
+  setup.sliceSamples = options.sliceSamples;
+  setup.nanIndex = mTable->nanIndex();
+  setup.simd = !slabs && options.simd && setup.bilinear && spanKernelAvailable();
   setup.grey = mTable->grey;
   setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
   setup.channels = image.channels();
   setup.hue = setup.luminance ? mTable->hueChannel : 0;
   setup.shades = nullptr;
-  if (rays.uniform && rows > 0 && f.imageWidth > 0 && rays.rayBin[0] >= 0 &&
+  if (!slabs && rays.uniform && rows > 0 && f.imageWidth > 0 && rays.rayBin[0] >= 0 &&
       (setup.luminance || setup.grey))
     setup.shades =
         shadeTableFor(*mTable, setup.hue, setup.bins, rays.rayBin[0], rays.rayDelta[0], scratch);
@@ -542,11 +795,15 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
   // the whole row range. Every pixel still meets its slices front to back, in the same
   // order and with the same arithmetic, so the image does not depend on the row range.
+  SliceGeometry previous{}, slice = sliceGeometry(f, 0, setup.simd);
   for (int64_t ks = 0; ks < f.nk; ++ks) {
-    const SliceGeometry slice = sliceGeometry(f, ks, setup.simd);
+    const SliceGeometry next = sliceGeometry(f, std::min(ks + 1, f.nk - 1), setup.simd);
     for (int r = 0; r < rows; ++r)
       runsRead +=
-          compositeSliceRow(f, options, *classified, slice, rays, setup, first, r, image, local);
+          compositeSliceRow(f, options, *classified, slice, ks > 0 ? &previous : nullptr,
+                            ks + 1 < f.nk ? &next : nullptr, rays, setup, first, r, image, local);
+    previous = slice;
+    slice = next;
   }
   // What the loop loaded from the classified volume: each slice row's two run offsets, its
   // run records, and per sample the corner values it interpolates.

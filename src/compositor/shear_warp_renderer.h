@@ -23,6 +23,7 @@
 #include "compositor/classified_volume.h"
 #include "compositor/intermediate_image.h"
 #include "compositor/opacity_tables.h"
+#include "compositor/pre_integration.h"
 #include "compositor/view_factorization.h"
 #include "core/image.h"
 #include "volume/transfer_function.h"
@@ -31,6 +32,17 @@
 namespace sw::compositor {
 
 enum class Interpolation { kNearest, kBilinear };
+// kPost: one sample per slice, classified (docs/shear-warp.md). kPreIntegrated: the slab
+// between neighbouring slices classified as a whole (pre_integration.h). Pre-integration and
+// post with several samples a slab (CompositeOptions::sliceSamples > 1) composite slab by
+// slab: the scalar loop only (no SIMD kernel, no shade table), on runs of their own
+// (RunCriterion::kSlab).
+enum class Classification { kPost, kPreIntegrated };
+
+inline constexpr int kMaxSliceSamples = 64;
+
+struct CompositeOptions;
+bool compositesSlabs(const CompositeOptions& options);
 
 struct CompositeOptions {
   Interpolation interpolation = Interpolation::kBilinear;
@@ -38,6 +50,12 @@ struct CompositeOptions {
   // can lose at most 0.01 of its final value.
   float earlyTermination = 0.99f;
   bool opacityCorrection = true;
+  Classification classification = Classification::kPost;
+  // Samples (post) or sub-slabs (pre-integrated) per slab between neighbouring slices, so that
+  // thick slices get the samples they need. 0: automatic, one per d0 of the ray's slab
+  // (floor(e), e the opacity-correction exponent), at most kMaxSliceSamples, for
+  // pre-integration, and the one sample per slice of the plain loop for post.
+  int sliceSamples = 0;
   // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
   // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
   bool simd = true;
@@ -99,8 +117,10 @@ class ShearWarpRenderer {
   void setTransferFunction(const volume::TransferFunction& tf);
 
   // Builds (once) the classified volume for the factorization's axis and the opacity
-  // tables for its ray lengths. Not thread-safe against itself; call before compositeRows.
-  const ClassifiedVolume& prepare(const Factorization& f);
+  // tables for its ray lengths (and, for pre-integration, that axis's slab runs and the
+  // integral tables). Not thread-safe against itself; call before compositeRows.
+  const ClassifiedVolume& prepare(const Factorization& f,
+                                  const CompositeOptions& options = CompositeOptions{});
 
   // The layout compositeRows writes with these options: luminance-alpha for a one-hue
   // transfer function unless options.luminance is off, else RGBA; and the tint the image
@@ -130,6 +150,8 @@ class ShearWarpRenderer {
   std::unique_ptr<TfTable> mTable;
   std::unique_ptr<OpacityTables> mOpacity;  // bins for the ray lengths views needed so far
   std::array<std::unique_ptr<ClassifiedVolume>, 3> mAxes;
+  std::array<std::unique_ptr<ClassifiedVolume>, 3> mSlabAxes;  // RunCriterion::kSlab
+  std::unique_ptr<PreIntegration> mPreIntegration;
 };
 
 }  // namespace sw::compositor

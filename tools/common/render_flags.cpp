@@ -19,6 +19,8 @@ compositor::CompositeOptions RenderChoices::compositeOptions() const {
   options.interpolation = interpolation;
   options.earlyTermination = static_cast<float>(earlyTermination);
   options.opacityCorrection = opacityCorrection;
+  options.classification = classification;
+  options.sliceSamples = sliceSamples;
   options.luminance = luminance;
   return options;
 }
@@ -83,6 +85,18 @@ void RenderFlags::addShading(CLI::App& app) {
       ->capture_default_str();
 }
 
+void RenderFlags::addClassification(CLI::App& app) {
+  app.add_option("--classification", mClassification,
+                 "shear-warp classification: post (one sample per slice) | preintegrated (the "
+                 "slab between slices, docs/shear-warp.md)")
+      ->capture_default_str();
+  app.add_option("--slice-samples", mSliceSamples,
+                 "samples (post) or sub-slabs (preintegrated) per slab between slices, in [1, " +
+                     std::to_string(compositor::kMaxSliceSamples) +
+                     "], or auto: one per slice spacing of min(spacing), post: one per slice")
+      ->capture_default_str();
+}
+
 void RenderFlags::addLuminance(CLI::App& app) {
   app.add_option("--luminance", mLuminance,
                  "composite luminance + opacity when the TF has one hue: auto | off (always RGBA)")
@@ -127,6 +141,14 @@ RenderChoices RenderFlags::resolve() const {
   c.earlyTermination =
       numberIn(mEarlyTermination, "--early-termination", "an opacity", kOpacityRange);
   c.opacityCorrection = onOff(mOpacityCorrection, "--opacity-correction");
+  c.classification = oneOf(mClassification, "--classification", {"post", "preintegrated"}) == 0
+                         ? compositor::Classification::kPost
+                         : compositor::Classification::kPreIntegrated;
+  c.sliceSamples =
+      mSliceSamples == "auto"
+          ? 0
+          : static_cast<int>(integerIn(mSliceSamples, "--slice-samples", "a sample count or auto",
+                                       1, compositor::kMaxSliceSamples, "auto"));
   c.luminance = oneOf(mLuminance, "--luminance", {"auto", "off"}) == 0;
   c.threads = static_cast<int>(
       integerIn(mThreads, "--threads", "a thread count", 0, kMaxThreads, "0: all cores"));

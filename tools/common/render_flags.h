@@ -34,6 +34,8 @@ struct RenderChoices {
   compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
   double earlyTermination = 0.99;
   bool opacityCorrection = true;
+  compositor::Classification classification = compositor::Classification::kPost;
+  int sliceSamples = 0;  // 0: automatic (CompositeOptions::sliceSamples)
   bool luminance = true;
   int threads = 0;  // 0: all cores
   glm::dvec3 background{0.0};
@@ -68,7 +70,10 @@ class RenderFlags {
   void addQuality(CLI::App& app);           // --quality
   // --interp, --early-termination, --opacity-correction
   void addShading(CLI::App& app);
-  void addLuminance(CLI::App& app);   // --luminance
+  void addLuminance(CLI::App& app);  // --luminance
+  // --classification post | preintegrated and --slice-samples K: only for tools that
+  // composite in process (the compositor protocol does not carry them yet).
+  void addClassification(CLI::App& app);
   void addThreads(CLI::App& app);     // --threads
   void addBackground(CLI::App& app);  // --background
   void addCodec(CLI::App& app);       // --codec, --format
@@ -80,8 +85,9 @@ class RenderFlags {
 
  private:
   std::string mTf = "ramp", mTfFile, mQuality, mInterp = "bilinear", mEarlyTermination = "0.99",
-              mOpacityCorrection = "on", mLuminance = "auto", mThreads, mBackground = "0,0,0",
-              mCodec = "rle-window", mFormat = "float32", mPartition;
+              mOpacityCorrection = "on", mClassification = "post", mSliceSamples = "auto",
+              mLuminance = "auto", mThreads, mBackground = "0,0,0", mCodec = "rle-window",
+              mFormat = "float32", mPartition;
   const CLI::Option* mTfOption = nullptr;
   const CLI::Option* mTfFileOption = nullptr;
 };

@@ -428,6 +428,7 @@ int main(int argc, char** argv) {
   renderFlags.addTransferFunction(app);
   renderFlags.addQuality(app);
   renderFlags.addShading(app);
+  renderFlags.addClassification(app);
   renderFlags.addLuminance(app);
   renderFlags.addThreads(app);
   app.add_option("--size", size, "output WxH (default 512x512)");

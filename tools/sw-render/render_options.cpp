@@ -118,6 +118,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   renderFlags.addThreads(app);
   renderFlags.addQuality(app);
   renderFlags.addShading(app);
+  renderFlags.addClassification(app);
   renderFlags.addLuminance(app);
   renderFlags.addBackground(app);
   addOutputFlags(app, settings);

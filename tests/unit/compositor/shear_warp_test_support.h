@@ -108,7 +108,7 @@ inline compositor::IntermediateImage compositeAll(compositor::ShearWarpRenderer&
                                                   const compositor::CompositeOptions& options,
                                                   int rowsPerCall = 0,
                                                   compositor::CompositeStats* stats = nullptr) {
-  renderer.prepare(f);
+  renderer.prepare(f, options);
   compositor::IntermediateImage image(f.imageWidth, f.imageHeight,
                                       renderer.intermediateLayout(options));
   image.setTint(renderer.intermediateTint(options));

@@ -33,6 +33,7 @@ struct AllFlags {
     render.addTransferFunction(app);
     render.addQuality(app);
     render.addShading(app);
+    render.addClassification(app);
     render.addLuminance(app);
     render.addThreads(app);
     render.addBackground(app);
@@ -183,6 +184,21 @@ TEST(SharedFlags, BooleansTakeOnOrOffAndChoicesTheirWords) {
   EXPECT_THAT(errorOf("--raw-type int7"), HasSubstr("--raw-type"));
   EXPECT_THAT(errorOf("--raw-endian middle"), HasSubstr("--raw-endian"));
   EXPECT_EQ(*volumeOf("--raw-type float").load.raw.type, volume::SampleType::kFloat32);
+}
+
+TEST(SharedFlags, ClassificationAndSliceSamples) {
+  EXPECT_EQ(renderOf("").classification, compositor::Classification::kPost);
+  EXPECT_EQ(renderOf("").sliceSamples, 0);
+  const RenderChoices pre = renderOf("--classification preintegrated --slice-samples 64");
+  EXPECT_EQ(pre.compositeOptions().classification, compositor::Classification::kPreIntegrated);
+  EXPECT_EQ(pre.compositeOptions().sliceSamples, 64);
+  EXPECT_EQ(renderOf("--slice-samples auto").sliceSamples, 0);
+  EXPECT_EQ(renderOf("--slice-samples 1").sliceSamples, 1);
+  EXPECT_EQ(errorOf("--classification pre"),
+            "--classification: expected post or preintegrated, got 'pre'");
+  for (const char* bad : {"0", "65", "-1", "2.5", "many"})
+    EXPECT_THAT(errorOf(std::string("--slice-samples ") + bad), StartsWith("--slice-samples: "))
+        << bad;
 }
 
 TEST(SharedFlags, TfAndTfFileAreExclusive) {

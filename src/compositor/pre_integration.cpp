@@ -1,0 +1,35 @@
+#include "compositor/pre_integration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sw::compositor {
+
+PreIntegration::PreIntegration(const TfTable& table)
+    : mEntries(table.entries.data()), mGeneration(table.generation) {
+  const size_t n = static_cast<size_t>(table.size);
+  mExtinction.assign(n + 1, 0.0);
+  mColour.assign(n + 1, glm::dvec3(0.0));
+  mTau.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const TfEntry& e = table.entries[i];
+    const double tau = std::min(kMaxExtinction, -static_cast<double>(e.logTransparency));
+    mTau[i] = static_cast<float>(tau);
+    mExtinction[i + 1] = mExtinction[i] + tau;
+    mColour[i + 1] = mColour[i] + glm::dvec3(e.red, e.green, e.blue) * tau;
+  }
+}
+
+PreIntegration::Slab PreIntegration::slab(uint16_t a, uint16_t b) const {
+  if (a == b) {
+    const TfEntry& e = mEntries[a];
+    return {mTau[a], glm::vec3(e.red, e.green, e.blue)};
+  }
+  const size_t lo = std::min(a, b), hi = std::max(a, b);
+  const double depth = mExtinction[hi + 1] - mExtinction[lo];
+  if (!(depth > 0.0)) return {0.0f, glm::vec3(0.0f)};
+  const glm::dvec3 colour = (mColour[hi + 1] - mColour[lo]) / depth;
+  return {static_cast<float>(depth / static_cast<double>(hi - lo + 1)), glm::vec3(colour)};
+}
+
+}  // namespace sw::compositor

@@ -1,0 +1,58 @@
+#pragma once
+// Pre-integrated classification (docs/shear-warp.md, "Pre-integration"): between two
+// neighbouring slices a ray's scalar runs linearly from the front sample's table index a to
+// the back one's b, and the slab is classified as a whole instead of as one point sample.
+//
+// The slab's 2D table over (a, b) is evaluated from integral functions of the TF table rather
+// than stored (65535^2 entries would not fit): with tau_i = -ln(1 - alpha_i), entry i's
+// extinction per d0, and prefix sums T(n) = sum_{i<n} tau_i and K(n) = sum_{i<n} c_i tau_i in
+// double,
+//   extinction(a, b) = (T(hi + 1) - T(lo)) / (hi - lo + 1),   [lo, hi] = the entries between,
+//   colour(a, b)     = (K(hi + 1) - K(lo)) / (T(hi + 1) - T(lo)),
+// the mean extinction and the extinction-weighted mean colour over the entries the slab
+// crosses. A ray whose slab is e units d0 long then takes opacity 1 - exp(-e extinction):
+// exact for the linear profile whatever e is (the optical depth of a linear profile is its
+// length times the mean extinction), so each ray's own slab length from its slice spacing
+// needs no table of its own. The colour ignores the order inside the slab (the front part of
+// an opaque slab hides its back; Lum et al. 2004 make the same approximation); a = b gives the
+// entry itself, exactly the post-classified sample.
+//
+// Fully opaque entries (tau = +inf) count as kMaxExtinction, whose opacity is 1 in float for
+// any slab of at least a hundredth of d0, so the sums stay finite.
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "compositor/classified_volume.h"
+
+namespace sw::compositor {
+
+class PreIntegration {
+ public:
+  static constexpr double kMaxExtinction = 1e4;
+
+  struct Slab {
+    float extinction;  // mean extinction per d0 over the slab's entries, >= 0
+    glm::vec3 colour;  // extinction-weighted mean colour (not premultiplied)
+  };
+
+  explicit PreIntegration(const TfTable& table);
+
+  // The slab from entry a to entry b (either order), both real entries (not the NaN entry).
+  Slab slab(uint16_t a, uint16_t b) const;
+
+  uint64_t generation() const { return mGeneration; }  // the TfTable's
+  size_t memoryBytes() const {
+    return mExtinction.size() * sizeof(double) + mColour.size() * sizeof(glm::dvec3);
+  }
+
+ private:
+  std::vector<double> mExtinction;  // T(n), n = 0 .. size
+  std::vector<glm::dvec3> mColour;  // K(n)
+  std::vector<float> mTau;          // tau_i as float, for a = b
+  const TfEntry* mEntries;
+  uint64_t mGeneration;
+};
+
+}  // namespace sw::compositor
