@@ -654,6 +654,26 @@ SlabRow::End slabEnd(const Factorization& f, const CompositeOptions& options,
   return end;
 }
 
+// Where intermediate row v meets the slices around `slice` (null: none there).
+SlabRow slabRowFor(const Factorization& f, const CompositeOptions& options,
+                   const ClassifiedVolume& classified, const RowsSetup& setup,
+                   const SliceGeometry* previous, const SliceGeometry& slice,
+                   const SliceGeometry* next, double v) {
+  SlabRow slab;
+  slab.hasFront = previous != nullptr;
+  if (previous) slab.front = slabEnd(f, options, *previous, v);
+  slab.back = slabEnd(f, options, slice, v);
+  slab.hasNext = next != nullptr;
+  if (next) slab.next = slabEnd(f, options, *next, v);
+  slab.classified = &classified;
+  slab.ni = f.ni;
+  slab.nj = f.nj;
+  slab.bilinear = setup.bilinear;
+  slab.halfSpace = options.halfSpace.has_value();
+  slab.nanIndex = setup.nanIndex;
+  return slab;
+}
+
 // Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
 // and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
 // read. `previous`: the slice before it, for pre-integration (null for the first).
@@ -690,17 +710,7 @@ SlabRow::End slabEnd(const Factorization& f, const CompositeOptions& options,
   SlabRow slab;
   if (setup.slabs) {
     row.slabWeight = slice.slabWeight;
-    slab.hasFront = previous != nullptr;
-    if (previous) slab.front = slabEnd(f, options, *previous, v);
-    slab.back = slabEnd(f, options, slice, v);
-    slab.hasNext = next != nullptr;
-    if (next) slab.next = slabEnd(f, options, *next, v);
-    slab.classified = &classified;
-    slab.ni = ni;
-    slab.nj = nj;
-    slab.bilinear = setup.bilinear;
-    slab.halfSpace = options.halfSpace.has_value();
-    slab.nanIndex = setup.nanIndex;
+    slab = slabRowFor(f, options, classified, setup, previous, slice, next, v);
     row.slab = &slab;
   }
   SpanRow span{row.out,
