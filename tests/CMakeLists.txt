@@ -2,6 +2,7 @@
 set(SW_BRAINSMALL_DEN /usr/share/doc/libvolpack1-dev/examples/brainsmall.den)
 set(SW_CH2_NII /usr/share/mricron/templates/ch2.nii.gz)
 add_subdirectory(unit)
+add_subdirectory(extremes)
 add_subdirectory(mpi)
 add_subdirectory(egl)
 add_subdirectory(window)

@@ -290,6 +290,33 @@ int pyramidOf(const glm::dvec3& directionIndex, const glm::dvec3& spacing) {
   return axis * 2 + (directionIndex[axis] < 0.0 ? 1 : 0);
 }
 
+// How close to the eye, in voxels, a slice counts as passing through it. A pyramid whose
+// front slice lies a distance delta in front of the eye shears by e_i / delta, so placing
+// its slices costs double about q n^2 2^-52 / delta intermediate pixels of cancellation
+// (n the largest dimension; the eye index itself is only known to rounding). Below this
+// tolerance that would exceed 1e-3 pixels, so the slice is left out as one exactly through
+// the eye is, and the next slice's lead-in covers the stretch from the eye
+// (docs/shear-warp.md, "The pyramid split"). It is 3.7e-10 voxels for 41^3 at q = 1, 9e-7
+// for 2048^3, so an eye 1e-6 voxels from a slice keeps that slice.
+double eyeOnSliceTolerance(const volume::Dims& dims, double quality) {
+  const double n = static_cast<double>(std::max({dims.x, dims.y, dims.z}));
+  return quality * n * n * 0x1p-52 / 1e-3;
+}
+
+// The slices of axis c strictly in front of the eye (index eyeK) on one side, front first;
+// a slice within `onSlice` voxels of the eye belongs to neither side.
+SliceRange sliceRangeInFront(int c, bool negative, double eyeK, int64_t n, double onSlice) {
+  SliceRange range{c, negative, 0, 0};
+  if (!negative) {
+    range.base = std::max<int64_t>(0, static_cast<int64_t>(std::floor(eyeK + onSlice)) + 1);
+    range.count = n - range.base;
+  } else {
+    range.base = std::min<int64_t>(n - 1, static_cast<int64_t>(std::ceil(eyeK - onSlice)) - 1);
+    range.count = range.base + 1;
+  }
+  return range;
+}
+
 }  // namespace
 
 Factorization factorize(const ViewInput& view, const volume::Dims& dims,
@@ -352,17 +379,10 @@ ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dv
   }
   // The exact answer (docs/shear-warp.md): the pyramids with apex at the eye, each with its
   // own axis and only the slices in front of the eye; every ray lies in exactly one.
+  const double onSlice = eyeOnSliceTolerance(dims, view.quality);
   for (int c = 0; c < 3; ++c) {
-    const double eyeK = eye[c];
     for (int negative = 0; negative < 2; ++negative) {
-      SliceRange range{c, negative == 1, 0, 0};
-      if (!negative) {
-        range.base = std::max<int64_t>(0, static_cast<int64_t>(std::floor(eyeK)) + 1);
-        range.count = dims[c] - range.base;
-      } else {
-        range.base = std::min<int64_t>(dims[c] - 1, static_cast<int64_t>(std::ceil(eyeK)) - 1);
-        range.count = range.base + 1;
-      }
+      const SliceRange range = sliceRangeInFront(c, negative == 1, eye[c], dims[c], onSlice);
       if (range.count <= 0) continue;
       Factorization f = build(view, dims, spacing, eye, range, true);
       if (f.imageWidth <= 0 || f.imageHeight <= 0) continue;
