@@ -4,7 +4,8 @@
 // planView -> ShearWarpRenderer::prepare per part -> compositeRows with the camera's
 // compositeHalfSpace -> warpPlanToScreen), single-threaded, in one compositeRows call per
 // part unless the caller asks for row blocks; and the same view with the reference ray
-// caster. The volume is centred at the world origin (docs/rendering-contract.md).
+// caster. The volume is centred at the world origin (docs/rendering-contract.md) unless
+// the settings move it (the extremes suite renders scenes far from the origin).
 
 #include <algorithm>
 #include <glm/mat4x4.hpp>
@@ -34,7 +35,8 @@ struct ShearWarpSettings {
   // halfSpace is filled from the camera (compositeHalfSpace), as sw-render does.
   compositor::CompositeOptions options;
   glm::dvec3 background{0.0, 0.0, 0.0};
-  int rowsPerCall = 0;  // 0: one compositeRows call over every row of a part
+  int rowsPerCall = 0;                     // 0: one compositeRows call over every row of a part
+  glm::dvec3 volumeCenter{0.0, 0.0, 0.0};  // world units; the reference has only the origin
 };
 
 struct ShearWarpResult {
@@ -71,17 +73,20 @@ struct ViewSetup {
 };
 
 inline ViewSetup viewSetupFor(const volume::Volume& volume, const CameraSpec& camera, int width,
-                              int height, double quality) {
+                              int height, double quality,
+                              const glm::dvec3& volumeCenter = glm::dvec3(0.0)) {
   const compositor::CameraMatrices m = compositor::cameraMatrices(camera, width, height);
   const glm::dmat4 relativeFromIndex =
-      compositor::relativeFromIndex(volume.dims(), volume.spacing(), glm::dvec3(0.0), m.eyeWorld);
+      compositor::relativeFromIndex(volume.dims(), volume.spacing(), volumeCenter, m.eyeWorld);
   return {{m.clipFromRelative * relativeFromIndex, width, height, quality}, relativeFromIndex};
 }
 
 inline compositor::ViewPlan planFor(const volume::Volume& volume, const CameraSpec& camera,
-                                    int width, int height, double quality = 1.0) {
-  return compositor::planView(viewSetupFor(volume, camera, width, height, quality).view,
-                              volume.dims(), volume.spacing());
+                                    int width, int height, double quality = 1.0,
+                                    const glm::dvec3& volumeCenter = glm::dvec3(0.0)) {
+  return compositor::planView(
+      viewSetupFor(volume, camera, width, height, quality, volumeCenter).view, volume.dims(),
+      volume.spacing());
 }
 
 // The single-axis factorization; throws sw::Error where factorize() does (an eye between the
@@ -95,9 +100,10 @@ inline compositor::Factorization factorizeView(const volume::Volume& volume,
 
 inline compositor::CompositeOptions optionsFor(const volume::Volume& volume,
                                                const CameraSpec& camera, int width, int height,
-                                               compositor::CompositeOptions options) {
+                                               compositor::CompositeOptions options,
+                                               const glm::dvec3& volumeCenter = glm::dvec3(0.0)) {
   options.halfSpace = compositor::compositeHalfSpace(
-      camera, viewSetupFor(volume, camera, width, height, 1.0).relativeFromIndex);
+      camera, viewSetupFor(volume, camera, width, height, 1.0, volumeCenter).relativeFromIndex);
   return options;
 }
 
@@ -123,8 +129,9 @@ inline ShearWarpResult renderShearWarp(const volume::Volume& volume,
                                        int width, int height,
                                        const ShearWarpSettings& settings = {}) {
   ShearWarpResult result;
-  result.plan = planFor(volume, camera, width, height, settings.quality);
-  result.options = optionsFor(volume, camera, width, height, settings.options);
+  result.plan = planFor(volume, camera, width, height, settings.quality, settings.volumeCenter);
+  result.options =
+      optionsFor(volume, camera, width, height, settings.options, settings.volumeCenter);
   compositor::ShearWarpRenderer renderer(volume, tf);
   for (const compositor::Factorization& f : result.plan.parts)
     result.intermediates.push_back(
