@@ -3,6 +3,9 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
+#include <string>
+
+#include "core/error.h"
 
 namespace sw::compositor {
 
@@ -15,6 +18,11 @@ constexpr double kFar = 1e3;
 
 CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height) {
   validateCamera(camera);
+  // Checked here, before the aspect ratio: 0 / 16 would otherwise show up only as a
+  // non-finite matrix, naming the wrong cause.
+  if (width < 1 || height < 1)
+    fail("view",
+         "the viewport " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
   const double aspect = static_cast<double>(width) / static_cast<double>(height);
   const glm::dvec3 origin(0.0);
   if (camera.projection == Projection::kOffAxis) {

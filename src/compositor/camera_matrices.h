@@ -20,7 +20,8 @@ struct CameraMatrices {
   glm::dmat4 clipFromRelative;  // clip coordinates of a point given as (world - eyeWorld)
 };
 
-// Throws sw::Error for an invalid camera (core/camera_spec.h validateCamera).
+// Throws sw::Error for an invalid camera (core/camera_spec.h validateCamera) or an empty
+// viewport.
 CameraMatrices cameraMatrices(const CameraSpec& camera, int width, int height);
 
 // The half-space of index space that may be composited, as (n, d) with n . X + d >= 0: in

@@ -120,7 +120,12 @@ glm::dvec2 Factorization::screenOf(double u, double v) const {
 
 namespace {
 
-void checkView(const ViewInput& view, const volume::Dims& dims) {
+void checkView(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing) {
+  // First: a zero or non-finite spacing also spoils the matrix built from it, and the
+  // spacing is the cause to name. Unchecked, a zero spacing planned a view without error.
+  for (int a = 0; a < 3; ++a)
+    if (!(std::isfinite(spacing[a]) && spacing[a] > 0.0))
+      fail("volume", "the voxel spacing must be finite and > 0 on every axis");
   if (!finiteMatrix(view.clipFromIndex)) fail("view", "the view matrix has non-finite entries");
   if (view.width < 1 || view.height < 1)
     fail("view", "the viewport " + std::to_string(view.width) + "x" + std::to_string(view.height) +
@@ -321,7 +326,7 @@ SliceRange sliceRangeInFront(int c, bool negative, double eyeK, int64_t n, doubl
 
 Factorization factorize(const ViewInput& view, const volume::Dims& dims,
                         const glm::dvec3& spacing) {
-  checkView(view, dims);
+  checkView(view, dims, spacing);
   const glm::dvec4 eye = eyeFromMatrix(view.clipFromIndex);
   const int c = choosePrincipalAxis(eye, dims, spacing, view.previousAxis, view.axisHysteresis);
   const int64_t n = dims[c];
@@ -340,7 +345,7 @@ Factorization factorize(const ViewInput& view, const volume::Dims& dims,
 }
 
 ViewPlan planView(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing) {
-  checkView(view, dims);
+  checkView(view, dims, spacing);
   ViewPlan plan;
   plan.spacing = spacing;
   plan.eyeIndex = eyeFromMatrix(view.clipFromIndex);

@@ -97,8 +97,8 @@ glm::dvec4 eyeFromMatrix(const glm::dmat4& clipFromIndex);
 // Single principal axis factorization. The axis is the vote of the 8 domain corners (in
 // physical units, so anisotropic voxels count right), ties going to the lower axis; the eye
 // must lie outside the slab of slices along that axis (no slice on both sides of the eye).
-// Throws sw::Error for non-finite matrices, an empty viewport, q <= 0, or an eye inside the
-// slab (that case needs the pyramid split).
+// Throws sw::Error for a zero or non-finite spacing, non-finite matrices, an empty viewport,
+// q <= 0, or an eye inside the slab (that case needs the pyramid split).
 Factorization factorize(const ViewInput& view, const volume::Dims& dims, const glm::dvec3& spacing);
 
 // A view as the set of factorizations that together cover every ray: one when a single

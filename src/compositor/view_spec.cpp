@@ -6,13 +6,10 @@
 #include <glm/matrix.hpp>
 
 #include "compositor/camera_matrices.h"
-#include "core/error.h"
 
 namespace sw::compositor {
 
 ViewSpec viewSpecOf(const CameraSpec& camera, int width, int height) {
-  if (width <= 0 || height <= 0)
-    fail("view", "viewport " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
   const CameraMatrices m = cameraMatrices(camera, width, height);
   return {m.eyeWorld, m.clipFromRelative, compositeHalfSpace(camera, glm::dmat4(1.0)), width,
           height};

@@ -36,7 +36,8 @@ struct FramePlan {
   std::optional<glm::dvec4> halfSpaceIndex;  // CompositeOptions::halfSpace for this volume
 };
 
-// Throws sw::Error for non-finite matrices, an empty viewport or q <= 0 (as planView does).
+// Throws sw::Error for a zero or non-finite spacing, non-finite matrices, an empty viewport or
+// q <= 0 (as planView does).
 FramePlan planFrame(const ViewSpec& view, const volume::Dims& dims, const glm::dvec3& spacing,
                     double quality);
 
