@@ -14,7 +14,6 @@
 #include <glm/trigonometric.hpp>
 
 #include "extremes_support.h"
-#include "volume/synthetic.h"
 
 namespace sw {
 namespace {
@@ -48,9 +47,8 @@ Image renderBoth(bool reference, const volume::Volume& v, const volume::Transfer
 // units the camera matrix itself has no digits left (tan(fovy / 2) = 2.5e-14) and both
 // renderers drift: RMSE 0.0029 (shear-warp) and 0.0044 (reference), bounded by 0.01 there.
 TEST(DollyZoom, PerspectiveConvergesToParallelAsTheEyeRecedes) {
-  const volume::Volume volume = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-  const volume::TransferFunction tf = volume::TransferFunction::parse(
-      "0:0:0:0:0,0.3:0.2:0.4:0.9:0.02,0.6:1:0.8:0.3:0.12,1:1:1:1:0.3");
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
   const glm::dvec3 direction = glm::normalize(glm::dvec3(0.3141, 0.2718, 1.0));
   CameraSpec parallel;
   parallel.projection = Projection::kParallel;

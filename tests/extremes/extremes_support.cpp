@@ -5,11 +5,34 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "core/error.h"
 #include "test_support.h"
+#include "volume/synthetic.h"
 
 namespace sw::test {
+
+volume::Volume marschnerLobb() {
+  volume::LoadOptions quiet;
+  quiet.progress = false;
+  return volume::makeSynthetic("marschner-lobb", quiet);
+}
+
+volume::TransferFunction marschnerLobbTf() {
+  return volume::TransferFunction::parse(
+      "0:0:0:0:0,0.3:0.2:0.4:0.9:0.02,0.6:1:0.8:0.3:0.12,1:1:1:1:0.3");
+}
+
+double faceHalfDepth(const volume::Volume& volume) {
+  return 0.5 * static_cast<double>(volume.dims().z - 1) * volume.spacing().z * volume.worldScale();
+}
+
+int64_t pixelsDiffering(const Image& image, const glm::vec4& want) {
+  int64_t n = 0;
+  for (const glm::vec4& p : image.pixels()) n += std::memcmp(&p, &want, sizeof p) != 0;
+  return n;
+}
 
 int64_t nonFinitePixels(const Image& image) {
   int64_t count = 0;
@@ -36,10 +59,16 @@ ExtremeComparison compareWithReference(const std::string& what, const volume::Vo
   return c;
 }
 
-void expectFiniteAndAbove(const ExtremeComparison& c, double minPsnr, const std::string& what) {
+ExtremeComparison expectNearReference(const std::string& what, const volume::Volume& volume,
+                                      const volume::TransferFunction& tf, const CameraSpec& camera,
+                                      int width, int height, double minPsnr,
+                                      const ShearWarpSettings& settings) {
+  const ExtremeComparison c =
+      compareWithReference(what, volume, tf, camera, width, height, settings);
   EXPECT_EQ(c.nonFiniteShearWarp, 0) << what;
   EXPECT_EQ(c.nonFiniteReference, 0) << what;
   EXPECT_GE(c.metrics.psnr, minPsnr) << what;
+  return c;
 }
 
 double rmseRgb(const Image& a, const Image& b) {

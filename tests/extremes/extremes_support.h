@@ -18,6 +18,14 @@
 
 namespace sw::test {
 
+// The suite's usual volume and TF: Marschner-Lobb 41^3 (material up to every face, a signal
+// near the voxel Nyquist limit) and the semi-transparent TF of shear_warp_accuracy_test.cpp,
+// so that every slice's error reaches the pixel.
+volume::Volume marschnerLobb();
+volume::TransferFunction marschnerLobbTf();
+// Half the domain's depth along z in world units: where the +z face (the last slice) lies.
+double faceHalfDepth(const volume::Volume& volume);
+
 // Pixels with a NaN or infinite channel.
 int64_t nonFinitePixels(const Image& image);
 
@@ -35,8 +43,15 @@ ExtremeComparison compareWithReference(const std::string& what, const volume::Vo
                                        int width, int height,
                                        const ShearWarpSettings& settings = {});
 
-// Both images finite, and shear-warp's PSNR against the reference at least minPsnr dB.
-void expectFiniteAndAbove(const ExtremeComparison& c, double minPsnr, const std::string& what);
+// compareWithReference, then expects both images finite and shear-warp's PSNR against the
+// reference to be at least minPsnr dB.
+ExtremeComparison expectNearReference(const std::string& what, const volume::Volume& volume,
+                                      const volume::TransferFunction& tf, const CameraSpec& camera,
+                                      int width, int height, double minPsnr,
+                                      const ShearWarpSettings& settings = {});
+
+// Pixels whose four channels are not bit for bit `want`.
+int64_t pixelsDiffering(const Image& image, const glm::vec4& want);
 
 // Root mean square difference of the colour channels over every pixel (images of one size):
 // for images too small for compareImages' SSIM window, and for convergence sequences.

@@ -12,23 +12,15 @@
 #include <string>
 
 #include "extremes_support.h"
-#include "volume/synthetic.h"
 
 namespace sw {
 namespace {
 
-// Marschner-Lobb has material right up to the faces, so the slices next to the eye matter.
-volume::Volume marschnerLobb() {
-  return volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-}
-volume::TransferFunction semiTransparentTf() {
+// Denser than test::marschnerLobbTf (the face sweep's TF since it was a unit test), so that
+// the slices next to the eye, where Marschner-Lobb has material up to the faces, matter.
+volume::TransferFunction faceSweepTf() {
   return volume::TransferFunction::parse(
       "0:0:0:0:0,0.3:0.2:0.3:1:0.05,0.6:1:0.8:0.3:0.2,1:1:1:1:0.5");
-}
-
-// Half the domain's side in world units (the box of voxel centres of a cube).
-double domainHalf(const volume::Volume& v) {
-  return 0.5 * static_cast<double>(v.dims().z - 1) * v.worldScale();
 }
 
 struct Approach {
@@ -57,10 +49,10 @@ std::vector<Approach> approaches(double h) {
 }
 
 TEST(EyeNearTheVolume, ApproachingAFaceAnEdgeAndACornerStaysFiniteAndAccurate) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = faceSweepTf();
   const double voxel = volume.worldScale();
-  for (const Approach& a : approaches(domainHalf(volume))) {
+  for (const Approach& a : approaches(test::faceHalfDepth(volume))) {
     for (double distance : {10.0, 1.0, 1e-2, 1e-4, 1e-6, 0.0, -1e-6}) {
       CameraSpec camera;
       camera.eye = a.point + distance * voxel * a.outward;
@@ -74,9 +66,7 @@ TEST(EyeNearTheVolume, ApproachingAFaceAnEdgeAndACornerStaysFiniteAndAccurate) {
         EXPECT_LE(f.imageWidth, 4 * 41 + 8) << what;
         EXPECT_LE(f.imageHeight, 4 * 41 + 8) << what;
       }
-      const test::ExtremeComparison c =
-          test::compareWithReference(what, volume, tf, camera, 64, 64);
-      test::expectFiniteAndAbove(c, a.minPsnr, what);
+      test::expectNearReference(what, volume, tf, camera, 64, 64, a.minPsnr);
     }
   }
 }
@@ -91,8 +81,8 @@ TEST(EyeNearTheVolume, ApproachingAFaceAnEdgeAndACornerStaysFiniteAndAccurate) {
 // off a slice in x with y and z on slices. planView now counts a slice that close as
 // through the eye (eyeOnSliceTolerance in view_factorization.cpp).
 TEST(EyeNearTheVolume, InsideOnASliceAndBetweenSlicesMatchesTheReference) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = faceSweepTf();
   const double voxel = volume.worldScale();
   const struct {
     const char* name;
@@ -101,7 +91,8 @@ TEST(EyeNearTheVolume, InsideOnASliceAndBetweenSlicesMatchesTheReference) {
   } eyes[] = {{"on slice 20 of every axis", {0.0, 0.0, 0.0}, 40.0},
               {"between slices", {0.5 * voxel, 0.5 * voxel, 0.5 * voxel}, 40.0},
               {"1e-6 voxels off a slice", {1e-6 * voxel, 3.0 * voxel, -2.0 * voxel}, 40.0},
-              {"1e-6 voxels inside a corner", glm::dvec3(domainHalf(volume) - 1e-6 * voxel), 23.0}};
+              {"1e-6 voxels inside a corner",
+               glm::dvec3(test::faceHalfDepth(volume) - 1e-6 * voxel), 23.0}};
   const glm::dvec3 directions[] = {{0, 0, -1}, {0.3, -0.2, -1.0}, {-1, -1, -1}};
   for (const auto& e : eyes) {
     for (const glm::dvec3& direction : directions) {
@@ -111,9 +102,7 @@ TEST(EyeNearTheVolume, InsideOnASliceAndBetweenSlicesMatchesTheReference) {
       camera.fovyDeg = 90.0;
       const std::string what = std::string("inside, ") + e.name + ", looking " +
                                std::to_string(direction.x) + "," + std::to_string(direction.y);
-      const test::ExtremeComparison c =
-          test::compareWithReference(what, volume, tf, camera, 64, 64);
-      test::expectFiniteAndAbove(c, e.minPsnr, what);
+      test::expectNearReference(what, volume, tf, camera, 64, 64, e.minPsnr);
     }
   }
 }

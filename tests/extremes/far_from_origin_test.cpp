@@ -14,7 +14,6 @@
 
 #include "extremes_support.h"
 #include "test_support.h"
-#include "volume/synthetic.h"
 
 namespace sw {
 namespace {
@@ -35,10 +34,9 @@ CameraSpec translated(CameraSpec camera, const glm::dvec3& offset) {
 // offset's rounding (1e-16 of the direction) moved such boundary samples in or out,
 // measured as a difference of 0.17; that is the side faces' one-slice band, not the offset.
 TEST(FarFromTheOrigin, AVolumeAMillionMetresAwayLooksAsAtTheOrigin) {
-  const volume::Volume volume = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-  const volume::TransferFunction tf = volume::TransferFunction::parse(
-      "0:0:0:0:0,0.3:0.2:0.4:0.9:0.02,0.6:1:0.8:0.3:0.12,1:1:1:1:0.3");
-  const double face = 0.5 * static_cast<double>(volume.dims().z - 1) * volume.worldScale();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
+  const double face = test::faceHalfDepth(volume);
   CameraSpec parallel;
   parallel.projection = Projection::kParallel;
   parallel.eye = 2.8 * glm::normalize(glm::dvec3(0.3141, 0.2718, 1.0));

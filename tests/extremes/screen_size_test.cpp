@@ -21,14 +21,6 @@
 namespace sw {
 namespace {
 
-volume::Volume marschnerLobb() {
-  return volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-}
-volume::TransferFunction semiTransparentTf() {
-  return volume::TransferFunction::parse(
-      "0:0:0:0:0,0.3:0.2:0.4:0.9:0.02,0.6:1:0.8:0.3:0.12,1:1:1:1:0.3");
-}
-
 struct Tiny {
   int width, height;  // the tiny screen
   int largeWidth, largeHeight;
@@ -45,7 +37,7 @@ Image pick(const Image& large, const Tiny& t) {
 }
 
 std::vector<CameraSpec> views(const volume::Volume& v) {
-  const double face = 0.5 * static_cast<double>(v.dims().z - 1) * v.worldScale();
+  const double face = test::faceHalfDepth(v);
   return {test::perspectiveCamera({0.9, 0.8, 2.5}),
           test::perspectiveCamera({0.1, 0.05, face + 0.02}, {}, 90.0),
           test::perspectiveCamera({0.1, 0.05, 0.2}, {0.0, 0.0, -1.0}, 90.0)};
@@ -57,8 +49,8 @@ std::vector<CameraSpec> views(const volume::Volume& v) {
 // reference are 0.0048 to 0.0092 apart (largest channel), and 0.066 for 2x3 seen from afar,
 // where a pixel centre lands on the volume's edge; bounded by 0.1.
 TEST(ScreenSize, TinyScreensAreThePixelsOfALargerOne) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
   const Tiny tinies[] = {{1, 1, 63, 63, {31}, {31}}, {2, 3, 6, 9, {1, 4}, {1, 4, 7}}};
   for (const Tiny& t : tinies) {
     for (const CameraSpec& camera : views(volume)) {
@@ -89,9 +81,9 @@ TEST(ScreenSize, TinyScreensAreThePixelsOfALargerOne) {
 // degrees or less. Measured PSNR against the reference: far 38.29 (row) and 39.01 dB
 // (column), at a face 44.83 and 44.14 dB; bounds 1.5 to 2 dB below.
 TEST(ScreenSize, A16384PixelRowAndColumnMatchTheReference) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
-  const double face = 0.5 * static_cast<double>(volume.dims().z - 1) * volume.worldScale();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
+  const double face = test::faceHalfDepth(volume);
   const struct {
     const char* name;
     glm::dvec3 eye;

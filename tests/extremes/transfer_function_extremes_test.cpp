@@ -59,14 +59,8 @@ std::vector<NamedView> extremeViews(const volume::Volume& v) {
           {"dolly at 3e9", dolly}};
 }
 
-int64_t pixelsDiffering(const Image& image, const glm::vec4& want) {
-  int64_t n = 0;
-  for (const glm::vec4& p : image.pixels()) n += std::memcmp(&p, &want, sizeof p) != 0;
-  return n;
-}
-
 TEST(TransferFunctionExtremes, TransparentGivesExactlyTheBackgroundEverywhere) {
-  const volume::Volume v = volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
+  const volume::Volume v = test::marschnerLobb();
   const volume::TransferFunction tf = volume::TransferFunction::parse("0:1:0.5:0.2:0,1:0.3:1:1:0");
   const glm::dvec3 background(0.2, 0.4, 0.6);
   const glm::vec4 want(glm::vec3(background), 0.0f);
@@ -76,8 +70,9 @@ TEST(TransferFunctionExtremes, TransparentGivesExactlyTheBackgroundEverywhere) {
     const test::ShearWarpResult sw = test::renderShearWarp(v, tf, view.camera, 48, 48, settings);
     reference::RayCastOptions options;
     options.background = background;
-    EXPECT_EQ(pixelsDiffering(sw.image, want), 0) << view.name;
-    EXPECT_EQ(pixelsDiffering(test::renderReference(v, tf, view.camera, 48, 48, options), want), 0)
+    EXPECT_EQ(test::pixelsDiffering(sw.image, want), 0) << view.name;
+    EXPECT_EQ(
+        test::pixelsDiffering(test::renderReference(v, tf, view.camera, 48, 48, options), want), 0)
         << view.name;
     EXPECT_EQ(sw.stats.samples, 0) << view.name;
   }

@@ -10,18 +10,9 @@
 #include <string>
 
 #include "extremes_support.h"
-#include "volume/synthetic.h"
 
 namespace sw {
 namespace {
-
-volume::Volume marschnerLobb() {
-  return volume::makeSynthetic("marschner-lobb", volume::LoadOptions{});
-}
-volume::TransferFunction semiTransparentTf() {
-  return volume::TransferFunction::parse(
-      "0:0:0:0:0,0.3:0.2:0.4:0.9:0.02,0.6:1:0.8:0.3:0.12,1:1:1:1:0.3");
-}
 
 bool sameBits(const Image& a, const Image& b) {
   return a.pixels().size() == b.pixels().size() &&
@@ -36,9 +27,9 @@ bool sameBits(const Image& a, const Image& b) {
 // 46.40 / 48.08 / 36.29 / 35.12 / 36.65 (the outer pixels' rays cross the slices of their
 // pyramid at up to 89.5 degrees, where one sample per slice is sparsest along the ray).
 TEST(ViewAngle, FieldsOfViewUpTo179Degrees) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
-  const double face = 0.5 * static_cast<double>(volume.dims().z - 1) * volume.worldScale();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
+  const double face = test::faceHalfDepth(volume);
   const struct {
     const char* name;
     glm::dvec3 eye, center;
@@ -52,9 +43,7 @@ TEST(ViewAngle, FieldsOfViewUpTo179Degrees) {
       camera.center = place.center;
       camera.fovyDeg = fovy;
       const std::string what = std::string(place.name) + ", fovy " + std::to_string(fovy);
-      const test::ExtremeComparison c =
-          test::compareWithReference(what, volume, tf, camera, 64, 64);
-      test::expectFiniteAndAbove(c, place.minPsnr, what);
+      test::expectNearReference(what, volume, tf, camera, 64, 64, place.minPsnr);
     }
   }
 }
@@ -64,8 +53,8 @@ TEST(ViewAngle, FieldsOfViewUpTo179Degrees) {
 // 27.26 (one axis, the lower one, for the whole image; Marschner-Lobb's rings seen at 45
 // degrees to the slices).
 TEST(ViewAngle, ExactDiagonalsAndAxisTiesAreDeterministicAndAccurate) {
-  const volume::Volume volume = marschnerLobb();
-  const volume::TransferFunction tf = semiTransparentTf();
+  const volume::Volume volume = test::marschnerLobb();
+  const volume::TransferFunction tf = test::marschnerLobbTf();
   const double d = 2.8;
   const struct {
     const char* name;
@@ -84,9 +73,8 @@ TEST(ViewAngle, ExactDiagonalsAndAxisTiesAreDeterministicAndAccurate) {
       // up (0, 1, 0) is parallel to no tie direction here but y = z, which gets (1, 0, 0).
       if (tie.eye.x == 0.0) camera.up = {1.0, 0.0, 0.0};
       const std::string what = std::string("tie ") + tie.name + ", " + projectionName(projection);
-      const test::ExtremeComparison c =
-          test::compareWithReference(what, volume, tf, camera, 64, 64);
-      test::expectFiniteAndAbove(c, projection == Projection::kParallel ? 26.0 : 29.0, what);
+      test::expectNearReference(what, volume, tf, camera, 64, 64,
+                                projection == Projection::kParallel ? 26.0 : 29.0);
       if (projection == Projection::kParallel) {
         const compositor::ViewPlan plan = test::planFor(volume, camera, 64, 64);
         ASSERT_EQ(plan.parts.size(), 1u) << what;

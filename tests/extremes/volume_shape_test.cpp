@@ -85,22 +85,14 @@ TEST(VolumeShape, SpacingUpToOneToAHundred) {
     const Volume v = physicalBall(c.dims, c.spacing);
     for (int n = 0; n < 3; ++n) {
       const std::string what = std::string(c.name) + " view " + std::to_string(n);
-      test::expectFiniteAndAbove(test::compareWithReference(what, v, softTf(), views[n], 64, 64),
-                                 c.minPsnr[n], what);
+      test::expectNearReference(what, v, softTf(), views[n], 64, 64, c.minPsnr[n]);
       if (c.minFinePsnr[n] == 0.0) continue;
       test::ShearWarpSettings fine;
       fine.quality = c.fineQuality;
-      test::expectFiniteAndAbove(
-          test::compareWithReference(what + " fine", v, softTf(), views[n], 64, 64, fine),
-          c.minFinePsnr[n], what + " fine");
+      test::expectNearReference(what + " fine", v, softTf(), views[n], 64, 64, c.minFinePsnr[n],
+                                fine);
     }
   }
-}
-
-int64_t pixelsDiffering(const Image& image, const glm::vec4& want) {
-  int64_t n = 0;
-  for (const glm::vec4& p : image.pixels()) n += std::memcmp(&p, &want, sizeof p) != 0;
-  return n;
 }
 
 // Views that stress a flat domain: parallel rays exactly in its plane and exactly along its
@@ -149,8 +141,8 @@ TEST(VolumeShape, OneVoxelThickAlongEachAxisDrawsExactlyTheBackground) {
           test::renderShearWarp(v, volume::TransferFunction::ramp(), views[n], 24, 24, settings);
       const Image ref =
           test::renderReference(v, volume::TransferFunction::ramp(), views[n], 24, 24, options);
-      EXPECT_EQ(pixelsDiffering(sw.image, want), 0) << what;
-      EXPECT_EQ(pixelsDiffering(ref, want), 0) << what;
+      EXPECT_EQ(test::pixelsDiffering(sw.image, want), 0) << what;
+      EXPECT_EQ(test::pixelsDiffering(ref, want), 0) << what;
       EXPECT_EQ(sw.stats.samples, 0) << what;
     }
   }
@@ -177,13 +169,11 @@ TEST(VolumeShape, TwoVoxelsThickAlongEachAxisMatchesTheReference) {
     const std::vector<CameraSpec> views = flatViews(axis, v.worldScale());
     for (size_t n = 0; n < views.size(); ++n) {
       const std::string what = volume::dimsText(dims) + " view " + std::to_string(n);
-      test::expectFiniteAndAbove(test::compareWithReference(what, v, softTf(), views[n], 48, 48),
-                                 minPsnr[n], what);
+      test::expectNearReference(what, v, softTf(), views[n], 48, 48, minPsnr[n]);
       test::ShearWarpSettings fine;
       fine.quality = 16.0;
-      test::expectFiniteAndAbove(
-          test::compareWithReference(what + " q 16", v, softTf(), views[n], 48, 48, fine),
-          minFinePsnr[n], what + " q 16");
+      test::expectNearReference(what + " q 16", v, softTf(), views[n], 48, 48, minFinePsnr[n],
+                                fine);
     }
   }
 }
