@@ -39,8 +39,8 @@ struct Approach {
 // gives fewer rays than the rings need: the edge at 1 voxel measures 22.3 / 25.0 / 30.7 dB
 // at q = 1 / 2 / 4, and at 10 voxels 28.5 / 33.2 / 41.1 dB, so what the bounds hold is the
 // method's resolution limit, steady all the way down to the face. Without the cap on
-// front-slice magnification the far slices starve and the face sweep falls to 20-21 dB
-// from 1 voxel inwards (measured before the cap), which the face bound of 38 dB catches.
+// front-slice magnification the far slices starve: with it removed the face sweep measures
+// 35.2 dB at 10 voxels and 19.8 to 21.4 dB from 1 voxel inwards, which 38 dB catches.
 std::vector<Approach> approaches(double h) {
   const double s = std::sqrt(0.5), t = std::sqrt(1.0 / 3.0);
   return {{"face", {0.05, 0.03, h}, {0, 0, 1}, {0.05, 0.03, -1.0}, 38.0},
