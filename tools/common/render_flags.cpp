@@ -8,8 +8,6 @@ namespace sw::tools {
 
 namespace {
 
-constexpr Interval kQualityRange{0.0, 16.0, true, false};
-constexpr Interval kOpacityRange{0.0, 1.0, true, false};
 constexpr int64_t kMaxThreads = 1024;
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <glm/vec3.hpp>
 #include <string>
 
+#include "common/flag_grammar.h"
 #include "compositor/frame_renderer.h"
 #include "compositor/row_partition.h"
 #include "compositor/shear_warp_renderer.h"
@@ -26,6 +27,10 @@
 #include "volume/transfer_function.h"
 
 namespace sw::tools {
+
+// The ranges of --quality and --early-termination, shared with the session file reader.
+inline constexpr Interval kQualityRange{0.0, 16.0, true, false};
+inline constexpr Interval kOpacityRange{0.0, 1.0, true, false};
 
 // What the flags gave, checked.
 struct RenderChoices {

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "common/flag_grammar.h"
+#include "common/session_file.h"
 #include "core/error.h"
 #include "core/parse.h"
 
@@ -14,7 +15,7 @@ namespace {
 
 // The flags only sw-render has, as given, before they are checked.
 struct RenderOnlyFlags {
-  std::string eye, center, up, screen, size, renderer = "shearwarp";
+  std::string eye, center, up, screen, size, renderer = "shearwarp", session;
   double fovy = 30.0, ortho = 0.0, near = -1.0;
 };
 
@@ -38,6 +39,8 @@ void addCameraFlags(CLI::App& app, RenderOnlyFlags& flags) {
 }
 
 void addRendererFlags(CLI::App& app, RenderOnlyFlags& flags, RenderSettings& settings) {
+  app.add_option("--session", flags.session,
+                 "a session file (docs/sessions.md): its volume, camera, size, TF and settings");
   app.add_option("--renderer", flags.renderer, "shearwarp (default) | raycast (the reference)");
   app.add_option("--step", settings.rayCast.step,
                  "raycast: fixed step in voxels (default 0: per ray, halved until 8-bit stable)");
@@ -101,6 +104,30 @@ void resolveRenderOnlyFlags(const CLI::App& app, const RenderOnlyFlags& flags,
   settings.rayCast.threads = settings.render.threads;
 }
 
+// --session: the session's view, size, TF and render settings replace the flags', which may
+// therefore not be given beside it; --volume, when given, replaces the session's volume.
+void applySession(const CLI::App& app, const std::string& path, RenderSettings& settings) {
+  for (const char* flag : {"--eye", "--center", "--up", "--fovy", "--ortho", "--screen", "--near",
+                           "--size", "--tf", "--tf-file", "--quality", "--interp",
+                           "--early-termination", "--opacity-correction", "--background"})
+    if (app.count(flag))
+      fail("--session",
+           std::string("a session fixes the view, size, TF and settings: drop ") + flag);
+  const Session session = readSession(path);
+  settings.camera = session.camera;
+  settings.width = session.width;
+  settings.height = session.height;
+  const RenderChoices& r = session.render;
+  settings.render.transferFunction = r.transferFunction;
+  settings.render.quality = r.quality;
+  settings.render.interpolation = r.interpolation;
+  settings.render.earlyTermination = r.earlyTermination;
+  settings.render.opacityCorrection = r.opacityCorrection;
+  settings.render.background = r.background;
+  settings.rayCast.background = r.background;
+  if (settings.volume.spec.empty()) settings.volume.spec = session.volume;
+}
+
 }  // namespace
 
 std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
@@ -111,7 +138,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   CLI::App app{
       "sw-render: render one image of a volume as docs/rendering-contract.md specifies.\n"
       "Example: sw-render --volume synthetic:engine --eye 1.6,1.2,1.9 --out engine.png"};
-  volumeFlags.add(app, "", true);
+  volumeFlags.add(app, "", false);
   renderFlags.addTransferFunction(app);
   addCameraFlags(app, flags);
   addRendererFlags(app, flags, settings);
@@ -133,6 +160,9 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   settings.volume = volumeFlags.resolve();
   settings.render = renderFlags.resolve();
   resolveRenderOnlyFlags(app, flags, settings);
+  if (!flags.session.empty()) applySession(app, flags.session, settings);
+  if (settings.volume.spec.empty())
+    fail("--volume", "required (or a --session that names a volume)");
   requireFolderExists(settings.out, "--out");
   requireFolderExists(settings.outFloat, "--out-float");
   requireFolderExists(settings.stats, "--stats");
