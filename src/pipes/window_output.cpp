@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/check.h"
 #include "core/error.h"
 
 // glfw3native.h with GLFW_EXPOSE_NATIVE_X11 also includes <X11/extensions/Xrandr.h>, from a
@@ -44,7 +45,7 @@ std::string lastGlfwError() {
 }
 
 // glfwInit once for every window of the process; glfwTerminate with the last one.
-void acquireGlfw(const std::string& where) {
+void acquireGlfw(const std::string& where, const std::string& instead) {
   if (gGlfwUsers > 0) {
     ++gGlfwUsers;
     return;
@@ -55,8 +56,7 @@ void acquireGlfw(const std::string& where) {
     const std::string which = display && *display ? "'" + std::string(display) + "'"
                                                   : std::string("(DISPLAY is not set)");
     fail(where, "cannot open the X display " + which + " (GLFW: " + lastGlfwError() +
-                    "); start an X server or point DISPLAY at one, or give its pipes "
-                    "output = \"offscreen\"");
+                    "); start an X server or point DISPLAY at one, or " + instead);
   }
   gGlfwUsers = 1;
 }
@@ -119,8 +119,8 @@ std::string monitorNameAt(int x, int y) {
 void setWindowHints(const WindowSpec& spec, const GLFWvidmode* mode) {
   glfwDefaultWindowHints();
   glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
-  glfwWindowHint(GLFW_DECORATED, GLFW_FALSE);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_DECORATED, spec.desktop ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, spec.desktop ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);       // placed first, then shown
   glfwWindowHint(GLFW_AUTO_ICONIFY, GLFW_FALSE);  // a wall's windows stay when focus moves
   glfwWindowHint(GLFW_STEREO, spec.stereo == StereoMode::kQuadBuffer ? GLFW_TRUE : GLFW_FALSE);
@@ -172,7 +172,8 @@ GLFWwindow* createWindow(const WindowSpec& spec, GLFWmonitor* monitor, int width
 
 WindowOutput::WindowOutput(const WindowSpec& spec) : mImpl(std::make_unique<Impl>()), mSpec(spec) {
   const std::string where = "window '" + spec.name + "'";
-  acquireGlfw(where);
+  acquireGlfw(where, spec.desktop ? "render without a window (sw-render --session)"
+                                  : "give its pipes output = \"offscreen\"");
   try {
     GLFWmonitor* monitor = spec.fullscreen() ? findMonitor(spec, where) : nullptr;
     mX = spec.x;
@@ -215,6 +216,7 @@ WindowOutput::~WindowOutput() {
 
 void WindowOutput::draw(const std::vector<const Image*>& eyes) {
   glfwMakeContextCurrent(mImpl->window);
+  if (mSpec.desktop) glfwGetFramebufferSize(mImpl->window, &mWidth, &mHeight);
   const bool quad = mSpec.stereo == StereoMode::kQuadBuffer;
   glDrawBuffer(GL_BACK);  // both back buffers of a stereo visual
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -254,6 +256,11 @@ void WindowOutput::draw(const std::vector<const Image*>& eyes) {
 }
 
 void WindowOutput::swap() { glfwSwapBuffers(mImpl->window); }
+
+void WindowOutput::setStereo(StereoMode mode) {
+  SW_CHECK(mode != StereoMode::kQuadBuffer && mSpec.stereo != StereoMode::kQuadBuffer);
+  mSpec.stereo = mode;
+}
 
 bool WindowOutput::closeRequested() const { return glfwWindowShouldClose(mImpl->window); }
 

@@ -34,6 +34,9 @@ struct WindowSpec {
   bool fullscreen() const { return !monitorName.empty() || monitorNumber >= 0; }
   // Windowed: the top-left corner on the virtual desktop and the size, pixels.
   int x = 0, y = 0, width = 1, height = 1;
+  // A desktop viewer's window (sw-view): decorated and resizable, and draw() fills whatever
+  // size the user gives it. A wall's windows (the default) are neither.
+  bool desktop = false;
 };
 
 class WindowOutput {
@@ -49,6 +52,9 @@ class WindowOutput {
   // Shows the back buffer (waits for vertical blank where the driver does).
   void swap();
   bool closeRequested() const;
+  // Another stereo mode for the next draw(); not quad-buffer, whose visual is chosen when
+  // the window is made (sw-view switches between mono, side-by-side, top-bottom, anaglyph).
+  void setStereo(StereoMode mode);
 
   // What the X server shows in the window's rectangle now (XGetImage of the root window),
   // rgb = byte / 255, alpha 1: the oracle of tests/window, independent of the GL path.

@@ -7,7 +7,7 @@ sw_set_warnings(sw_tool_flags)
 # What a viewer keeps apart from its window, for sw-view, sw-render --session and the unit
 # tests: session files, the interaction quality policy, mouse navigation of a camera, stereo
 # eye cameras, the histogram under the TF editor and the TF presets.
-add_library(sw_view_state STATIC session_file.cpp interaction_quality.cpp orbit_camera.cpp
+add_library(sw_view_state STATIC session_file.cpp session_flags.cpp interaction_quality.cpp orbit_camera.cpp
                                  stereo_cameras.cpp volume_histogram.cpp tf_presets.cpp)
 target_link_libraries(sw_view_state PUBLIC sw_tool_flags sw_volume sw_core glm::glm
                                     PRIVATE nlohmann_json::nlohmann_json)

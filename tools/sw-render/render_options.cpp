@@ -6,6 +6,7 @@
 
 #include "common/flag_grammar.h"
 #include "common/session_file.h"
+#include "common/session_flags.h"
 #include "core/error.h"
 #include "core/parse.h"
 
@@ -104,27 +105,17 @@ void resolveRenderOnlyFlags(const CLI::App& app, const RenderOnlyFlags& flags,
   settings.rayCast.threads = settings.render.threads;
 }
 
-// --session: the session's view, size, TF and render settings replace the flags', which may
-// therefore not be given beside it; --volume, when given, replaces the session's volume.
+// --session: the session's view, size, TF and render settings replace the flags' (which may
+// therefore not be given beside it, common/session_flags.h); --volume, when given, replaces
+// the session's volume.
 void applySession(const CLI::App& app, const std::string& path, RenderSettings& settings) {
-  for (const char* flag : {"--eye", "--center", "--up", "--fovy", "--ortho", "--screen", "--near",
-                           "--size", "--tf", "--tf-file", "--quality", "--interp",
-                           "--early-termination", "--opacity-correction", "--background"})
-    if (app.count(flag))
-      fail("--session",
-           std::string("a session fixes the view, size, TF and settings: drop ") + flag);
+  refuseFlagsASessionFixes(app);
   const Session session = readSession(path);
   settings.camera = session.camera;
   settings.width = session.width;
   settings.height = session.height;
-  const RenderChoices& r = session.render;
-  settings.render.transferFunction = r.transferFunction;
-  settings.render.quality = r.quality;
-  settings.render.interpolation = r.interpolation;
-  settings.render.earlyTermination = r.earlyTermination;
-  settings.render.opacityCorrection = r.opacityCorrection;
-  settings.render.background = r.background;
-  settings.rayCast.background = r.background;
+  takeSessionSettings(session.render, settings.render);
+  settings.rayCast.background = session.render.background;
   if (settings.volume.spec.empty()) settings.volume.spec = session.volume;
 }
 

@@ -1,0 +1,27 @@
+#include "common/session_flags.h"
+
+#include "core/error.h"
+
+namespace sw::tools {
+
+void refuseFlagsASessionFixes(const CLI::App& app) {
+  for (const char* flag : {"--eye", "--center", "--up", "--fovy", "--ortho", "--screen", "--near",
+                           "--size", "--stereo", "--tf", "--tf-file", "--quality", "--interp",
+                           "--early-termination", "--opacity-correction", "--background"}) {
+    const CLI::Option* option = app.get_option_no_throw(flag);
+    if (option && option->count() > 0)
+      fail("--session",
+           std::string("a session fixes the view, size, TF and settings: drop ") + flag);
+  }
+}
+
+void takeSessionSettings(const RenderChoices& session, RenderChoices& choices) {
+  choices.transferFunction = session.transferFunction;
+  choices.quality = session.quality;
+  choices.interpolation = session.interpolation;
+  choices.earlyTermination = session.earlyTermination;
+  choices.opacityCorrection = session.opacityCorrection;
+  choices.background = session.background;
+}
+
+}  // namespace sw::tools

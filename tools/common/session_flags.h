@@ -1,0 +1,22 @@
+#pragma once
+// How a tool's flags meet a --session file (docs/sessions.md): the session fixes the view,
+// the image size, the transfer function and the render settings, so the flags for those may
+// not be given beside it (one error naming the first such flag, rather than a silent choice
+// of one over the other); what a session does not hold (threads, luminance, the volume's
+// loading flags) still comes from the flags.
+
+#include <CLI/CLI.hpp>
+
+#include "common/render_flags.h"
+
+namespace sw::tools {
+
+// Throws sw::Error "--session: a session fixes ...: drop --FLAG" for the first of the fixed
+// flags that `app` was given (flags the tool does not have are skipped).
+void refuseFlagsASessionFixes(const CLI::App& app);
+
+// The session's TF, quality, interpolation, early termination, opacity correction and
+// background into `choices`; its other fields are left as the flags made them.
+void takeSessionSettings(const RenderChoices& session, RenderChoices& choices);
+
+}  // namespace sw::tools

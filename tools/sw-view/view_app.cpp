@@ -1,0 +1,184 @@
+#include "sw-view/view_app.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <filesystem>
+
+#include "common/session_flags.h"
+#include "common/stereo_cameras.h"
+#include "common/volume_histogram.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "sw-view/framebuffer_capture.h"
+#include "sw-view/pointer_navigation.h"
+#include "volume/volume_loader.h"
+
+namespace sw::tools {
+
+namespace {
+
+constexpr int kHistogramBins = 128;
+
+std::unique_ptr<ViewRenderer> loadRenderer(const VolumeChoices& volume, const Session& session,
+                                           std::vector<int64_t>& histogram) {
+  auto renderer =
+      std::make_unique<ViewRenderer>(volume::loadVolume(volume.spec, volume.load),
+                                     session.render.transferFunction, session.render.threads);
+  histogram = volumeHistogram(renderer->volume(), kHistogramBins);
+  return renderer;
+}
+
+std::unique_ptr<pipes::WindowOutput> openWindow(const Session& session, pipes::StereoMode stereo) {
+  pipes::WindowSpec spec;
+  spec.name = "sw-view";
+  spec.desktop = true;
+  spec.stereo = stereo;
+  spec.x = spec.y = 40;
+  pipes::naturalWindowSize(stereo, session.width, session.height, spec.width, spec.height);
+  return std::make_unique<pipes::WindowOutput>(spec);
+}
+
+}  // namespace
+
+ViewApp::ViewApp(const ViewOptions& options)
+    : mOptions(options),
+      mSession(options.start),
+      mStereo(options.stereo),
+      mRenderer(loadRenderer(options.volume, options.start, mHistogram)),
+      mWindow(openWindow(mSession, mStereo)),
+      mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())) {}
+
+double ViewApp::nowS() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - mStart).count();
+}
+
+void ViewApp::eyeSize(int& width, int& height) const {
+  int fbWidth = 0, fbHeight = 0;
+  glfwGetFramebufferSize(static_cast<GLFWwindow*>(mWindow->glfwHandle()), &fbWidth, &fbHeight);
+  const pipes::EyeTarget eye = pipes::eyeTargets(mStereo, fbWidth, fbHeight).front();
+  width = eye.width;
+  height = eye.height;
+}
+
+std::vector<CameraSpec> ViewApp::eyeCameras(int eyeWidth, int eyeHeight) const {
+  if (mStereo == pipes::StereoMode::kMono) return {mSession.camera};
+  const auto eyes = stereoCameras(mSession.camera, static_cast<double>(eyeWidth) / eyeHeight,
+                                  mSession.eyeSeparation);
+  return {eyes[0], eyes[1]};
+}
+
+void ViewApp::renderIfDue() {
+  int width = 0, height = 0;
+  eyeSize(width, height);
+  if (width <= 0 || height <= 0) return;  // minimised
+  if (width != mRenderedWidth || height != mRenderedHeight) mPolicy.changed();
+  const double now = nowS();
+  const std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
+  if (!quality) return;
+  try {
+    mStats.rendered(
+        now, mRenderer->render(eyeCameras(width, height), mSession, *quality, width, height));
+    mRenderError.clear();
+  } catch (const Error& e) {
+    if (mOptions.frames > 0) throw;  // a scripted run must not write a stale screenshot
+    mRenderError = e.what();
+  }
+  mPolicy.drawn(now, mSession.render.quality);
+  mRenderedWidth = width;
+  mRenderedHeight = height;
+}
+
+void ViewApp::loadSession(const std::string& path) {
+  const Session loaded = readSession(path);
+  const std::optional<pipes::StereoMode> stereo = viewStereoMode(loaded.stereo);
+  if (!stereo) fail(path, "stereo.mode: sw-view draws mono, side-by-side, top-bottom or anaglyph");
+  if (!loaded.volume.empty() && loaded.volume != mSession.volume) {
+    VolumeChoices volume = mOptions.volume;
+    volume.spec = loaded.volume;
+    mRenderer = loadRenderer(volume, loaded, mHistogram);
+    mSession.volume = loaded.volume;
+  }
+  const int threads = mSession.render.threads;
+  takeSessionSettings(loaded.render, mSession.render);
+  mSession.render.threads = threads;
+  mSession.camera = loaded.camera;
+  mSession.stereo = loaded.stereo;
+  mSession.eyeSeparation = loaded.eyeSeparation;
+  mStereo = *stereo;
+  mWindow->setStereo(mStereo);
+  int width = 0, height = 0;
+  pipes::naturalWindowSize(mStereo, loaded.width, loaded.height, width, height);
+  glfwSetWindowSize(static_cast<GLFWwindow*>(mWindow->glfwHandle()), width, height);
+  mRenderer->setTransferFunction(mSession.render.transferFunction);
+}
+
+void ViewApp::saveSession(const std::string& path) {
+  Session saved = mSession;
+  eyeSize(saved.width, saved.height);
+  // A file path is written absolute, so the session opens from any folder.
+  if (saved.volume.rfind("synthetic:", 0) != 0)
+    saved.volume = std::filesystem::absolute(saved.volume).lexically_normal().string();
+  writeSession(saved, path);
+}
+
+void ViewApp::applyPanelActions(const PanelActions& actions) {
+  if (actions.changed) {
+    mWindow->setStereo(mStereo);
+    mPolicy.changed();
+  }
+  try {
+    if (actions.saveSession) {
+      saveSession(mSettingsPanel.sessionPath());
+      mSettingsPanel.setMessage("saved " + mSettingsPanel.sessionPath());
+    }
+    if (actions.loadSession) {
+      loadSession(mSettingsPanel.sessionPath());
+      mSettingsPanel.setMessage("loaded " + mSettingsPanel.sessionPath());
+      mPolicy.changed();
+    }
+  } catch (const Error& e) {
+    mSettingsPanel.setMessage(e.what());
+  }
+}
+
+void ViewApp::drawPanels() {
+  ImGui::SetNextWindowPos({10.0f, 10.0f}, ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize({380.0f, 0.0f}, ImGuiCond_FirstUseEver);
+  ImGui::Begin("sw-view");
+  if (ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen) &&
+      mTfPanel.draw(mSession.render.transferFunction, mHistogram)) {
+    mRenderer->setTransferFunction(mSession.render.transferFunction);
+    mPolicy.changed();
+  }
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
+    applyPanelActions(mSettingsPanel.draw(mSession, mStereo));
+  if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
+  ImGui::End();
+  mStats.draw(nowS(), mRenderedWidth, mRenderedHeight, mPolicy.moving(nowS()));
+}
+
+void ViewApp::frame(bool last) {
+  pipes::pollWindowEvents();
+  mGui->beginFrame();
+  if (!mOptions.hideUi) drawPanels();
+  if (navigate(mSession.camera)) mPolicy.moved(nowS());
+  if (mOptions.frames > 0) mPolicy.changed();  // scripted: every frame rendered afresh
+  renderIfDue();
+  mWindow->draw(mRenderer->images());
+  mGui->endFrame(!mOptions.hideUi);
+  if (last && !mOptions.screenshot.empty())
+    writePng(readBackBuffer(mWindow->width(), mWindow->height()), mOptions.screenshot);
+  mWindow->swap();
+}
+
+int ViewApp::run() {
+  for (int n = 0; !mWindow->closeRequested(); ++n) {
+    const bool last = mOptions.frames > 0 && n + 1 == mOptions.frames;
+    frame(last);
+    if (last) break;
+  }
+  return 0;
+}
+
+}  // namespace sw::tools

@@ -1,0 +1,58 @@
+#pragma once
+// ViewApp: sw-view's frame loop (tools/sw-view/README.md). Each frame: window events, the
+// panels (which edit the session: TF, settings, stereo, session files), the pointer (which
+// moves the camera), then, when the interaction policy asks for one (common/
+// interaction_quality.h: coarse while the pointer moves, refined once it stops, nothing while
+// nothing changes), a new image per eye from the in-process renderer; the images go into the
+// window pixel for pixel (pipes/window_output.h) with the panels over them. A scripted run
+// (--frames N) renders every frame refined and writes the last frame's framebuffer.
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "common/interaction_quality.h"
+#include "pipes/window_output.h"
+#include "sw-view/gui_context.h"
+#include "sw-view/settings_panel.h"
+#include "sw-view/stats_overlay.h"
+#include "sw-view/tf_panel.h"
+#include "sw-view/view_options.h"
+#include "sw-view/view_renderer.h"
+
+namespace sw::tools {
+
+class ViewApp {
+ public:
+  // Loads the volume, then opens the window (throws sw::Error for either, one line).
+  explicit ViewApp(const ViewOptions& options);
+  int run();
+
+ private:
+  double nowS() const;
+  void frame(bool last);
+  void drawPanels();
+  void applyPanelActions(const PanelActions& actions);
+  void loadSession(const std::string& path);
+  void saveSession(const std::string& path);
+  void renderIfDue();
+  void eyeSize(int& width, int& height) const;
+  std::vector<CameraSpec> eyeCameras(int eyeWidth, int eyeHeight) const;
+
+  ViewOptions mOptions;
+  Session mSession;
+  pipes::StereoMode mStereo;
+  std::vector<int64_t> mHistogram;  // before mRenderer, whose loading fills it
+  std::unique_ptr<ViewRenderer> mRenderer;
+  std::unique_ptr<pipes::WindowOutput> mWindow;
+  std::unique_ptr<GuiContext> mGui;
+  TfPanel mTfPanel;
+  SettingsPanel mSettingsPanel;
+  StatsOverlay mStats;
+  InteractionQuality mPolicy;
+  std::string mRenderError;  // the last frame the renderer refused, shown in the panel
+  int mRenderedWidth = 0, mRenderedHeight = 0;
+  std::chrono::steady_clock::time_point mStart = std::chrono::steady_clock::now();
+};
+
+}  // namespace sw::tools
