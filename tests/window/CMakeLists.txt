@@ -16,7 +16,7 @@ foreach(source ${sources})
   target_compile_definitions(${name} PRIVATE
     SW_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools"
     SW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} sw-display sw-compositor)
+  add_dependencies(${name} sw-display sw-compositor sw-view sw-render)
   sw_set_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS window RUN_SERIAL TRUE TIMEOUT 120
                        DISCOVERY_TIMEOUT 60)

@@ -178,6 +178,7 @@ int ViewApp::run() {
     frame(last);
     if (last) break;
   }
+  if (!mOptions.saveSession.empty()) saveSession(mOptions.saveSession);
   return 0;
 }
 

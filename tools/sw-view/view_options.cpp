@@ -30,6 +30,8 @@ void addViewFlags(CLI::App& app, ViewOnlyFlags& flags, ViewOptions& options) {
                  "scripted: draw N frames, write --screenshot, exit (default 0: interactive)");
   app.add_option("--screenshot", options.screenshot,
                  "with --frames: the last frame's window framebuffer as PNG");
+  app.add_option("--save-session", options.saveSession,
+                 "at exit, write the session (view, size, TF, settings) to this file");
   app.add_flag("--hide-ui", options.hideUi, "draw no panels or overlay (the volume alone)");
 }
 

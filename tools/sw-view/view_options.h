@@ -20,7 +20,8 @@ struct ViewOptions {
   // write the last one's framebuffer to `screenshot` (when given) and exit. 0: interactive.
   int frames = 0;
   std::string screenshot;
-  bool hideUi = false;  // no panels or overlay drawn (a screenshot of the volume alone)
+  std::string saveSession;  // when given: the session as it stands at exit, written there
+  bool hideUi = false;      // no panels or overlay drawn (a screenshot of the volume alone)
 };
 
 // The stereo modes sw-view draws (pipes/stereo_mode.h names; quad-buffer needs a stereo
