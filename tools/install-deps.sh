@@ -19,6 +19,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GLES 3 (Mesa llvmpipe)
   libglfw3-dev libx11-dev libglx-mesa0       # windowed pipes (src/pipes/window_output.*): GLFW
                                              # windows, GLX through Mesa, XGetImage screenshots
+  libimgui-dev                               # sw-view's panels (Dear ImGui 1.86 and backends)
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz

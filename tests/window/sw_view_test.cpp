@@ -124,8 +124,8 @@ TEST(SwView, ASessionSavedBySwViewRendersTheSameInSwRender) {
 // of 0.5 at distance 2 (fovy = 2 atan(1/4)), 64x48 per eye (aspect 4/3): the screen is
 // z = 0, x in [-2/3, 2/3], y in [-1/2, 1/2], the eyes at x = -+0.05. fovy's degrees round
 // the screen's corners in their last bits, which may move a sample across an 8-bit rounding
-// boundary: at most one level, in at most 1% of the pixels; a swap of the eyes or a wrong
-// frustum differs far more.
+// boundary: at most one level, in at most 1% of the pixels (on the development machine the
+// halves came out exact); a swap of the eyes or a wrong frustum differs far more.
 TEST(SwView, SideBySideHalvesAreTheTwoEyesOffAxisViews) {
   PrivateX x(1024, 768);
   ScratchDir scratch;
