@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <string>
+
+#include "core/error.h"
 
 namespace sw::tools {
 
@@ -21,6 +24,20 @@ inline std::optional<int> parseOrExit(CLI::App& app, int argc, char** argv, cons
     return 1;
   }
   return std::nullopt;
+}
+
+// For a tool that parses into settings and lets main() report errors: false after printing
+// --help (the caller returns nullopt); a parse error becomes sw::Error "what (see --help)".
+inline bool parseOrHelp(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return false;
+  } catch (const CLI::ParseError& e) {
+    throw Error(std::string(e.what()) + " (see --help)");
+  }
+  return true;
 }
 
 }  // namespace sw::tools

@@ -2,8 +2,8 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <iostream>
 
+#include "cli_support.h"
 #include "common/flag_grammar.h"
 #include "common/session_file.h"
 #include "common/session_flags.h"
@@ -140,14 +140,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   renderFlags.addBackground(app);
   addOutputFlags(app, settings);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return std::nullopt;
-  } catch (const CLI::ParseError& e) {
-    throw Error(std::string(e.what()) + " (see --help)");
-  }
+  if (!parseOrHelp(app, argc, argv)) return std::nullopt;
   settings.volume = volumeFlags.resolve();
   settings.render = renderFlags.resolve();
   resolveRenderOnlyFlags(app, flags, settings);

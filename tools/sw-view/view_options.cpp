@@ -1,8 +1,8 @@
 #include "sw-view/view_options.h"
 
 #include <CLI/CLI.hpp>
-#include <iostream>
 
+#include "cli_support.h"
 #include "common/flag_grammar.h"
 #include "common/render_flags.h"
 #include "common/session_flags.h"
@@ -94,14 +94,7 @@ std::optional<ViewOptions> parseViewArguments(int argc, char** argv) {
   renderFlags.addThreads(app);
   renderFlags.addBackground(app);
   addViewFlags(app, flags, options);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return std::nullopt;
-  } catch (const CLI::ParseError& e) {
-    throw Error(std::string(e.what()) + " (see --help)");
-  }
+  if (!parseOrHelp(app, argc, argv)) return std::nullopt;
   options.volume = volumeFlags.resolve();
   resolveStart(app, flags, renderFlags.resolve(), options);
   options.frames = static_cast<int>(
