@@ -24,4 +24,13 @@ void takeSessionSettings(const RenderChoices& session, RenderChoices& choices) {
   choices.background = session.background;
 }
 
+void takeSessionView(const Session& loaded, Session& state) {
+  takeSessionSettings(loaded.render, state.render);
+  state.camera = loaded.camera;
+  state.width = loaded.width;
+  state.height = loaded.height;
+  state.stereo = loaded.stereo;
+  state.eyeSeparation = loaded.eyeSeparation;
+}
+
 }  // namespace sw::tools

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/render_flags.h"
+#include "common/session_file.h"
 
 namespace sw::tools {
 
@@ -18,5 +19,10 @@ void refuseFlagsASessionFixes(const CLI::App& app);
 // The session's TF, quality, interpolation, early termination, opacity correction and
 // background into `choices`; its other fields are left as the flags made them.
 void takeSessionSettings(const RenderChoices& session, RenderChoices& choices);
+
+// All of `loaded` but its volume into `state`: camera, size, stereo, and the settings as
+// takeSessionSettings takes them (a viewer's state is a Session; the volume is the caller's,
+// since a new one must be loaded).
+void takeSessionView(const Session& loaded, Session& state);
 
 }  // namespace sw::tools

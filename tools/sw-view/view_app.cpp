@@ -91,26 +91,24 @@ void ViewApp::renderIfDue() {
 
 void ViewApp::loadSession(const std::string& path) {
   const Session loaded = readSession(path);
-  const std::optional<pipes::StereoMode> stereo = viewStereoMode(loaded.stereo);
-  if (!stereo) fail(path, "stereo.mode: sw-view draws mono, side-by-side, top-bottom or anaglyph");
+  const pipes::StereoMode stereo = sessionStereo(loaded, path);
   if (!loaded.volume.empty() && loaded.volume != mSession.volume) {
     VolumeChoices volume = mOptions.volume;
     volume.spec = loaded.volume;
     mRenderer = loadRenderer(volume, loaded, mHistogram);
     mSession.volume = loaded.volume;
   }
-  const int threads = mSession.render.threads;
-  takeSessionSettings(loaded.render, mSession.render);
-  mSession.render.threads = threads;
-  mSession.camera = loaded.camera;
-  mSession.stereo = loaded.stereo;
-  mSession.eyeSeparation = loaded.eyeSeparation;
-  mStereo = *stereo;
+  takeSessionView(loaded, mSession);
+  mStereo = stereo;
+  showStereo(loaded.width, loaded.height);
+  mRenderer->setTransferFunction(mSession.render.transferFunction);
+}
+
+void ViewApp::showStereo(int eyeWidth, int eyeHeight) {
   mWindow->setStereo(mStereo);
   int width = 0, height = 0;
-  pipes::naturalWindowSize(mStereo, loaded.width, loaded.height, width, height);
+  pipes::naturalWindowSize(mStereo, eyeWidth, eyeHeight, width, height);
   glfwSetWindowSize(static_cast<GLFWwindow*>(mWindow->glfwHandle()), width, height);
-  mRenderer->setTransferFunction(mSession.render.transferFunction);
 }
 
 void ViewApp::saveSession(const std::string& path) {
@@ -123,10 +121,7 @@ void ViewApp::saveSession(const std::string& path) {
 }
 
 void ViewApp::applyPanelActions(const PanelActions& actions) {
-  if (actions.changed) {
-    mWindow->setStereo(mStereo);
-    mPolicy.changed();
-  }
+  if (actions.changed) mPolicy.changed();
   try {
     if (actions.saveSession) {
       saveSession(mSettingsPanel.sessionPath());
@@ -151,8 +146,14 @@ void ViewApp::drawPanels() {
     mRenderer->setTransferFunction(mSession.render.transferFunction);
     mPolicy.changed();
   }
-  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+    // A new stereo mode keeps each eye's size: the window grows or shrinks around it.
+    const pipes::StereoMode before = mStereo;
+    int eyeWidth = 0, eyeHeight = 0;
+    eyeSize(eyeWidth, eyeHeight);
     applyPanelActions(mSettingsPanel.draw(mSession, mStereo));
+    if (mStereo != before) showStereo(eyeWidth, eyeHeight);
+  }
   if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
   ImGui::End();
   mStats.draw(nowS(), mRenderedWidth, mRenderedHeight, mPolicy.moving(nowS()));

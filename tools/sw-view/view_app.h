@@ -35,6 +35,8 @@ class ViewApp {
   void applyPanelActions(const PanelActions& actions);
   void loadSession(const std::string& path);
   void saveSession(const std::string& path);
+  // Composes the eyes in mStereo's way and sizes the window to show each eye at this size.
+  void showStereo(int eyeWidth, int eyeHeight);
   void renderIfDue();
   void eyeSize(int& width, int& height) const;
   std::vector<CameraSpec> eyeCameras(int eyeWidth, int eyeHeight) const;

@@ -47,13 +47,8 @@ void resolveStart(const CLI::App& app, const ViewOnlyFlags& flags, const RenderC
   if (!flags.session.empty()) {
     refuseFlagsASessionFixes(app);
     const Session session = readSession(flags.session);
-    takeSessionSettings(session.render, options.start.render);
-    options.start.camera = session.camera;
-    options.start.width = session.width;
-    options.start.height = session.height;
-    options.start.stereo = session.stereo;
-    options.start.eyeSeparation = session.eyeSeparation;
-    options.stereo = stereoOf(session.stereo, flags.session + ": stereo.mode");
+    takeSessionView(session, options.start);
+    options.stereo = sessionStereo(session, flags.session);
     // A session without a volume keeps the default (the built-in phantom) or --volume.
     if (app.get_option("--volume")->count() == 0 && !session.volume.empty())
       options.volume.spec = session.volume;
@@ -76,6 +71,10 @@ std::optional<pipes::StereoMode> viewStereoMode(const std::string& name) {
   const std::optional<pipes::StereoMode> mode = pipes::stereoModeFromName(name);
   if (mode == pipes::StereoMode::kQuadBuffer) return std::nullopt;
   return mode;
+}
+
+pipes::StereoMode sessionStereo(const Session& session, const std::string& path) {
+  return stereoOf(session.stereo, path + ": stereo.mode");
 }
 
 std::optional<ViewOptions> parseViewArguments(int argc, char** argv) {

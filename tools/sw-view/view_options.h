@@ -27,6 +27,9 @@ struct ViewOptions {
 // The stereo modes sw-view draws (pipes/stereo_mode.h names; quad-buffer needs a stereo
 // visual chosen when the window is made, which a desktop window does not ask for).
 std::optional<pipes::StereoMode> viewStereoMode(const std::string& name);
+// The session's stereo mode; throws sw::Error "PATH: stereo.mode: expected ..." when sw-view
+// cannot draw it.
+pipes::StereoMode sessionStereo(const Session& session, const std::string& path);
 
 // nullopt after --help. Throws sw::Error (one line) for any bad argument or session file.
 std::optional<ViewOptions> parseViewArguments(int argc, char** argv);
