@@ -2,9 +2,11 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <iostream>
 
+#include "cli_support.h"
 #include "common/flag_grammar.h"
+#include "common/session_file.h"
+#include "common/session_flags.h"
 #include "core/error.h"
 #include "core/parse.h"
 
@@ -14,7 +16,7 @@ namespace {
 
 // The flags only sw-render has, as given, before they are checked.
 struct RenderOnlyFlags {
-  std::string eye, center, up, screen, size, renderer = "shearwarp";
+  std::string eye, center, up, screen, size, renderer = "shearwarp", session;
   double fovy = 30.0, ortho = 0.0, near = -1.0;
 };
 
@@ -38,6 +40,8 @@ void addCameraFlags(CLI::App& app, RenderOnlyFlags& flags) {
 }
 
 void addRendererFlags(CLI::App& app, RenderOnlyFlags& flags, RenderSettings& settings) {
+  app.add_option("--session", flags.session,
+                 "a session file (docs/sessions.md): its volume, camera, size, TF and settings");
   app.add_option("--renderer", flags.renderer, "shearwarp (default) | raycast (the reference)");
   app.add_option("--step", settings.rayCast.step,
                  "raycast: fixed step in voxels (default 0: per ray, halved until 8-bit stable)");
@@ -101,6 +105,20 @@ void resolveRenderOnlyFlags(const CLI::App& app, const RenderOnlyFlags& flags,
   settings.rayCast.threads = settings.render.threads;
 }
 
+// --session: the session's view, size, TF and render settings replace the flags' (which may
+// therefore not be given beside it, common/session_flags.h); --volume, when given, replaces
+// the session's volume.
+void applySession(const CLI::App& app, const std::string& path, RenderSettings& settings) {
+  refuseFlagsASessionFixes(app);
+  const Session session = readSession(path);
+  settings.camera = session.camera;
+  settings.width = session.width;
+  settings.height = session.height;
+  takeSessionSettings(session.render, settings.render);
+  settings.rayCast.background = session.render.background;
+  if (settings.volume.spec.empty()) settings.volume.spec = session.volume;
+}
+
 }  // namespace
 
 std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
@@ -111,7 +129,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   CLI::App app{
       "sw-render: render one image of a volume as docs/rendering-contract.md specifies.\n"
       "Example: sw-render --volume synthetic:engine --eye 1.6,1.2,1.9 --out engine.png"};
-  volumeFlags.add(app, "", true);
+  volumeFlags.add(app, "", false);
   renderFlags.addTransferFunction(app);
   addCameraFlags(app, flags);
   addRendererFlags(app, flags, settings);
@@ -123,17 +141,13 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   renderFlags.addBackground(app);
   addOutputFlags(app, settings);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return std::nullopt;
-  } catch (const CLI::ParseError& e) {
-    throw Error(std::string(e.what()) + " (see --help)");
-  }
+  if (!parseOrHelp(app, argc, argv)) return std::nullopt;
   settings.volume = volumeFlags.resolve();
   settings.render = renderFlags.resolve();
   resolveRenderOnlyFlags(app, flags, settings);
+  if (!flags.session.empty()) applySession(app, flags.session, settings);
+  if (settings.volume.spec.empty())
+    fail("--volume", "required (or a --session that names a volume)");
   requireFolderExists(settings.out, "--out");
   requireFolderExists(settings.outFloat, "--out-float");
   requireFolderExists(settings.stats, "--stats");
