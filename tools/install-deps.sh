@@ -22,6 +22,7 @@ packages=(
   python3 python3-numpy                      # the independent contract renderer (tests/golden)
   libvolpack1-dev                            # brainsmall.den and VolPack, the benchmark peer
   mricron-data                               # ch2.nii.gz, ch2better.nii.gz
+  libgdcm-dev                                # DICOM series (src/volume/dicom_*.cpp)
 )
 
 # --tests: what only the test suite and CI need, not the main job.
@@ -29,6 +30,7 @@ test_packages=(
   xvfb                                       # the X server the window tests start (tests/window)
   clang-14 libfuzzer-14-dev                  # the libFuzzer targets (tests/fuzz, fuzz preset)
   python3-vtk9                               # vtkNrrdReader reads sw-volume's NRRD (tests/formats)
+  python3-pydicom                            # the DICOM series the tests write (tests/formats)
 )
 
 case "${1:-}" in

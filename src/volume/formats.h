@@ -28,6 +28,11 @@ Volume readNifti(const std::string& path, const LoadOptions& options);
 // the named file beside it): ITK's MetaImage, raw or zlib (CompressedData), either byte
 // order, NDims 2 to 4 (4: a time series), one channel. Spacing from ElementSpacing.
 Volume readMetaImage(const std::string& path, const LoadOptions& options);
+// A DICOM series (docs/dicom.md): a folder holding one series, or one file of a series (the
+// files of its folder with its Series Instance UID), decoded by GDCM. Slices stacked along
+// the normal of Image Orientation (Patient) by Image Position (Patient), evenly spaced;
+// Rescale Slope / Intercept applied (float32 then); Window Center / Width in info.window.
+Volume readDicom(const std::string& path, const LoadOptions& options);
 // VolPack .den (uint8, either byte order of the header); spacing 1,1,1.
 Volume readDen(const std::string& path, const LoadOptions& options);
 // Headerless samples described by options.raw (dims and type required).
@@ -37,6 +42,7 @@ Volume readRaw(const std::string& path, const LoadOptions& options);
 VolumeDescription describeNrrd(const std::string& path, const LoadOptions& options);
 VolumeDescription describeNifti(const std::string& path, const LoadOptions& options);
 VolumeDescription describeMetaImage(const std::string& path, const LoadOptions& options);
+VolumeDescription describeDicom(const std::string& path, const LoadOptions& options);
 VolumeDescription describeDen(const std::string& path, const LoadOptions& options);
 VolumeDescription describeRaw(const std::string& path, const LoadOptions& options);
 

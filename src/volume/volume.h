@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/check.h"
@@ -32,12 +33,20 @@ struct Dims {
 
 std::string dimsText(const Dims& dims);  // "128x128x84"
 
+// A display window a header recommends (DICOM Window Center / Width), in the units of the
+// loaded samples: center - width / 2 to center + width / 2 is the range to display.
+struct VolumeWindow {
+  double center = 0.0;
+  double width = 0.0;
+};
+
 // Extra facts from a file header that the contract says to report, not apply.
 struct VolumeInfo {
   std::string source;       // file path or synthetic:NAME:DIMS
   std::string format;       // "nrrd", "nifti", "den", "raw", "synthetic"
   std::string orientation;  // e.g. NIfTI qform/sform or NRRD space directions, as text
   std::string note;         // anything else worth reporting (units, scl_slope, converted type)
+  std::optional<VolumeWindow> window;  // offered as a TF range (docs/dicom.md), never applied
 };
 
 class Volume {

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "volume/dicom_series.h"
 #include "volume/formats.h"
 #include "volume/synthetic.h"
 
@@ -28,16 +29,19 @@ VolumeDescription describeByFormat(const std::string& spec, const LoadOptions& o
     fail(spec,
          "no such file (or give synthetic:NAME, NAME one of engine, marschner-lobb, "
          "sphere, fog, shepp-logan)");
-  if (std::filesystem::is_directory(spec, error)) fail(spec, "is a folder, not a volume file");
+  // A folder is a DICOM series (docs/dicom.md): no other format is one.
+  if (std::filesystem::is_directory(spec, error)) return describeDicom(spec, options);
   if (options.raw.dims || options.raw.type || endsWith(spec, ".raw"))
     return describeRaw(spec, options);
   if (endsWith(spec, ".nrrd") || endsWith(spec, ".nhdr")) return describeNrrd(spec, options);
   if (endsWith(spec, ".nii") || endsWith(spec, ".nii.gz")) return describeNifti(spec, options);
   if (endsWith(spec, ".mha") || endsWith(spec, ".mhd")) return describeMetaImage(spec, options);
   if (endsWith(spec, ".den")) return describeDen(spec, options);
+  // DICOM files are often named without an extension (IM000001): their magic tells.
+  if (endsWith(spec, ".dcm") || hasDicomMagic(spec)) return describeDicom(spec, options);
   fail(spec,
-       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .mha .mhd .den, or .raw with "
-       "--raw-dims and --raw-type)");
+       "unknown volume format (expected .nrrd .nhdr .nii .nii.gz .mha .mhd .den, a DICOM file "
+       "or folder, or .raw with --raw-dims and --raw-type)");
 }
 
 }  // namespace

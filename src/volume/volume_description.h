@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <memory>
 #include <string>
 
 #include "volume/load_options.h"
@@ -14,6 +15,8 @@
 #include "volume/volume.h"
 
 namespace sw::volume {
+
+struct DicomSeries;
 
 struct VolumeDescription {
   std::string spec;        // what the user gave: a path or synthetic:NAME[:DIMS]
@@ -28,6 +31,9 @@ struct VolumeDescription {
   SampleLayout layout;
   // Volumes in the file (its 4-D axis); the description is of options.timepoint's alone.
   int64_t timepoints = 1;
+  // A DICOM series (dicom_series.h): its samples are those of its slices' files, decoded by
+  // GDCM, not `source`; null for every other format.
+  std::shared_ptr<const DicomSeries> dicom;
 
   // Bytes of the loaded samples: what Volume::byteSize() of the loaded volume is.
   uint64_t byteSize() const { return static_cast<uint64_t>(dims.count()) * bytesPerSample(type); }

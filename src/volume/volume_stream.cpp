@@ -6,21 +6,16 @@
 #include <vector>
 
 #include "core/check.h"
+#include "volume/dicom_slice_reader.h"
 
 namespace sw::volume {
 
-SampleReport streamSamples(const VolumeDescription& description, const LoadOptions& options,
-                           size_t chunkBytes, const SampleSink& sink) {
-  SW_CHECK(!description.synthetic);
-  SW_CHECK_GE(chunkBytes, size_t{1});
-  SW_CHECK(loadedType(description.layout.type) == description.type);
-  SW_CHECK(description.layout.dims == description.dims);
-  SampleReader reader(description.source, description.layout, options, description.spec,
-                      "uploading " + baseName(description.spec));
-  const uint64_t total = reader.loadedBytes();
-  SW_CHECK_EQ(total, description.byteSize());
-  const size_t width = reader.sampleBytes();
+namespace {
 
+// The chunking of streamSamples over `reader` (a SampleReader or a DicomSliceReader).
+template <class Reader>
+SampleReport sendChunks(Reader& reader, uint64_t total, size_t chunkBytes, const SampleSink& sink) {
+  const size_t width = reader.sampleBytes();
   // A sample that straddles two chunks is read whole into `split`; its first bytes end one
   // chunk and the rest start the next. The reader only ever reads whole samples.
   std::array<unsigned char, sizeof(double)> split{};
@@ -47,6 +42,25 @@ SampleReport streamSamples(const VolumeDescription& description, const LoadOptio
     sent += size;
   }
   return reader.finish();
+}
+
+}  // namespace
+
+SampleReport streamSamples(const VolumeDescription& description, const LoadOptions& options,
+                           size_t chunkBytes, const SampleSink& sink) {
+  SW_CHECK(!description.synthetic);
+  SW_CHECK_GE(chunkBytes, size_t{1});
+  const std::string label = "uploading " + baseName(description.spec);
+  if (description.dicom) {
+    DicomSliceReader reader(*description.dicom, options, label);
+    SW_CHECK_EQ(reader.loadedBytes(), description.byteSize());
+    return sendChunks(reader, reader.loadedBytes(), chunkBytes, sink);
+  }
+  SW_CHECK(loadedType(description.layout.type) == description.type);
+  SW_CHECK(description.layout.dims == description.dims);
+  SampleReader reader(description.source, description.layout, options, description.spec, label);
+  SW_CHECK_EQ(reader.loadedBytes(), description.byteSize());
+  return sendChunks(reader, reader.loadedBytes(), chunkBytes, sink);
 }
 
 }  // namespace sw::volume

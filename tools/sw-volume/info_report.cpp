@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "volume/header_window.h"
 #include "volume/memory_budget.h"
 
 namespace sw::tools {
@@ -48,6 +49,25 @@ std::string memoryText(const VolumeReport& r) {
          volume::bytesText(c.perAxis[2]) + ", table " + volume::bytesText(c.tableBytes) + ")\n";
 }
 
+// The header's display window, in sample units and as the TF that ramps over it
+// (docs/dicom.md, "Window"); empty when the header gives none.
+std::string windowText(const volume::Volume& v) {
+  const auto range = volume::headerWindowRange(v);
+  if (!range) return {};
+  return "window: center " + number(v.info.window->center) + ", width " +
+         number(v.info.window->width) + " (from the header): v " + number(range->low) + " to " +
+         number(range->high) + ", as a TF: --tf " + volume::windowRampText(*range) + "\n";
+}
+
+nlohmann::json windowJson(const volume::Volume& v) {
+  const auto range = volume::headerWindowRange(v);
+  if (!range) return nullptr;
+  return {{"center", v.info.window->center},
+          {"width", v.info.window->width},
+          {"v", {range->low, range->high}},
+          {"tf", volume::windowRampText(*range)}};
+}
+
 }  // namespace
 
 std::string reportText(const VolumeReport& r) {
@@ -66,6 +86,7 @@ std::string reportText(const VolumeReport& r) {
           std::to_string(r.timepoint) + ")\n";
   text += "orientation: " + orientationOf(v) + "\n";
   if (!v.info.note.empty()) text += "note: " + v.info.note + "\n";
+  text += windowText(v);
   text += "range: " + number(s.min) + " to " + number(s.max) + " over " + std::to_string(s.finite) +
           " finite samples (" + std::to_string(s.nan) + " NaN, " + std::to_string(s.infinite) +
           " infinite)\n";
@@ -92,6 +113,7 @@ nlohmann::json reportJson(const VolumeReport& r) {
           {"orientation", v.info.orientation.empty() ? nlohmann::json("voxel axes")
                                                      : nlohmann::json(v.info.orientation)},
           {"note", v.info.note},
+          {"window", windowJson(v)},
           {"range", {s.min, s.max}},
           {"finite_samples", s.finite},
           {"nan_samples", s.nan},
