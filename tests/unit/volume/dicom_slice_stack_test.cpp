@@ -17,7 +17,8 @@ namespace {
 using sw::test::errorOf;
 using ::testing::HasSubstr;
 
-// An oblique, gantry-free stack: slice k at origin + k * spacing * normal, listed in `order`.
+// An oblique, gantry-free stack: slice k at origin + offsets[k] * normal, listed in the order
+// `listing` gives.
 struct Stack {
   std::vector<glm::dvec3> positions;
   std::vector<std::string> paths;
@@ -26,11 +27,13 @@ struct Stack {
 const glm::dvec3 kNormal = glm::normalize(glm::dvec3(0.3, -0.5, 0.81));
 const glm::dvec3 kOrigin(-120.25, 33.5, 17.0);
 
+// Files are named by their place in the listing, so that neither the listing nor the names
+// give the position order.
 Stack stackOf(const std::vector<double>& offsets, const std::vector<size_t>& listing) {
   Stack s;
   for (const size_t k : listing) {
     s.positions.push_back(kOrigin + offsets[k] * kNormal);
-    s.paths.push_back("/series/IM" + std::to_string(k));
+    s.paths.push_back("/series/IM" + std::to_string(s.paths.size()));
   }
   return s;
 }
@@ -67,7 +70,7 @@ TEST(DicomSliceStack, GapsWithinToleranceAreEven) {
 TEST(DicomSliceStack, MissingSliceNamesTheFilesAround) {
   const Stack s = stackOf({0.0, 1.0, 2.0, 4.0, 5.0}, {4, 2, 0, 1, 3});
   EXPECT_EQ(errorOf([&] { stackSlices(s.positions, s.paths, kNormal, "/series"); }),
-            "/series: missing slice: 1 slice(s) missing between IM2 and IM3 (2 mm apart, 1 mm "
+            "/series: missing slice: 1 slice(s) missing between IM1 and IM4 (2 mm apart, 1 mm "
             "elsewhere)");
 }
 
