@@ -3,7 +3,8 @@
 # are not touched, so a second run is instant and offline. With no flag: what building and the
 # main job need (the README's first command). --tests adds what only the test suite needs (the
 # README's second command and .ci/run): Xvfb for the window tests, clang-14 and libFuzzer for
-# the fuzz targets, VTK's Python bindings for the vtkNrrdReader check of `sw-volume convert`.
+# the fuzz targets, VTK's Python bindings for the vtkNrrdReader check of `sw-volume convert`,
+# pydicom for the DICOM series the tests write.
 # --peers adds the benchmark peers nothing builds against: VTK's Python bindings and Xvfb
 # (sw-bench --vtk; without them the VTK column is skipped with a line saying why).
 set -euo pipefail

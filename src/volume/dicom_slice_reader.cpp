@@ -7,6 +7,7 @@
 
 #include "core/check.h"
 #include "core/error.h"
+#include "volume/dicom_slice_header.h"
 
 namespace sw::volume {
 
@@ -65,6 +66,19 @@ void checkImage(const gdcm::Image& image, const DicomSeries& s, const std::strin
                    " bytes of pixel data, expected " + std::to_string(s.storedSliceBytes()));
 }
 
+// GDCM decodes uncompressed pixel data that is shorter than the image as a zero-filled
+// image (with a warning), so the length is checked here. Encapsulated (compressed) data has
+// no plain length; its codecs fail on a short stream.
+void checkPixelDataLength(const gdcm::File& file, const DicomSeries& s, const std::string& path) {
+  const gdcm::DataSet& ds = file.GetDataSet();
+  const gdcm::Tag pixelData(0x7fe0, 0x0010);
+  if (!ds.FindDataElement(pixelData)) fail(path, "no Pixel Data (7fe0,0010)");
+  const gdcm::ByteValue* bytes = ds.GetDataElement(pixelData).GetByteValue();
+  if (bytes && bytes->GetLength() < s.storedSliceBytes())
+    fail(path, "truncated pixel data: " + std::to_string(bytes->GetLength()) + " bytes, expected " +
+                   std::to_string(s.storedSliceBytes()));
+}
+
 }  // namespace
 
 DicomSliceReader::DicomSliceReader(const DicomSeries& series, const LoadOptions& options,
@@ -78,11 +92,13 @@ DicomSliceReader::DicomSliceReader(const DicomSeries& series, const LoadOptions&
 void DicomSliceReader::decodeNextSlice() {
   SW_CHECK_LT(mNextSlice, mSeries.slices.size());
   const DicomSlice& slice = mSeries.slices[mNextSlice++];
+  silenceGdcm();
   gdcm::ImageReader reader;
   reader.SetFileName(slice.path.c_str());
   if (!reader.Read()) fail(slice.path, "GDCM cannot read the image (a damaged file?)");
   const gdcm::Image& image = reader.GetImage();
   checkImage(image, mSeries, slice.path);
+  checkPixelDataLength(reader.GetFile(), mSeries, slice.path);
   mDecoded.resize(mSeries.storedSliceBytes());
   if (!image.GetBuffer(mDecoded.data()))
     fail(slice.path,

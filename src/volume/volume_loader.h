@@ -1,7 +1,8 @@
 #pragma once
 // The one entry point programs use: PATH or synthetic:NAME[:NXxNYxNZ], dispatched by the
-// file name's extension (.nrrd .nhdr .nii .nii.gz .den .raw; a raw file needs
-// options.raw.dims and .type, and any file with those options set is read as raw).
+// file name's extension (.nrrd .nhdr .nii .nii.gz .mha .mhd .den .raw; a folder, a .dcm file or
+// one with DICOM's magic is a DICOM series; a raw file needs options.raw.dims and .type, and
+// any file with those options set is read as raw).
 
 #include <string>
 

@@ -1,14 +1,15 @@
 #pragma once
 // Streaming a file's samples without holding the volume: the display uploads a volume to the
-// compositors chunk by chunk, straight from the file (raw or gzip-decoded), converted exactly
-// as loading converts it. The receiver allocates Volume(type, dims, spacing) from the
-// description, sets its info, copies the chunks in order, and calls finishVolume(volume,
-// report) with the returned report: it then holds what loadVolume(spec) returns.
+// compositors chunk by chunk, straight from the file (raw or gzip-decoded; a DICOM series slice
+// by slice, decoded by GDCM), converted exactly as loading converts it. The receiver allocates
+// Volume(type, dims, spacing) from the description, sets its info, copies the chunks in order, and
+// calls finishVolume(volume, report) with the returned report: it then holds what loadVolume(spec)
+// returns.
 //
 // Memory is bounded, independent of the volume's size: one chunk buffer of
 // min(chunkBytes, byteSize()) bytes, at most 4 MiB of stored samples (awaiting conversion,
-// or skipped), and the gzip decoder's input buffer and state (about 300 KiB). No Volume is
-// allocated.
+// or skipped), and the gzip decoder's input buffer and state (about 300 KiB); for a DICOM series,
+// one decoded slice and its file instead (dicom_slice_reader.h). No Volume is allocated.
 
 #include <cstddef>
 #include <functional>
