@@ -4,7 +4,7 @@
 # main job need (the README's first command). --tests adds what only the test suite needs (the
 # README's second command and .ci/run): Xvfb for the window tests, clang-14 and libFuzzer for
 # the fuzz targets, VTK's Python bindings for the vtkNrrdReader check of `sw-volume convert`,
-# pydicom for the DICOM series the tests write.
+# pydicom and nibabel for the DICOM series (and NIfTI twin) the tests write.
 # --peers adds the benchmark peers nothing builds against: VTK's Python bindings and Xvfb
 # (sw-bench --vtk; without them the VTK column is skipped with a line saying why).
 set -euo pipefail
@@ -31,7 +31,8 @@ test_packages=(
   xvfb                                       # the X server the window tests start (tests/window)
   clang-14 libfuzzer-14-dev                  # the libFuzzer targets (tests/fuzz, fuzz preset)
   python3-vtk9                               # vtkNrrdReader reads sw-volume's NRRD (tests/formats)
-  python3-pydicom                            # the DICOM series the tests write (tests/formats)
+  python3-pydicom python3-nibabel            # DICOM series and their NIfTI twin the tests write
+                                             # (tests/formats)
 )
 
 case "${1:-}" in

@@ -175,6 +175,9 @@ SampleType DicomSeries::loadedType() const {
 }
 
 bool hasDicomMagic(const std::string& path) {
+  // Only a regular file is opened: opening a FIFO would wait for a writer.
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) return false;
   std::ifstream in(path, std::ios::binary);
   std::array<char, 132> prefix{};
   if (!in.read(prefix.data(), prefix.size())) return false;

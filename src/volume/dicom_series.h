@@ -62,7 +62,7 @@ struct DicomSeries {
 // in the note. Throws sw::Error "PATH: problem" (or "FILE: problem") for every bad input.
 DicomSeries scanDicomSeries(const std::string& path, const LoadOptions& options);
 
-// Whether the file looks like DICOM Part 10: "DICM" at byte 128.
+// Whether the file is a regular file that looks like DICOM Part 10: "DICM" at byte 128.
 bool hasDicomMagic(const std::string& path);
 
 }  // namespace sw::volume

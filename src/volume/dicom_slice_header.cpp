@@ -63,11 +63,20 @@ class SliceHeader {
   explicit SliceHeader(std::string path) : mPath(std::move(path)) {}
 
   // False for a file GDCM cannot parse or one without Rows (not an image).
-  bool read() {
+  // Reads up to the Pixel Data element, not into it (it is in the skip set: without that,
+  // GDCM reads the element too).
+  bool read(uint64_t fileSize) {
+    mFileSize = fileSize;
     mReader.SetFileName(mPath.c_str());
-    if (!mReader.ReadUpToTag(gdcm::Tag(kPixelDataGroup, 0x0010))) return false;
+    const gdcm::Tag pixelData(kPixelDataGroup, 0x0010);
+    if (!mReader.ReadUpToTag(pixelData, {pixelData})) return false;
+    mPixelDataOffset = mReader.GetStreamCurrentPosition();
     mFilter.SetFile(mReader.GetFile());
     return has(kRows);
+  }
+  // Bytes from the start of the Pixel Data element to the end of the file.
+  uint64_t pixelDataBytes() const {
+    return mFileSize > mPixelDataOffset ? mFileSize - mPixelDataOffset : 0;
   }
   const std::string& path() const { return mPath; }
   const gdcm::File& file() const { return mReader.GetFile(); }
@@ -113,6 +122,8 @@ class SliceHeader {
 
  private:
   std::string mPath;
+  uint64_t mFileSize = 0;
+  uint64_t mPixelDataOffset = 0;
   gdcm::Reader mReader;
   gdcm::StringFilter mFilter;
 };
@@ -214,11 +225,12 @@ DicomSliceFormat readFormat(const SliceHeader& h) {
 // The header of one file, or nullptr for a file that is not a DICOM image.
 std::unique_ptr<SliceHeader> readHeader(const std::string& path, const LoadOptions& options) {
   const uint64_t limit = std::min(options.memoryBudgetBytes, kMaxDicomFileBytes);
-  if (const uint64_t size = regularFileSize(path); size > limit)
+  const uint64_t size = regularFileSize(path);
+  if (size > limit)
     fail(path, "the file is " + bytesText(size) + ", more than one slice may take (" +
                    bytesText(limit) + ": the memory budget, at most 1 GiB)");
   auto header = std::make_unique<SliceHeader>(path);
-  if (!header->read()) return nullptr;
+  if (!header->read(size)) return nullptr;
   return header;
 }
 
@@ -247,6 +259,21 @@ double headerSliceSpacing(const SliceHeader& h) {
   return 0.0;
 }
 
+// GDCM decodes uncompressed pixel data that the file cuts short as a zero-filled image (with a
+// warning only), so the length is checked here, from the file's size: the element's header
+// (8 bytes in implicit VR, 12 in explicit VR for OB and OW) and the image must fit.
+// Encapsulated (compressed) data has no plain length; its codecs fail on a short stream.
+void checkPixelDataLength(const SliceHeader& h, const DicomSliceFormat& f) {
+  const gdcm::TransferSyntax ts(static_cast<gdcm::TransferSyntax::TSType>(f.transferSyntax));
+  if (ts.IsEncapsulated()) return;
+  const uint64_t elementHeader = ts.IsImplicit() ? 8 : 12;
+  const uint64_t image = static_cast<uint64_t>(f.columns * f.rows * (f.bitsAllocated / 8));
+  const uint64_t held = h.pixelDataBytes() > elementHeader ? h.pixelDataBytes() - elementHeader : 0;
+  if (held < image)
+    fail(h.path(), "truncated pixel data: the file holds " + std::to_string(held) +
+                       " bytes of it, the image needs " + std::to_string(image));
+}
+
 }  // namespace
 
 void silenceGdcm() {
@@ -269,6 +296,7 @@ DicomFile readDicomFile(const std::string& path, const LoadOptions& options) {
   try {
     DicomSliceHeader header;
     header.format = readFormat(*h);
+    checkPixelDataLength(*h, header.format);
     header.slice = DicomSlice{path, vec3(h->decimals(kPosition, 3), 0)};
     readRescale(*h, header.slice);
     readWindow(*h, header);

@@ -66,19 +66,6 @@ void checkImage(const gdcm::Image& image, const DicomSeries& s, const std::strin
                    " bytes of pixel data, expected " + std::to_string(s.storedSliceBytes()));
 }
 
-// GDCM decodes uncompressed pixel data that is shorter than the image as a zero-filled
-// image (with a warning), so the length is checked here. Encapsulated (compressed) data has
-// no plain length; its codecs fail on a short stream.
-void checkPixelDataLength(const gdcm::File& file, const DicomSeries& s, const std::string& path) {
-  const gdcm::DataSet& ds = file.GetDataSet();
-  const gdcm::Tag pixelData(0x7fe0, 0x0010);
-  if (!ds.FindDataElement(pixelData)) fail(path, "no Pixel Data (7fe0,0010)");
-  const gdcm::ByteValue* bytes = ds.GetDataElement(pixelData).GetByteValue();
-  if (bytes && bytes->GetLength() < s.storedSliceBytes())
-    fail(path, "truncated pixel data: " + std::to_string(bytes->GetLength()) + " bytes, expected " +
-                   std::to_string(s.storedSliceBytes()));
-}
-
 }  // namespace
 
 DicomSliceReader::DicomSliceReader(const DicomSeries& series, const LoadOptions& options,
@@ -98,7 +85,6 @@ void DicomSliceReader::decodeNextSlice() {
   if (!reader.Read()) fail(slice.path, "GDCM cannot read the image (a damaged file?)");
   const gdcm::Image& image = reader.GetImage();
   checkImage(image, mSeries, slice.path);
-  checkPixelDataLength(reader.GetFile(), mSeries, slice.path);
   mDecoded.resize(mSeries.storedSliceBytes());
   if (!image.GetBuffer(mDecoded.data()))
     fail(slice.path,

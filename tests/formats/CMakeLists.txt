@@ -13,3 +13,9 @@ add_test(NAME dicom_series_from_pydicom
                  $<TARGET_FILE:sw-volume> ${CMAKE_CURRENT_BINARY_DIR}/dicom_scratch)
 set_tests_properties(dicom_series_from_pydicom PROPERTIES LABELS formats SKIP_RETURN_CODE 77
                                                           TIMEOUT 120)
+# The same array as a DICOM series (pydicom) and as NIfTI-1 (nibabel) renders alike.
+add_test(NAME dicom_renders_like_nifti
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dicom_renders_like_nifti.py
+                 $<TARGET_FILE:sw-render> ${CMAKE_CURRENT_BINARY_DIR}/dicom_render_scratch)
+set_tests_properties(dicom_renders_like_nifti PROPERTIES LABELS formats SKIP_RETURN_CODE 77
+                                                         TIMEOUT 120)

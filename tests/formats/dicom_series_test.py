@@ -302,12 +302,52 @@ def check_other_files_skipped(c):
     c.loads_as("with-readme", folder, volume, [1.0, 1.0, 1.0])
 
 
+# pydicom's own test files (Debian python3-pydicom): one MR slice in seven encodings, written by
+# other tools (GDCM, DCMTK, pydicom), and a CT slice with a rescale. The oracle is pydicom's
+# decoding of the uncompressed file: the compressed encodings are lossless.
+PYDICOM_FILES = os.path.join(os.path.dirname(pydicom.__file__), "data", "test_files")
+MR_ENCODINGS = ["MR_small.dcm", "MR_small_implicit.dcm", "MR_small_bigendian.dcm",
+                "MR_small_expb.dcm", "MR_small_RLE.dcm", "MR_small_jp2klossless.dcm",
+                "MR_small_jpeg_ls_lossless.dcm"]
+
+
+def alone(c, name):
+    """The file copied into a folder of its own (the MR files share one Series Instance UID)."""
+    folder = c.folder("real-" + name)
+    os.makedirs(folder)
+    shutil.copy(os.path.join(PYDICOM_FILES, name), folder)
+    return os.path.join(folder, name)
+
+
+def check_real_files(c):
+    if not os.path.isdir(PYDICOM_FILES):
+        c.expect(False, f"pydicom's test files are not at {PYDICOM_FILES}")
+        return
+    reference = pydicom.dcmread(os.path.join(PYDICOM_FILES, "MR_small.dcm"))
+    # Signed 16-bit without a rescale: float32 of the stored values; one slice: z is its
+    # Slice Thickness (no Spacing Between Slices).
+    expected = reference.pixel_array.astype(numpy.float32)[numpy.newaxis]
+    spacing = [float(reference.PixelSpacing[1]), float(reference.PixelSpacing[0]),
+               float(reference.SliceThickness)]
+    for name in MR_ENCODINGS:
+        c.loads_as(name, alone(c, name), expected, spacing)
+    ct = pydicom.dcmread(os.path.join(PYDICOM_FILES, "CT_small.dcm"))
+    rescaled = (float(ct.RescaleSlope) * ct.pixel_array.astype(numpy.float64) +
+                float(ct.RescaleIntercept)).astype(numpy.float32)[numpy.newaxis]
+    c.loads_as("CT_small.dcm", alone(c, "CT_small.dcm"), rescaled,
+               [float(ct.PixelSpacing[1]), float(ct.PixelSpacing[0]),
+                float(ct.SpacingBetweenSlices)])
+    c.fails_with("MR_truncated.dcm", alone(c, "MR_truncated.dcm"), "truncated pixel data")
+    c.fails_with("SC_rgb_small_odd.dcm", alone(c, "SC_rgb_small_odd.dcm"),
+                 "Samples per Pixel (0028,0002) is 3")
+
+
 def main():
     sw_volume, scratch = sys.argv[1], sys.argv[2]
     os.makedirs(scratch, exist_ok=True)
     c = Checks(sw_volume, scratch)
     for check in (check_oblique_rescaled, check_per_slice_rescale, check_plain_types,
-                  check_compressed, check_errors, check_other_files_skipped):
+                  check_compressed, check_errors, check_other_files_skipped, check_real_files):
         check(c)
     for failure in c.failures:
         print("FAIL:", failure)

@@ -131,7 +131,9 @@ TEST(DicomReader, ShortPixelDataNamesTheFile) {
   writeBytes(dir.path() + "/s1", sliceFile(1, shortPixels));
   // GDCM alone would decode it as a zero-filled image (the reader checks the length).
   EXPECT_EQ(errorOf([&] { loadVolume(dir.path(), quiet()); }),
-            dir.path() + "/s1: truncated pixel data: 2396 bytes, expected 2400");
+            dir.path() +
+                "/s1: truncated pixel data: the file holds 2396 bytes of it, the image "
+                "needs 2400");
 }
 
 TEST(DicomReader, FolderWithoutImagesIsOneError) {
