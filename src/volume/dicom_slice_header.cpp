@@ -62,9 +62,9 @@ class SliceHeader {
  public:
   explicit SliceHeader(std::string path) : mPath(std::move(path)) {}
 
-  // False for a file GDCM cannot parse or one without Rows (not an image).
-  // Reads up to the Pixel Data element, not into it (it is in the skip set: without that,
-  // GDCM reads the element too).
+  // Reads up to the Pixel Data element, not into it (the element is in the skip set: without
+  // that, GDCM reads it too). False for a file GDCM cannot parse or one without Rows (not an
+  // image).
   bool read(uint64_t fileSize) {
     mFileSize = fileSize;
     mReader.SetFileName(mPath.c_str());
@@ -74,7 +74,8 @@ class SliceHeader {
     mFilter.SetFile(mReader.GetFile());
     return has(kRows);
   }
-  // Bytes from the start of the Pixel Data element to the end of the file.
+  // Bytes from the start of the Pixel Data value (where GDCM stops, having read the element's
+  // tag, VR and length) to the end of the file.
   uint64_t pixelDataBytes() const {
     return mFileSize > mPixelDataOffset ? mFileSize - mPixelDataOffset : 0;
   }
@@ -260,17 +261,15 @@ double headerSliceSpacing(const SliceHeader& h) {
 }
 
 // GDCM decodes uncompressed pixel data that the file cuts short as a zero-filled image (with a
-// warning only), so the length is checked here, from the file's size: the element's header
-// (8 bytes in implicit VR, 12 in explicit VR for OB and OW) and the image must fit.
-// Encapsulated (compressed) data has no plain length; its codecs fail on a short stream.
+// warning only), so the length is checked here, from the file's size: what follows the start
+// of the Pixel Data value must hold the image. Encapsulated (compressed) data has no plain
+// length; its codecs fail on a short stream.
 void checkPixelDataLength(const SliceHeader& h, const DicomSliceFormat& f) {
   const gdcm::TransferSyntax ts(static_cast<gdcm::TransferSyntax::TSType>(f.transferSyntax));
   if (ts.IsEncapsulated()) return;
-  const uint64_t elementHeader = ts.IsImplicit() ? 8 : 12;
   const uint64_t image = static_cast<uint64_t>(f.columns * f.rows * (f.bitsAllocated / 8));
-  const uint64_t held = h.pixelDataBytes() > elementHeader ? h.pixelDataBytes() - elementHeader : 0;
-  if (held < image)
-    fail(h.path(), "truncated pixel data: the file holds " + std::to_string(held) +
+  if (h.pixelDataBytes() < image)
+    fail(h.path(), "truncated pixel data: the file holds " + std::to_string(h.pixelDataBytes()) +
                        " bytes of it, the image needs " + std::to_string(image));
 }
 
