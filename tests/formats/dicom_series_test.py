@@ -225,6 +225,11 @@ def check_oblique_rescaled(c):
         c.expect(report["format"] == "dicom", f"oblique: format {report['format']}")
         c.expect(report.get("window", {}).get("center") == 40 and
                  report["window"].get("width") == 400, f"oblique: window {report.get('window')}")
+        # The window in v: float32 normalises by the samples' min and max (the contract).
+        low, high = float(expected.min()), float(expected.max())
+        v = [min(1.0, max(0.0, (value - low) / (high - low))) for value in (40 - 200, 40 + 200)]
+        c.expect(numpy.allclose(report.get("window", {}).get("v", [-1, -1]), v, atol=1e-9),
+                 f"oblique: window v {report.get('window')}, expected {v}")
         c.expect(report["orientation"].startswith("DICOM patient space"),
                  f"oblique: orientation {report['orientation']}")
 
