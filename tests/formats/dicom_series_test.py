@@ -95,7 +95,8 @@ def write_slice(path, geometry, k, pixels, uid, meta):
     ds.SamplesPerPixel = 1
     ds.PhotometricInterpretation = "MONOCHROME2"
     bits = pixels.dtype.itemsize * 8
-    ds.BitsAllocated, ds.BitsStored, ds.HighBit = bits, bits, bits - 1
+    stored = meta.get("bits_stored", bits)
+    ds.BitsAllocated, ds.BitsStored, ds.HighBit = bits, stored, stored - 1
     ds.PixelRepresentation = 1 if numpy.issubdtype(pixels.dtype, numpy.signedinteger) else 0
     if "slope" in meta:
         ds.RescaleSlope = ds_text(meta["slope"][k])
@@ -260,6 +261,11 @@ def check_plain_types(c):
     folder = c.folder("int16")
     write_series(folder, geometry, signed, meta=dict(syntax=ImplicitVRLittleEndian))
     c.loads_as("int16-implicit", folder, signed.astype(numpy.float32), [0.8, 0.9, 3.0])
+    # 12 of 16 bits used (most CT): the values are the 16-bit ones, sign-extended by the writer.
+    twelve = random_volume(8, (4, 5, 6), numpy.int16, -2048, 2047)
+    folder = c.folder("int16-12bit")
+    write_series(folder, geometry, twelve, meta=dict(bits_stored=12))
+    c.loads_as("int16-12bit", folder, twelve.astype(numpy.float32), [0.8, 0.9, 3.0])
 
 
 def check_compressed(c):
