@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "core/parse.h"
 
 namespace sw::volume {
@@ -37,6 +38,12 @@ std::string windowRampText(const WindowRange& range) {
   // Rounded to 6 digits so that the text stays short; equal ends make a step (a valid TF).
   const auto text = [](double v) { return shortestText(std::round(v * 1e6) / 1e6); };
   return text(range.low) + ":0:0:0:0," + text(range.high) + ":1:1:1:1";
+}
+
+TransferFunction headerWindowRamp(const Volume& volume) {
+  const auto range = headerWindowRange(volume);
+  if (!range) fail("--tf window", volume.info.source + "'s header gives no display window");
+  return TransferFunction::parse(windowRampText(*range), "--tf window");
 }
 
 }  // namespace sw::volume

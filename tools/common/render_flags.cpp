@@ -61,7 +61,8 @@ RenderFlags::RenderFlags(const RenderDefaults& defaults)
       mThreads(std::to_string(defaults.threads)),
       mPartition(compositor::partitionModeName(defaults.partition)) {}
 
-void RenderFlags::addTransferFunction(CLI::App& app) {
+void RenderFlags::addTransferFunction(CLI::App& app, bool headerWindow) {
+  mHeaderWindow = headerWindow;
   mTfOption = app.add_option("--tf", mTf, "transfer function: ramp or v:r:g:b:a,...")
                   ->capture_default_str();
   mTfFileOption = app.add_option("--tf-file", mTfFile,
@@ -118,8 +119,16 @@ RenderChoices RenderFlags::resolve() const {
   RenderChoices c;
   if (mTfOption && mTfFileOption && mTfOption->count() > 0 && mTfFileOption->count() > 0)
     fail("--tf-file", "give either --tf or --tf-file, not both");
-  c.transferFunction = mTfFile.empty() ? volume::TransferFunction::parse(mTf, "--tf")
-                                       : volume::TransferFunction::fromFile(mTfFile);
+  if (mTfFile.empty() && mTf == "window") {
+    if (!mHeaderWindow)
+      fail("--tf",
+           "window (the header's display window) is known only to sw-render, which loads "
+           "the volume; give the ramp `sw-volume info` prints for it");
+    c.headerWindow = true;
+  } else {
+    c.transferFunction = mTfFile.empty() ? volume::TransferFunction::parse(mTf, "--tf")
+                                         : volume::TransferFunction::fromFile(mTfFile);
+  }
   c.quality = numberIn(mQuality, "--quality", "intermediate pixels per voxel", kQualityRange);
   c.interpolation = oneOf(mInterp, "--interp", {"nearest", "bilinear"}) == 0
                         ? compositor::Interpolation::kNearest

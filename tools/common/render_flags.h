@@ -4,7 +4,7 @@
 // the groups it takes; after app.parse(), resolve() checks every value by the grammar of
 // flag_grammar.h and throws sw::Error naming the flag and the value. The flags and their
 // ranges (docs/rendering-contract.md gives their meaning):
-//   --tf ramp | v:r:g:b:a,...     --tf-file PATH (not both)
+//   --tf ramp | v:r:g:b:a,...     --tf-file PATH (not both); sw-render also --tf window
 //   --quality Q                   intermediate pixels per voxel in (0, 16]
 //   --interp nearest | bilinear   --early-termination A in (0, 1]
 //   --opacity-correction on | off
@@ -30,6 +30,9 @@ namespace sw::tools {
 // What the flags gave, checked.
 struct RenderChoices {
   volume::TransferFunction transferFunction = volume::TransferFunction::ramp();
+  // --tf window: the ramp over the header's display window (header_window.h), known only once
+  // the volume is loaded; transferFunction is then the ramp until the tool replaces it.
+  bool headerWindow = false;
   double quality = 1.0;
   compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
   double earlyTermination = 0.99;
@@ -64,8 +67,10 @@ class RenderFlags {
  public:
   explicit RenderFlags(const RenderDefaults& defaults = {});
 
-  void addTransferFunction(CLI::App& app);  // --tf, --tf-file
-  void addQuality(CLI::App& app);           // --quality
+  // --tf, --tf-file; with headerWindow, --tf window too (the tool must honour
+  // RenderChoices::headerWindow; the others refuse the word).
+  void addTransferFunction(CLI::App& app, bool headerWindow = false);
+  void addQuality(CLI::App& app);  // --quality
   // --interp, --early-termination, --opacity-correction
   void addShading(CLI::App& app);
   void addLuminance(CLI::App& app);   // --luminance
@@ -84,6 +89,7 @@ class RenderFlags {
               mCodec = "rle-window", mFormat = "float32", mPartition;
   const CLI::Option* mTfOption = nullptr;
   const CLI::Option* mTfFileOption = nullptr;
+  bool mHeaderWindow = false;  // --tf window accepted
 };
 
 }  // namespace sw::tools

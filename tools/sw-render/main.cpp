@@ -16,6 +16,7 @@
 #include "core/stopwatch.h"
 #include "reference/ray_caster.h"
 #include "sw-render/render_options.h"
+#include "volume/header_window.h"
 #include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
 
@@ -138,9 +139,11 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
 
 int run(const sw::tools::RenderSettings& settings) {
   const sw::Stopwatch loadClock;
-  const sw::volume::TransferFunction& tf = settings.render.transferFunction;
   const sw::volume::Volume volume =
       sw::volume::loadVolume(settings.volume.spec, settings.volume.load);
+  const sw::volume::TransferFunction tf = settings.render.headerWindow
+                                              ? sw::volume::headerWindowRamp(volume)
+                                              : settings.render.transferFunction;
   const double loadMs = loadClock.elapsedMs();
 
   const Rendered rendered = settings.renderer == sw::tools::Renderer::kShearWarp

@@ -112,7 +112,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
       "sw-render: render one image of a volume as docs/rendering-contract.md specifies.\n"
       "Example: sw-render --volume synthetic:engine --eye 1.6,1.2,1.9 --out engine.png"};
   volumeFlags.add(app, "", true);
-  renderFlags.addTransferFunction(app);
+  renderFlags.addTransferFunction(app, true);
   addCameraFlags(app, flags);
   addRendererFlags(app, flags, settings);
   renderFlags.addThreads(app);
