@@ -201,8 +201,9 @@ const ShadeEntry* shadeTableFor(const TfTable& table, int hue, const OpacityEntr
 // alone and its j component on v alone, so the squared terms are tabulated per column and per
 // row; the sum and the rounding are those of rayLengthExponent, term for term, so both give
 // the same float.
-RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool opacityCorrection,
-                        const OpacityTables& opacity, int first, int rows, RowScratch& scratch) {
+RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing,
+                        OpacityCorrection correction, const OpacityTables& opacity, int first,
+                        int rows, RowScratch& scratch) {
   const int width = f.imageWidth;
   const size_t stride = static_cast<size_t>(width) + 1;
   const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(width);
@@ -214,13 +215,19 @@ RayTables fillRayTables(const Factorization& f, const glm::dvec3& spacing, bool 
   const RayLengthTerms terms(f, spacing);
   double* columnTerm = scratch.columnTerm.data();
   for (int x = 0; x < width; ++x) columnTerm[x] = terms.column(x + 0.5);
-  // Parallel projection (shearW = 0) or no correction: every ray has the same length, so one
-  // exponent, bin and offset serve the whole range (the per-pixel square root and divisions
-  // were a sixth of compositeRows' own time in perf).
-  const bool uniform = !opacityCorrection || f.shearW == 0.0;
+  // Parallel projection (shearW = 0), no correction or one per frame: every ray has the same
+  // length, so one exponent, bin and offset serve the whole range (the per-pixel square root
+  // and divisions were a sixth of compositeRows' own time in perf). Per frame, the length is
+  // that of the ray through the image's centre (OpacityCorrection), the same for every row
+  // range of f; prepare() built its bin, as it lies between the image's shortest and longest.
+  const bool uniform = correction != OpacityCorrection::kPerRay || f.shearW == 0.0;
   RayBinCache cache(opacity);
   if (uniform) {
-    const float e = opacityCorrection ? terms.exponent(terms.column(0.5), terms.row(0.5)) : 1.0f;
+    const bool centre = correction == OpacityCorrection::kPerFrame && f.shearW != 0.0;
+    const double u = centre ? 0.5 * width : 0.5, v = centre ? 0.5 * f.imageHeight : 0.5;
+    const float e = correction == OpacityCorrection::kOff
+                        ? 1.0f
+                        : terms.exponent(terms.column(u), terms.row(v));
     const RayBinCache::Ray ray = cache.of(e);
     std::fill(rayBin, rayBin + pixels, ray.offset);
     std::fill(rayDelta, rayDelta + pixels, ray.delta);

@@ -32,12 +32,21 @@ namespace sw::compositor {
 
 enum class Interpolation { kNearest, kBilinear };
 
+// How a sample's opacity is corrected for the ray's slice-to-slice length e
+// (docs/rendering-contract.md; docs/speed-vs-accuracy.md, "opacity correction"):
+//   kOff       e = 1 for every ray: the TF's opacity per slice whatever the ray's length.
+//   kPerFrame  one e per part of the view plan, that of the ray through the centre of the
+//              part's intermediate image (the whole view's one factor when the plan has one
+//              part, as from far away); exact in parallel projection, where every ray has it.
+//   kPerRay    each ray's own e: the contract's correction.
+enum class OpacityCorrection { kOff, kPerFrame, kPerRay };
+
 struct CompositeOptions {
   Interpolation interpolation = Interpolation::kBilinear;
   // A pixel whose opacity reaches this is finished: later slices skip it. At 0.99 a pixel
   // can lose at most 0.01 of its final value.
   float earlyTermination = 0.99f;
-  bool opacityCorrection = true;
+  OpacityCorrection opacityCorrection = OpacityCorrection::kPerRay;
   // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
   // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
   bool simd = true;

@@ -339,7 +339,9 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   settings.quality = mParameters.quality;
   settings.options.interpolation = mParameters.interpolation;
   settings.options.earlyTermination = static_cast<float>(mParameters.earlyTermination);
-  settings.options.opacityCorrection = mParameters.opacityCorrection;
+  settings.options.opacityCorrection = mParameters.opacityCorrection
+                                           ? swc::OpacityCorrection::kPerRay
+                                           : swc::OpacityCorrection::kOff;
   settings.partition = mParameters.partition;
   const Codec codec = mParameters.codec;
   const PixelFormat format = mParameters.pixelFormat;

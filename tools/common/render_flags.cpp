@@ -40,7 +40,10 @@ net::RenderParameters RenderChoices::renderParameters() const {
   parameters.interpolation = interpolation;
   parameters.quality = quality;
   parameters.earlyTermination = earlyTermination;
-  parameters.opacityCorrection = opacityCorrection;
+  if (opacityCorrection == compositor::OpacityCorrection::kPerFrame)
+    fail("--opacity-correction",
+         "frame is for sw-render and sw-bench; the compositors take ray (on) or off");
+  parameters.opacityCorrection = opacityCorrection == compositor::OpacityCorrection::kPerRay;
   parameters.codec = codec;
   parameters.pixelFormat = pixelFormat;
   parameters.partition = partition;
@@ -54,6 +57,30 @@ compositor::PartitionMode parsePartition(const std::string& text, const std::str
 
 const char* interpolationName(compositor::Interpolation interpolation) {
   return interpolation == compositor::Interpolation::kNearest ? "nearest" : "bilinear";
+}
+
+const char* opacityCorrectionName(compositor::OpacityCorrection correction) {
+  switch (correction) {
+    case compositor::OpacityCorrection::kOff:
+      return "off";
+    case compositor::OpacityCorrection::kPerFrame:
+      return "frame";
+    case compositor::OpacityCorrection::kPerRay:
+      break;
+  }
+  return "ray";
+}
+
+compositor::OpacityCorrection parseOpacityCorrection(const std::string& text,
+                                                     const std::string& flag) {
+  switch (oneOf(text, flag, {"off", "frame", "ray", "on"})) {
+    case 0:
+      return compositor::OpacityCorrection::kOff;
+    case 1:
+      return compositor::OpacityCorrection::kPerFrame;
+    default:
+      return compositor::OpacityCorrection::kPerRay;
+  }
 }
 
 RenderFlags::RenderFlags(const RenderDefaults& defaults)
@@ -79,7 +106,9 @@ void RenderFlags::addShading(CLI::App& app) {
   app.add_option("--early-termination", mEarlyTermination,
                  "opacity at which a pixel is finished, in (0, 1]")
       ->capture_default_str();
-  app.add_option("--opacity-correction", mOpacityCorrection, "per-ray opacity correction: on | off")
+  app.add_option("--opacity-correction", mOpacityCorrection,
+                 "opacity correction for the ray's length: off | frame (one per view) | ray "
+                 "(each ray's own; on is the same)")
       ->capture_default_str();
 }
 
@@ -126,7 +155,7 @@ RenderChoices RenderFlags::resolve() const {
                         : compositor::Interpolation::kBilinear;
   c.earlyTermination =
       numberIn(mEarlyTermination, "--early-termination", "an opacity", kOpacityRange);
-  c.opacityCorrection = onOff(mOpacityCorrection, "--opacity-correction");
+  c.opacityCorrection = parseOpacityCorrection(mOpacityCorrection, "--opacity-correction");
   c.luminance = oneOf(mLuminance, "--luminance", {"auto", "off"}) == 0;
   c.threads = static_cast<int>(
       integerIn(mThreads, "--threads", "a thread count", 0, kMaxThreads, "0: all cores"));

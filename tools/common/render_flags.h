@@ -7,7 +7,7 @@
 //   --tf ramp | v:r:g:b:a,...     --tf-file PATH (not both)
 //   --quality Q                   intermediate pixels per voxel in (0, 16]
 //   --interp nearest | bilinear   --early-termination A in (0, 1]
-//   --opacity-correction on | off
+//   --opacity-correction off | frame | ray   (on: ray)
 //   --luminance auto | off        auto: luminance + opacity when the TF has one hue
 //   --threads N in [0, 1024]      0: all cores
 //   --background R,G,B in [0, 1]
@@ -33,7 +33,7 @@ struct RenderChoices {
   double quality = 1.0;
   compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
   double earlyTermination = 0.99;
-  bool opacityCorrection = true;
+  compositor::OpacityCorrection opacityCorrection = compositor::OpacityCorrection::kPerRay;
   bool luminance = true;
   int threads = 0;  // 0: all cores
   glm::dvec3 background{0.0};
@@ -44,7 +44,8 @@ struct RenderChoices {
   compositor::CompositeOptions compositeOptions() const;
   compositor::FrameSettings frameSettings(int width, int height) const;
   // For the compositors: everything above that travels (luminance and threads do not: the
-  // compositors pick the layout themselves and use one thread per rank).
+  // compositors pick the layout themselves and use one thread per rank). The protocol carries
+  // opacity correction as on (ray) or off: throws sw::Error for frame.
   net::RenderParameters renderParameters() const;
 };
 
@@ -59,6 +60,10 @@ struct RenderDefaults {
 // --partition equal,cost).
 compositor::PartitionMode parsePartition(const std::string& text, const std::string& flag);
 const char* interpolationName(compositor::Interpolation interpolation);
+// "off", "frame", "ray": the words --opacity-correction takes (on is a synonym of ray).
+const char* opacityCorrectionName(compositor::OpacityCorrection correction);
+compositor::OpacityCorrection parseOpacityCorrection(const std::string& text,
+                                                     const std::string& flag);
 
 class RenderFlags {
  public:

@@ -81,7 +81,7 @@ const std::vector<BadValue> kBadValues = {
     {"--early-termination", "--early-termination 1.5",
      "--early-termination: expected an opacity in (0, 1], got '1.5'"},
     {"--opacity-correction", "--opacity-correction true",
-     "--opacity-correction: expected on or off, got 'true'"},
+     "--opacity-correction: expected off, frame, ray or on, got 'true'"},
     {"--luminance", "--luminance maybe", "--luminance: expected auto or off, got 'maybe'"},
     {"--threads", "--threads -2",
      "--threads: expected a thread count in [0, 1024] (0: all cores), got '-2'"},
@@ -125,9 +125,9 @@ TEST(SharedFlagsCli, EveryToolRefusesABadValueWithTheSameLine) {
 }
 
 TEST(SharedFlagsCli, BooleanFlagsTakeOnAndOffInEveryTool) {
-  // sw-render and sw-bench both take --opacity-correction: on and off run, true does not.
+  // sw-render and sw-bench both take --opacity-correction: its words run, true does not.
   test::ScratchDir dir;
-  for (const char* word : {"on", "off"}) {
+  for (const char* word : {"on", "off", "frame", "ray"}) {
     const test::CommandResult r =
         test::runCommand(toolPath("sw-render") + " --volume synthetic:fog:8x8x8 --size 8x8 --out " +
                          dir.file("a.png") + " --opacity-correction " + word);

@@ -73,7 +73,7 @@ TEST(SharedFlags, DefaultsAreTheLibraries) {
   EXPECT_EQ(r.quality, 1.0);
   EXPECT_EQ(r.interpolation, compositor::Interpolation::kBilinear);
   EXPECT_EQ(r.earlyTermination, 0.99);
-  EXPECT_TRUE(r.opacityCorrection);
+  EXPECT_EQ(r.opacityCorrection, compositor::OpacityCorrection::kPerRay);
   EXPECT_TRUE(r.luminance);
   EXPECT_EQ(r.threads, 0);
   EXPECT_EQ(r.background, glm::dvec3(0.0));
@@ -108,7 +108,7 @@ TEST(SharedFlags, ValuesReachTheLibraryStructs) {
   EXPECT_EQ(frame.quality, 2.5);
   EXPECT_EQ(frame.options.interpolation, compositor::Interpolation::kNearest);
   EXPECT_EQ(frame.options.earlyTermination, 0.5f);
-  EXPECT_FALSE(frame.options.opacityCorrection);
+  EXPECT_EQ(frame.options.opacityCorrection, compositor::OpacityCorrection::kOff);
   EXPECT_FALSE(frame.options.luminance);
   EXPECT_EQ(frame.threads, 3);
   EXPECT_EQ(frame.background, glm::dvec3(0.1, 0.2, 0.3));
@@ -166,8 +166,15 @@ TEST(SharedFlags, RangesIncludeAndExcludeTheirEnds) {
 }
 
 TEST(SharedFlags, BooleansTakeOnOrOffAndChoicesTheirWords) {
-  EXPECT_TRUE(renderOf("--opacity-correction on").opacityCorrection);
-  EXPECT_FALSE(renderOf("--opacity-correction off").opacityCorrection);
+  using compositor::OpacityCorrection;
+  EXPECT_EQ(renderOf("--opacity-correction on").opacityCorrection, OpacityCorrection::kPerRay);
+  EXPECT_EQ(renderOf("--opacity-correction ray").opacityCorrection, OpacityCorrection::kPerRay);
+  EXPECT_EQ(renderOf("--opacity-correction frame").opacityCorrection, OpacityCorrection::kPerFrame);
+  EXPECT_EQ(renderOf("--opacity-correction off").opacityCorrection, OpacityCorrection::kOff);
+  EXPECT_TRUE(renderOf("--opacity-correction on").renderParameters().opacityCorrection);
+  // The protocol carries on or off: per frame is refused before anything is sent.
+  EXPECT_THAT(test::errorOf([] { renderOf("--opacity-correction frame").renderParameters(); }),
+              HasSubstr("the compositors take ray (on) or off"));
   // CLI11 would read these as booleans; the grammar has one pair of words.
   for (const char* word : {"true", "false", "1", "0", "yes", "ON"})
     EXPECT_THAT(errorOf(std::string("--opacity-correction ") + word),
@@ -206,7 +213,7 @@ TEST(SharedFlags, OneErrorTextNamesTheFlagAndQuotesTheValue) {
   EXPECT_EQ(errorOf("--early-termination 2"),
             "--early-termination: expected an opacity in (0, 1], got '2'");
   EXPECT_EQ(errorOf("--opacity-correction true"),
-            "--opacity-correction: expected on or off, got 'true'");
+            "--opacity-correction: expected off, frame, ray or on, got 'true'");
   EXPECT_EQ(errorOf("--luminance on"), "--luminance: expected auto or off, got 'on'");
   EXPECT_EQ(errorOf("--interp cubic"), "--interp: expected nearest or bilinear, got 'cubic'");
   EXPECT_EQ(errorOf("--threads -2"),
