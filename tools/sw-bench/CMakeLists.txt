@@ -25,9 +25,10 @@ sw_set_warnings(sw-volpack-bench)
 configure_file(vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer.py COPYONLY)
 
 add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cpp vtk_peer.cpp
-                       )
+                        trade_command.cpp trade_knobs.cpp trade_peers.cpp trade_report.cpp
+                        trade_run.cpp trade_score.cpp trade_shear_warp.cpp trade_views.cpp)
 target_compile_definitions(sw-bench
                            PRIVATE SW_BENCH_VTK_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
-target_link_libraries(sw-bench PRIVATE sw_process sw_tool_flags sw_volpack_peer sw_compositor sw_reference sw_volume sw_core
+target_link_libraries(sw-bench PRIVATE sw_process sw_tool_flags sw_volpack_peer sw_net sw_compositor sw_reference sw_volume sw_core
                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
 sw_set_warnings(sw-bench)

@@ -16,8 +16,8 @@
 namespace sw::bench {
 
 struct TradePoint {
-  size_t group = 0;   // points are compared only within their group
-  double ms = 0.0;    // lower is better
+  size_t group = 0;    // points are compared only within their group
+  double ms = 0.0;     // lower is better
   double score = 0.0;  // higher is better (masked PSNR in dB); NaN: never on the front
 };
 
@@ -51,8 +51,7 @@ inline std::vector<size_t> paretoFront(const std::vector<TradePoint>& points) {
         ++end;
       const double top = score(order[i]);
       for (size_t k = i; k < end; ++k) {
-        if (!std::isnan(points[order[k]].score) && score(order[k]) > best &&
-            score(order[k]) == top)
+        if (!std::isnan(points[order[k]].score) && score(order[k]) > best && score(order[k]) == top)
           front.push_back(order[k]);
       }
       best = std::max(best, top);

@@ -41,6 +41,7 @@
 #include "reference/ray_caster.h"
 #include "sw-bench/bench_summary.h"
 #include "sw-bench/shear_warp_series.h"
+#include "sw-bench/trade_command.h"
 #include "sw-bench/volpack_peer.h"
 #include "sw-bench/vtk_peer.h"
 #include "volume/volume_loader.h"
@@ -449,7 +450,10 @@ int main(int argc, char** argv) {
                  "python with VTK (default /usr/bin/python3, else python3 on PATH)");
   app.add_option("--json", s.json, "also write every number here");
   app.add_option("--frames-dir", s.framesDir, "write the reference frames' images here");
+  swb::TradeCommand trade;
+  trade.add(app);
   if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-bench")) return *status;
+  if (trade.chosen()) return trade.run();
   try {
     s.volume = volumeFlags.resolve();
     s.render = renderFlags.resolve();

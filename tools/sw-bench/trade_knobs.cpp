@@ -13,31 +13,43 @@ using sw::tools::oneOf;
 
 // Where a knob value sits beside the others: every value a word or a number of its flag.
 const std::vector<TradeKnob> kKnobs = {
-    {"quality", "1", {"0.5", "2", "4", "8"},
+    {"quality",
+     "1",
+     {"0.5", "2", "4", "8"},
      [](TradeKnobs& k, const std::string& v) {
        k.quality = sw::tools::numberIn(v, "quality", "intermediate pixels per voxel",
                                        {0.0, 16.0, true, false});
      }},
-    {"interp", "bilinear", {"nearest"},
+    {"interp",
+     "bilinear",
+     {"nearest"},
      [](TradeKnobs& k, const std::string& v) {
        k.interpolation = oneOf(v, "interp", {"nearest", "bilinear"}) == 0
                              ? compositor::Interpolation::kNearest
                              : compositor::Interpolation::kBilinear;
      }},
-    {"opacity-correction", "ray", {"frame", "off"},
+    {"opacity-correction",
+     "ray",
+     {"frame", "off"},
      [](TradeKnobs& k, const std::string& v) {
        k.opacityCorrection = sw::tools::parseOpacityCorrection(v, "opacity-correction");
      }},
-    {"early-termination", "0.99", {"0.9", "0.95", "0.999", "1"},
+    {"early-termination",
+     "0.99",
+     {"0.9", "0.95", "0.999", "1"},
      [](TradeKnobs& k, const std::string& v) {
        k.earlyTermination =
            sw::tools::numberIn(v, "early-termination", "an opacity", {0.0, 1.0, true, false});
      }},
-    {"format", "none", {"float32", "float16"},
+    {"format",
+     "none",
+     {"float32", "float16"},
      [](TradeKnobs& k, const std::string& v) {
        k.format = static_cast<WireFormat>(oneOf(v, "format", {"none", "float32", "float16"}));
      }},
-    {"luminance", "auto", {"off"},
+    {"luminance",
+     "auto",
+     {"off"},
      [](TradeKnobs& k, const std::string& v) {
        k.luminance = oneOf(v, "luminance", {"auto", "off"}) == 0;
      }},

@@ -17,8 +17,7 @@ namespace {
 constexpr float kDrawnLevel = 1.0f / 255.0f;
 
 void markDrawnPixels(Image& image) {
-  for (glm::vec4& p : image.pixels())
-    p.a = std::max({p.r, p.g, p.b}) >= kDrawnLevel ? 1.0f : 0.0f;
+  for (glm::vec4& p : image.pixels()) p.a = std::max({p.r, p.g, p.b}) >= kDrawnLevel ? 1.0f : 0.0f;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <map>
 #include <utility>
 
+#include "bench_support.h"
 #include "sw-bench/pareto_front.h"
 #include "sw-bench/shear_warp_series.h"
 
@@ -37,10 +38,10 @@ std::string knobsText(const TradeRow& r) {
   return text.empty() ? "default" : text;
 }
 
-std::string numberText(const std::optional<double>& value, const char* format) {
+std::string numberText(const std::optional<double>& value, int decimals) {
   if (!value) return "-";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, format, *value);
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, *value);
   return buffer;
 }
 
@@ -69,7 +70,8 @@ nlohmann::json tradeJson(const std::vector<TradeRow>& rows) {
   return {{"settings", settings}, {"pareto", tradePareto(rows)}};
 }
 
-std::string tradeMarkdown(const std::vector<TradeRow>& rows, const std::vector<std::string>& notes) {
+std::string tradeMarkdown(const std::vector<TradeRow>& rows,
+                          const std::vector<std::string>& notes) {
   std::map<Group, double> defaultMs;
   for (const TradeRow& r : rows)
     if (isDefaultShearWarp(r)) defaultMs.emplace(Group{r.volume, r.view}, r.frameMs);
@@ -81,14 +83,12 @@ std::string tradeMarkdown(const std::vector<TradeRow>& rows, const std::vector<s
     const TradeRow& r = rows[i];
     const auto base = defaultMs.find({r.volume, r.view});
     const std::optional<double> ratio =
-        base != defaultMs.end() && base->second > 0.0
-            ? std::optional<double>(r.frameMs / base->second)
-            : std::nullopt;
+        base == defaultMs.end() ? std::nullopt : sw::tools::ratioOrNull(r.frameMs, base->second);
     md += "| " + r.volume + " | " + r.view + " | " + knobsText(r) + " | " +
-          numberText(r.frameMs, "%.2f") + " | " + numberText(ratio, "%.2f") + " | " +
-          numberText(r.error.psnr, "%.1f") + " | " + numberText(r.error.psnrMasked, "%.1f") +
-          " | " + numberText(r.error.ssim, "%.4f") + " | " + numberText(r.error.popping, "%.3f") +
-          " | " + (std::binary_search(pareto.begin(), pareto.end(), i) ? "yes" : "") + " |\n";
+          numberText(r.frameMs, 2) + " | " + numberText(ratio, 2) + " | " +
+          numberText(r.error.psnr, 1) + " | " + numberText(r.error.psnrMasked, 1) + " | " +
+          numberText(r.error.ssim, 4) + " | " + numberText(r.error.popping, 3) + " | " +
+          (std::binary_search(pareto.begin(), pareto.end(), i) ? "yes" : "") + " |\n";
   }
   for (const std::string& note : notes) md += "\nSkipped: " + note + "\n";
   return md;

@@ -3,6 +3,7 @@
 #include "sw-bench/trade_run.h"
 
 #include <cstdio>
+#include <memory>
 
 #include "compositor/shear_warp_renderer.h"
 #include "reference/ray_caster.h"
@@ -33,13 +34,39 @@ std::vector<Image> referenceFrames(const VolumeRun& run, const TradeView& view) 
   return frames;
 }
 
+TradeError scoreOf(const std::vector<Image>& images, const std::vector<Image>& references) {
+  TradeScore score;
+  for (size_t f = 0; f < references.size(); ++f) score.add(references[f], images[f]);
+  return score.result();
+}
+
+void addRow(const VolumeRun& run, const TradeView& view, nlohmann::json knobs, double frameMs,
+            const TradeError& error) {
+  run.rows.push_back({run.spec, view.name, std::move(knobs), frameMs, error});
+  std::fprintf(stderr, "sw-bench trade: %s %s %s %.2f ms\n", run.spec.c_str(), view.name.c_str(),
+               run.rows.back().knobs.dump().c_str(), frameMs);
+}
+
 void addRow(const VolumeRun& run, const TradeView& view, nlohmann::json knobs,
             const ViewFrames& frames, const std::vector<Image>& references) {
-  TradeScore score;
-  for (size_t f = 0; f < references.size(); ++f) score.add(references[f], frames.images[f]);
-  run.rows.push_back({run.spec, view.name, std::move(knobs), frames.frameMs, score.result()});
-  std::fprintf(stderr, "sw-bench trade: %s %s %s %.2f ms\n", run.spec.c_str(), view.name.c_str(),
-               run.rows.back().knobs.dump().c_str(), frames.frameMs);
+  addRow(run, view, std::move(knobs), frames.frameMs, scoreOf(frames.images, references));
+}
+
+// Every setting of the sweep on one view: each drawn and scored, then their timed passes
+// interleaved (trade_shear_warp.h).
+void measureSweep(const VolumeRun& run, compositor::ShearWarpRenderer& renderer,
+                  const TradeView& view, const std::vector<Image>& references) {
+  std::vector<std::unique_ptr<ShearWarpSetting>> settings;
+  std::vector<TradeError> errors;
+  for (const KnobChanges& changes : run.options.sweep) {
+    settings.push_back(
+        std::make_unique<ShearWarpSetting>(renderer, view, knobsOf(changes), run.loop));
+    errors.push_back(scoreOf(settings.back()->draw(), references));
+  }
+  for (int pass = 0; pass < run.loop.repeats; ++pass)
+    for (const auto& setting : settings) setting->timePass();
+  for (size_t i = 0; i < settings.size(); ++i)
+    addRow(run, view, knobsJson(run.options.sweep[i]), settings[i]->frameMs(), errors[i]);
 }
 
 void measureVtkRow(const VolumeRun& run, const TradeView& view,
@@ -76,9 +103,7 @@ void measureVolume(const VolumeRun& run) {
   compositor::ShearWarpRenderer renderer(run.volume, run.options.transferFunction);
   for (const TradeView& view : tradeViewsNamed(run.volume, run.options.views)) {
     const std::vector<Image> references = referenceFrames(run, view);
-    for (const KnobChanges& changes : run.options.sweep)
-      addRow(run, view, knobsJson(changes),
-             measureShearWarp(renderer, view, knobsOf(changes), run.loop), references);
+    measureSweep(run, renderer, view, references);
     if (run.options.peers) measureVtkRow(run, view, references);
   }
   if (run.options.peers) measureParallelPeers(run, renderer);
@@ -88,8 +113,8 @@ void measureVolume(const VolumeRun& run) {
 
 std::vector<TradeRow> runTrade(const TradeOptions& options, std::vector<std::string>& notes) {
   for (const KnobChanges& changes : options.sweep) knobsOf(changes);  // bad knobs fail first
-  const FrameLoop loop{options.width, options.height, options.frames, options.repeats,
-                       options.stepDeg, options.threads};
+  const FrameLoop loop{options.width,   options.height,  options.frames,
+                       options.repeats, options.stepDeg, options.threads};
   std::vector<TradeRow> rows;
   for (const std::string& spec : options.volumes) {
     const volume::Volume volume = volume::loadVolume(spec, {});

@@ -21,10 +21,10 @@ struct TradeOptions {
   std::vector<KnobChanges> sweep;
   volume::TransferFunction transferFunction = volume::TransferFunction::ramp();
   int width = 256, height = 256;
-  int frames = 4;       // rotation frames per view (>= 2 for popping)
-  int repeats = 3;      // timed passes over the frames after the first (which warms and draws)
+  int frames = 4;   // rotation frames per view (>= 2 for popping)
+  int repeats = 3;  // timed passes over the frames after the first (which warms and draws)
   double stepDeg = 1.0;
-  int threads = 1;      // shear-warp's and VTK's; VolPack has one
+  int threads = 1;  // shear-warp's and VTK's; VolPack has one
   bool peers = false;
   std::string vtkPython;
 };

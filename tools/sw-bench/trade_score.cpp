@@ -46,8 +46,8 @@ TradeError TradeScore::result() const {
   if (mFrames == 0) return r;
   r.psnr = finiteOrNull(reference::psnrFromMse(mSquared / static_cast<double>(mValues)));
   if (mValuesMasked > 0)
-    r.psnrMasked = finiteOrNull(
-        reference::psnrFromMse(mSquaredMasked / static_cast<double>(mValuesMasked)));
+    r.psnrMasked =
+        finiteOrNull(reference::psnrFromMse(mSquaredMasked / static_cast<double>(mValuesMasked)));
   r.ssim = mSsim / mFrames;
   if (mFrames > 1 && mChange > 0.0) r.popping = std::sqrt(mSpuriousChange / mChange);
   return r;

@@ -52,27 +52,60 @@ struct WireRoundTrip {
 
 }  // namespace
 
-ViewFrames measureShearWarp(compositor::ShearWarpRenderer& renderer, const TradeView& view,
-                            const TradeKnobs& knobs, const FrameLoop& loop) {
-  const compositor::FrameSettings settings = frameSettingsOf(knobs, loop);
-  const bool wire = knobs.format != WireFormat::kNone;
-  const net::PixelFormat format =
-      knobs.format == WireFormat::kFloat16 ? net::PixelFormat::kFloat16 : net::PixelFormat::kFloat32;
+struct ShearWarpSetting::Loop {
+  Loop(compositor::ShearWarpRenderer& r, const TradeView& v, const FrameLoop& l,
+       const compositor::FrameSettings& s)
+      : renderer(r), view(v), loop(l), settings(s) {}
+
+  compositor::ShearWarpRenderer& renderer;
+  TradeView view;
+  FrameLoop loop;
+  compositor::FrameSettings settings;
+  bool wire = false;
+  net::PixelFormat format = net::PixelFormat::kFloat32;
   compositor::FrameBuffers buffers;
   WireRoundTrip roundTrip;
-  ViewFrames out;
   std::vector<double> ms;
-  for (int pass = 0; pass <= loop.repeats; ++pass)
-    for (int f = 0; f < loop.frames; ++f) {
-      const compositor::FrameResult r =
-          compositor::renderFrame(renderer, view.camera(f, loop.stepDeg), settings, buffers);
-      const double wireMs = wire ? roundTrip.run(r, buffers, format) : 0.0;
-      if (pass == 0)
-        out.images.push_back(buffers.screen);
-      else
-        ms.push_back(r.planMs + r.compositeMs + r.warpMs + wireMs);
-    }
-  out.frameMs = sw::tools::median(ms);
+
+  // Frame f into buffers.screen; returns its time (see the header).
+  double frame(int f) {
+    const compositor::FrameResult r =
+        compositor::renderFrame(renderer, view.camera(f, loop.stepDeg), settings, buffers);
+    const double wireMs = wire ? roundTrip.run(r, buffers, format) : 0.0;
+    return r.planMs + r.compositeMs + r.warpMs + wireMs;
+  }
+};
+
+ShearWarpSetting::ShearWarpSetting(compositor::ShearWarpRenderer& renderer, const TradeView& view,
+                                   const TradeKnobs& knobs, const FrameLoop& loop)
+    : mLoop(std::make_unique<Loop>(renderer, view, loop, frameSettingsOf(knobs, loop))) {
+  mLoop->wire = knobs.format != WireFormat::kNone;
+  if (knobs.format == WireFormat::kFloat16) mLoop->format = net::PixelFormat::kFloat16;
+}
+
+ShearWarpSetting::~ShearWarpSetting() = default;
+
+std::vector<Image> ShearWarpSetting::draw() {
+  std::vector<Image> images;
+  for (int f = 0; f < mLoop->loop.frames; ++f) {
+    mLoop->frame(f);
+    images.push_back(mLoop->buffers.screen);
+  }
+  return images;
+}
+
+void ShearWarpSetting::timePass() {
+  for (int f = 0; f < mLoop->loop.frames; ++f) mLoop->ms.push_back(mLoop->frame(f));
+}
+
+double ShearWarpSetting::frameMs() const { return sw::tools::median(mLoop->ms); }
+
+ViewFrames measureShearWarp(compositor::ShearWarpRenderer& renderer, const TradeView& view,
+                            const TradeKnobs& knobs, const FrameLoop& loop) {
+  ShearWarpSetting setting(renderer, view, knobs, loop);
+  ViewFrames out{setting.draw()};
+  for (int pass = 0; pass < loop.repeats; ++pass) setting.timePass();
+  out.frameMs = setting.frameMs();
   return out;
 }
 

@@ -38,8 +38,8 @@ std::vector<TradeView> tradeViewsNamed(const volume::Volume& volume,
   const std::vector<TradeView> all = tradeViews(volume);
   std::vector<TradeView> chosen;
   for (const std::string& name : names) {
-    const auto it = std::find_if(all.begin(), all.end(),
-                                 [&](const TradeView& v) { return v.name == name; });
+    const auto it =
+        std::find_if(all.begin(), all.end(), [&](const TradeView& v) { return v.name == name; });
     if (it == all.end()) fail("--views", "no view '" + name + "' (far, near, inside, wide)");
     chosen.push_back(*it);
   }
