@@ -29,12 +29,13 @@ test_packages=(
   xvfb                                       # the X server the window tests start (tests/window)
   clang-14 libfuzzer-14-dev                  # the libFuzzer targets (tests/fuzz, fuzz preset)
   python3-vtk9                               # vtkNrrdReader reads sw-volume's NRRD (tests/formats)
+  python3-matplotlib                         # tools/plot_trade.py (bench_smoke_trade_plot)
 )
 
 case "${1:-}" in
   "") ;;
   --tests) packages+=("${test_packages[@]}") ;;
-  --peers) packages+=(xvfb python3-vtk9) ;;
+  --peers) packages+=(xvfb python3-vtk9 python3-matplotlib) ;;
   *)
     echo "usage: $0 [--tests | --peers]" >&2
     exit 2

@@ -10,6 +10,16 @@ set(kinds sw-codec-bench sw-compositor-bench sw-pool-bench)
 if(TARGET sw-bench)  # VolPack found (tools/sw-bench/CMakeLists.txt)
   list(APPEND kinds sw-bench volpack)
 endif()
+# sw-bench trade --quick's JSON through tools/plot_trade.py (python3-matplotlib, --tests): the
+# plot is written and is a PNG. The JSON's own checks are sw_bench_trade_cli_test's.
+if(TARGET sw-bench)
+  add_test(NAME bench_smoke_trade_plot
+           COMMAND sh -c "timeout 120 $<TARGET_FILE:sw-bench> trade --quick --json \"$1/trade.json\" \
+                          > /dev/null && timeout 120 /usr/bin/python3 \"$2\" \"$1/trade.json\" \
+                          \"$1/trade.png\" && head -c 8 \"$1/trade.png\" | grep -q PNG"
+                   sh ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tools/plot_trade.py)
+  set_tests_properties(bench_smoke_trade_plot PROPERTIES LABELS bench-smoke TIMEOUT 240)
+endif()
 foreach(kind ${kinds})
   add_test(NAME bench_smoke_${kind}
            COMMAND /usr/bin/python3 ${check} ${kind} --tools-dir ${PROJECT_BINARY_DIR}/tools

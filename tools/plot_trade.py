@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""Pareto plot of `sw-bench trade --json`: frame time against error, one panel per volume and
+view (docs/speed-vs-accuracy.md, "reading the plot").
+
+Each panel has every setting of its group as a point (x: median frame time in ms, log scale;
+y: masked PSNR in dB against the reference ray caster, higher is better), shear-warp's default
+ringed, the peers (VolPack, VTK) as distinct markers, and the group's Pareto front (the JSON's
+"pareto" indices) joined by a step line. Uses Debian's python3-matplotlib without a display
+(the Agg backend).
+
+    /usr/bin/python3 tools/plot_trade.py trade.json trade.png
+"""
+
+import argparse
+import json
+import math
+import sys
+
+PEER_MARKERS = {"volpack-luminance": "s", "volpack-rgb": "D", "vtk-fixed-point": "^"}
+
+
+def fail(message):
+    print(f"plot_trade.py: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+    if not isinstance(data, dict) or "settings" not in data or "pareto" not in data:
+        fail(f"{path}: not sw-bench trade's JSON (needs 'settings' and 'pareto')")
+    return data
+
+
+def groups_of(data):
+    """(volume, view) -> list of (index, setting), in the order the rows came."""
+    groups = {}
+    for index, setting in enumerate(data["settings"]):
+        groups.setdefault((setting["volume"], setting["view"]), []).append((index, setting))
+    return groups
+
+
+def is_default(setting):
+    knobs = setting["knobs"]
+    return knobs.get("renderer") == "shearwarp" and all(
+        knobs.get(k) == v for k, v in DEFAULT_KNOBS.items())
+
+
+DEFAULT_KNOBS = {"quality": "1", "interp": "bilinear", "opacity-correction": "ray",
+                 "early-termination": "0.99", "format": "none", "luminance": "auto"}
+
+
+def plottable(setting):
+    return setting["psnr_masked"] is not None and setting["frame_ms"] > 0
+
+
+def draw_panel(axes, title, rows, front):
+    for index, s in rows:
+        if not plottable(s):
+            continue
+        renderer = s["knobs"].get("renderer", "shearwarp")
+        marker = PEER_MARKERS.get(renderer, "o")
+        colour = "tab:red" if renderer != "shearwarp" else "tab:blue"
+        axes.scatter(s["frame_ms"], s["psnr_masked"], marker=marker, color=colour, s=22,
+                     zorder=3, label=renderer if renderer != "shearwarp" else None)
+        if is_default(s):
+            axes.scatter(s["frame_ms"], s["psnr_masked"], s=90, facecolors="none",
+                         edgecolors="black", zorder=4, label="shear-warp default")
+    on_front = sorted((s["frame_ms"], s["psnr_masked"]) for i, s in rows
+                      if i in front and plottable(s))
+    if on_front:
+        xs, ys = zip(*on_front)
+        axes.step(xs, ys, where="post", color="tab:green", linewidth=1, zorder=2,
+                  label="Pareto front")
+    axes.set_xscale("log")
+    axes.set_title(title, fontsize=8)
+    axes.tick_params(labelsize=7)
+    axes.grid(True, which="both", linewidth=0.3)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("json", help="sw-bench trade --json output")
+    parser.add_argument("png", help="where to write the plot")
+    args = parser.parse_args()
+    data = load(args.json)
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        fail("needs matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)")
+    groups = groups_of(data)
+    if not groups:
+        fail(f"{args.json}: no settings")
+    front = set(data["pareto"])
+    columns = min(4, len(groups))
+    rows = math.ceil(len(groups) / columns)
+    figure, grid = plt.subplots(rows, columns, figsize=(3.2 * columns, 2.6 * rows), squeeze=False)
+    for n, ((volume, view), settings) in enumerate(groups.items()):
+        draw_panel(grid[n // columns][n % columns], f"{volume.split('/')[-1]}, {view}", settings,
+                   front)
+    for n in range(len(groups), rows * columns):
+        grid[n // columns][n % columns].axis("off")
+    handles, labels = {}, []
+    for axes in grid.flat:
+        for handle, label in zip(*axes.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    figure.legend(handles.values(), handles.keys(), loc="upper center", ncol=len(handles),
+                  fontsize=7)
+    figure.supxlabel("median frame ms (log)", fontsize=8)
+    figure.supylabel("masked PSNR against the reference, dB", fontsize=8)
+    figure.tight_layout(rect=(0, 0, 1, 0.92))
+    figure.savefig(args.png, dpi=110)
+    print(f"plot_trade.py: {args.png}")
+
+
+if __name__ == "__main__":
+    main()
