@@ -1,3 +1,10 @@
+# sw-bench trade's scoring (trade_score.h), a library of its own so that its unit test builds
+# without VolPack.
+add_library(sw_trade_score STATIC trade_score.cpp)
+target_include_directories(sw_trade_score PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(sw_trade_score PUBLIC sw_reference sw_core)
+sw_set_warnings(sw_trade_score)
+
 # VolPack comparison peer (Debian libvolpack1-dev). Optional: without VolPack the targets are
 # skipped and the rest of the build is unaffected.
 find_path(VOLPACK_INCLUDE_DIR volpack.h)
@@ -26,9 +33,9 @@ configure_file(vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer.py COPYONLY)
 
 add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cpp vtk_peer.cpp
                         trade_command.cpp trade_knobs.cpp trade_peers.cpp trade_report.cpp
-                        trade_run.cpp trade_score.cpp trade_shear_warp.cpp trade_views.cpp)
+                        trade_run.cpp trade_shear_warp.cpp trade_views.cpp)
 target_compile_definitions(sw-bench
                            PRIVATE SW_BENCH_VTK_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
-target_link_libraries(sw-bench PRIVATE sw_process sw_tool_flags sw_volpack_peer sw_net sw_compositor sw_reference sw_volume sw_core
+target_link_libraries(sw-bench PRIVATE sw_process sw_tool_flags sw_trade_score sw_volpack_peer sw_net sw_compositor sw_reference sw_volume sw_core
                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
 sw_set_warnings(sw-bench)

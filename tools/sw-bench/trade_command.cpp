@@ -2,7 +2,9 @@
 
 #include "sw-bench/trade_command.h"
 
+#include <cstdint>
 #include <cstdio>
+#include <glm/vec4.hpp>
 #include <string_view>
 
 #include "core/atomic_file.h"
@@ -11,6 +13,7 @@
 #include "core/stopwatch.h"
 #include "sw-bench/trade_report.h"
 #include "sw-bench/trade_run.h"
+#include "volume/memory_budget.h"
 
 namespace sw::bench {
 namespace {
@@ -25,6 +28,20 @@ const std::vector<std::string> kQuickVolumes = {"synthetic:engine:32x32x14"};
 
 void writeText(const std::string& path, const std::string& text) {
   sw::writeFileAtomically(path, [&](std::FILE* f) { std::fwrite(text.data(), 1, text.size(), f); });
+}
+
+// One view holds its reference frames, every setting's screen (the settings' timed passes are
+// interleaved, trade_shear_warp.h) and one setting's drawn frames at a time: RGBA float
+// images, checked against the memory budget before any is made.
+void checkImageMemory(const TradeOptions& o) {
+  const uint64_t images = 2 * static_cast<uint64_t>(o.frames) + o.sweep.size() + 1;
+  const uint64_t bytes =
+      images * static_cast<uint64_t>(o.width) * static_cast<uint64_t>(o.height) * sizeof(glm::vec4);
+  if (bytes > sw::volume::defaultMemoryBudget() / 2)
+    sw::fail("--size", "the images of one view would need " + sw::volume::bytesText(bytes) + " (" +
+                           std::to_string(images) +
+                           " images), more than half the memory "
+                           "budget; use a smaller --size or fewer --frames");
 }
 
 }  // namespace
@@ -86,6 +103,7 @@ int TradeCommand::run() const {
     if (o.frames < 2 || o.frames > 360) sw::fail("--frames", "2 to 360 (popping needs two)");
     if (o.repeats < 1 || o.repeats > 100) sw::fail("--repeats", "1 to 100");
     if (!(o.stepDeg > 0.0 && o.stepDeg <= 90.0)) sw::fail("--step-deg", "in (0, 90] degrees");
+    checkImageMemory(o);
     std::vector<std::string> notes;
     const std::vector<TradeRow> rows = runTrade(o, notes);
     const std::string markdown = tradeMarkdown(rows, notes);

@@ -39,7 +39,8 @@ std::optional<ViewFrames> measureVolPack(const volume::Volume& volume,
     std::vector<double> ms;
     for (int pass = 0; pass <= loop.repeats; ++pass)
       for (int f = 0; f < loop.frames; ++f) {
-        VolPackFrame frame = peer.renderRotation(f * loop.stepDeg, loop.width, loop.height);
+        VolPackFrame frame = peer.renderRotation((view.firstFrame(loop.stepDeg) + f) * loop.stepDeg,
+                                                 loop.width, loop.height);
         if (pass == 0)
           out.images.push_back(std::move(frame.image));
         else
@@ -69,15 +70,16 @@ std::optional<ViewFrames> measureVtk(const volume::Volume& volume,
   if (!peer) return std::nullopt;
   ViewFrames out;
   std::vector<double> ms;
+  const int first = view.firstFrame(loop.stepDeg);
   for (int f = 0; f < loop.frames; ++f) {
-    std::optional<Image> image = peer->capture(f);
+    std::optional<Image> image = peer->capture(first + f);
     if (!image) break;
     markDrawnPixels(*image);
     out.images.push_back(std::move(*image));
   }
   for (int pass = 1; pass <= loop.repeats; ++pass)
     for (int f = 0; f < loop.frames; ++f)
-      if (const std::optional<double> t = peer->renderFrame(f)) ms.push_back(*t);
+      if (const std::optional<double> t = peer->renderFrame(first + f)) ms.push_back(*t);
   if (!peer->failure().empty() || static_cast<int>(out.images.size()) < loop.frames) {
     whyNot = "failed mid-run: " + peer->failure();
     return std::nullopt;
