@@ -66,10 +66,13 @@ TEST(SwBenchTradeCli, QuickRunWritesTheSettingsAndTheirFront) {
 
 TEST(SwBenchTradeCli, BadFlagsAreOneLineAndExitOne) {
   if (!std::filesystem::exists(kBench)) GTEST_SKIP() << "sw-bench not built (no VolPack)";
-  for (const auto& [args, message] : {std::pair<std::string, std::string>{"--frames 1", "--frames"},
-                                      {"--repeats 0", "--repeats"},
-                                      {"--views far,sideways", "--views: no view 'sideways'"},
-                                      {"--volume synthetic:nothing", "nothing"}}) {
+  for (const auto& [args, message] :
+       {std::pair<std::string, std::string>{"--frames 1", "--frames"},
+        {"--repeats 0", "--repeats"},
+        {"--views far,sideways", "--views: no view 'sideways'"},
+        {"--volume synthetic:nothing", "nothing"},
+        // 740 float images of 4096^2: 185 GiB, over half of any budget (at most 64 GiB).
+        {"--size 4096x4096 --frames 360", "more than half the memory budget"}}) {
     const auto r = trade(args + " --volume synthetic:engine:16x16x8");
     EXPECT_EQ(r.status, 1) << args << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(message)) << args;
