@@ -16,6 +16,7 @@ import json
 import math
 import sys
 
+NULL_FORMATTER = []  # matplotlib is imported in main(), so that a missing one is one clear line
 PEER_MARKERS = {"volpack-luminance": "s", "volpack-rgb": "D", "vtk-fixed-point": "^"}
 
 
@@ -76,6 +77,8 @@ def draw_panel(axes, title, rows, front):
         axes.step(xs, ys, where="post", color="tab:green", linewidth=1, zorder=2,
                   label="Pareto front")
     axes.set_xscale("log")
+    # Narrow panels (a few peers) would otherwise label every minor tick on top of each other.
+    axes.xaxis.set_minor_formatter(NULL_FORMATTER[0])
     axes.set_title(title, fontsize=8)
     axes.tick_params(labelsize=7)
     axes.grid(True, which="both", linewidth=0.3)
@@ -91,6 +94,8 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        from matplotlib.ticker import NullFormatter
+        NULL_FORMATTER.append(NullFormatter())
     except ImportError:
         fail("needs matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)")
     groups = groups_of(data)
@@ -113,7 +118,7 @@ def main():
                   fontsize=7)
     figure.supxlabel("median frame ms (log)", fontsize=8)
     figure.supylabel("masked PSNR against the reference, dB", fontsize=8)
-    figure.tight_layout(rect=(0, 0, 1, 0.92))
+    figure.tight_layout(rect=(0, 0, 1, 0.97))
     figure.savefig(args.png, dpi=110)
     print(f"plot_trade.py: {args.png}")
 
