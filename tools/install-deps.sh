@@ -34,12 +34,13 @@ test_packages=(
   python3-vtk9                               # vtkNrrdReader reads sw-volume's NRRD (tests/formats)
   python3-pydicom python3-nibabel            # DICOM series and their NIfTI twin the tests write
                                              # (tests/formats)
+  python3-matplotlib                         # tools/plot_trade.py (bench_smoke_trade_plot)
 )
 
 case "${1:-}" in
   "") ;;
   --tests) packages+=("${test_packages[@]}") ;;
-  --peers) packages+=(xvfb python3-vtk9) ;;
+  --peers) packages+=(xvfb python3-vtk9 python3-matplotlib) ;;
   *)
     echo "usage: $0 [--tests | --peers]" >&2
     exit 2

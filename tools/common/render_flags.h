@@ -7,7 +7,7 @@
 //   --tf ramp | v:r:g:b:a,...     --tf-file PATH (not both); sw-render also --tf window
 //   --quality Q                   intermediate pixels per voxel in (0, 16]
 //   --interp nearest | bilinear   --early-termination A in (0, 1]
-//   --opacity-correction on | off
+//   --opacity-correction off | frame | ray   (on: ray)
 //   --luminance auto | off        auto: luminance + opacity when the TF has one hue
 //   --threads N in [0, 1024]      0: all cores
 //   --background R,G,B in [0, 1]
@@ -41,7 +41,7 @@ struct RenderChoices {
   double quality = 1.0;
   compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
   double earlyTermination = 0.99;
-  bool opacityCorrection = true;
+  compositor::OpacityCorrection opacityCorrection = compositor::OpacityCorrection::kPerRay;
   compositor::Classification classification = compositor::Classification::kPost;
   int sliceSamples = 0;  // 0: automatic (CompositeOptions::sliceSamples)
   bool luminance = true;
@@ -54,7 +54,8 @@ struct RenderChoices {
   compositor::CompositeOptions compositeOptions() const;
   compositor::FrameSettings frameSettings(int width, int height) const;
   // For the compositors: everything above that travels (luminance and threads do not: the
-  // compositors pick the layout themselves and use one thread per rank).
+  // compositors pick the layout themselves and use one thread per rank). The protocol carries
+  // opacity correction as on (ray) or off: throws sw::Error for frame.
   net::RenderParameters renderParameters() const;
 };
 
@@ -69,6 +70,10 @@ struct RenderDefaults {
 // --partition equal,cost).
 compositor::PartitionMode parsePartition(const std::string& text, const std::string& flag);
 const char* interpolationName(compositor::Interpolation interpolation);
+// "off", "frame", "ray": the words --opacity-correction takes (on is a synonym of ray).
+const char* opacityCorrectionName(compositor::OpacityCorrection correction);
+compositor::OpacityCorrection parseOpacityCorrection(const std::string& text,
+                                                     const std::string& flag);
 
 class RenderFlags {
  public:

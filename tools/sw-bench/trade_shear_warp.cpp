@@ -1,0 +1,112 @@
+// One shear-warp setting of sw-bench trade: see trade_shear_warp.h.
+
+#include "sw-bench/trade_shear_warp.h"
+
+#include "bench_support.h"
+#include "compositor/frame_renderer.h"
+#include "core/stopwatch.h"
+#include "net/codec.h"
+
+namespace sw::bench {
+namespace {
+
+compositor::FrameSettings frameSettingsOf(const TradeKnobs& knobs, const FrameLoop& loop) {
+  compositor::FrameSettings s;
+  s.width = loop.width;
+  s.height = loop.height;
+  s.quality = knobs.quality;
+  s.options.interpolation = knobs.interpolation;
+  s.options.earlyTermination = static_cast<float>(knobs.earlyTermination);
+  s.options.opacityCorrection = knobs.opacityCorrection;
+  s.options.luminance = knobs.luminance;
+  s.threads = loop.threads;
+  return s;
+}
+
+// The display side of a compositor reply, kept across frames as a display keeps it.
+struct WireRoundTrip {
+  std::vector<compositor::IntermediateImage> decoded;
+  net::EncodedSegment segment;
+  net::CodecScratch scratch;
+
+  // Encodes and decodes every part's image, then warps the decoded ones into buffers.screen.
+  // Returns the encode and decode milliseconds (not the warp's: see the header).
+  double run(const compositor::FrameResult& frame, compositor::FrameBuffers& buffers,
+             net::PixelFormat format) {
+    const Stopwatch clock;
+    decoded.resize(buffers.intermediate.size());
+    for (size_t p = 0; p < buffers.intermediate.size(); ++p) {
+      const compositor::IntermediateImage& image = buffers.intermediate[p];
+      const compositor::PixelWindow whole{0, 0, image.width(), image.height()};
+      net::encodeRegion(image, whole, net::Codec::kRleWindow, format, segment, scratch);
+      decoded[p].resize(image.width(), image.height(), image.layout());
+      decoded[p].setTint(image.tint());
+      net::decodeSegment(segment, net::Codec::kRleWindow, format, decoded[p], scratch);
+    }
+    const double ms = clock.elapsedMs();
+    compositor::warpPlanToScreen(frame.plan, decoded, glm::dvec3(0.0), buffers.screen,
+                                 buffers.pool.get());
+    return ms;
+  }
+};
+
+}  // namespace
+
+struct ShearWarpSetting::Loop {
+  Loop(compositor::ShearWarpRenderer& r, const TradeView& v, const FrameLoop& l,
+       const compositor::FrameSettings& s)
+      : renderer(r), view(v), loop(l), settings(s) {}
+
+  compositor::ShearWarpRenderer& renderer;
+  TradeView view;
+  FrameLoop loop;
+  compositor::FrameSettings settings;
+  bool wire = false;
+  net::PixelFormat format = net::PixelFormat::kFloat32;
+  compositor::FrameBuffers buffers;
+  WireRoundTrip roundTrip;
+  std::vector<double> ms;
+
+  // Frame f into buffers.screen; returns its time (see the header).
+  double frame(int f) {
+    const compositor::FrameResult r =
+        compositor::renderFrame(renderer, view.camera(f, loop.stepDeg), settings, buffers);
+    const double wireMs = wire ? roundTrip.run(r, buffers, format) : 0.0;
+    return r.planMs + r.compositeMs + r.warpMs + wireMs;
+  }
+};
+
+ShearWarpSetting::ShearWarpSetting(compositor::ShearWarpRenderer& renderer, const TradeView& view,
+                                   const TradeKnobs& knobs, const FrameLoop& loop)
+    : mLoop(std::make_unique<Loop>(renderer, view, loop, frameSettingsOf(knobs, loop))) {
+  mLoop->wire = knobs.format != WireFormat::kNone;
+  if (knobs.format == WireFormat::kFloat16) mLoop->format = net::PixelFormat::kFloat16;
+}
+
+ShearWarpSetting::~ShearWarpSetting() = default;
+
+std::vector<Image> ShearWarpSetting::draw() {
+  std::vector<Image> images;
+  for (int f = 0; f < mLoop->loop.frames; ++f) {
+    mLoop->frame(f);
+    images.push_back(mLoop->buffers.screen);
+  }
+  return images;
+}
+
+void ShearWarpSetting::timePass() {
+  for (int f = 0; f < mLoop->loop.frames; ++f) mLoop->ms.push_back(mLoop->frame(f));
+}
+
+double ShearWarpSetting::frameMs() const { return sw::tools::median(mLoop->ms); }
+
+ViewFrames measureShearWarp(compositor::ShearWarpRenderer& renderer, const TradeView& view,
+                            const TradeKnobs& knobs, const FrameLoop& loop) {
+  ShearWarpSetting setting(renderer, view, knobs, loop);
+  ViewFrames out{setting.draw()};
+  for (int pass = 0; pass < loop.repeats; ++pass) setting.timePass();
+  out.frameMs = setting.frameMs();
+  return out;
+}
+
+}  // namespace sw::bench
