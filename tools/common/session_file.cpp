@@ -132,7 +132,18 @@ void readRender(const Section& s, RenderChoices& render) {
                                              : compositor::Interpolation::kBilinear;
   render.earlyTermination =
       s.number("early_termination", render.earlyTermination, kOpacityRange, "an opacity");
-  render.opacityCorrection = s.boolean("opacity_correction", render.opacityCorrection);
+  const std::string correction =
+      s.text("opacity_correction", opacityCorrectionName(render.opacityCorrection));
+  if (correction != "off" && correction != "frame" && correction != "ray")
+    s.bad("opacity_correction", "\"off\", \"frame\" or \"ray\"");
+  render.opacityCorrection = parseOpacityCorrection(correction, "opacity_correction");
+  const std::string classification = s.text("classification", "post");
+  if (classification != "post" && classification != "preintegrated")
+    s.bad("classification", "\"post\" or \"preintegrated\"");
+  render.classification = classification == "post" ? compositor::Classification::kPost
+                                                   : compositor::Classification::kPreIntegrated;
+  render.sliceSamples = static_cast<int>(
+      s.integer("slice_samples", render.sliceSamples, 0, compositor::kMaxSliceSamples));
   render.background = s.vec3("background", render.background, kUnit);
 }
 
@@ -169,9 +180,10 @@ Session parseSession(const std::string& text, const std::string& path) {
       top.child("camera", {"projection", "eye", "center", "up", "fovy_deg", "ortho_height"}));
   session.render.transferFunction = volume::TransferFunction::parse(
       top.text("transfer_function", "ramp"), path + ": transfer_function");
-  readRender(top.child("render", {"quality", "interpolation", "early_termination",
-                                  "opacity_correction", "background"}),
-             session.render);
+  readRender(
+      top.child("render", {"quality", "interpolation", "early_termination", "opacity_correction",
+                           "classification", "slice_samples", "background"}),
+      session.render);
   const Section stereo = top.child("stereo", {"mode", "eye_separation"});
   session.stereo = stereo.text("mode", session.stereo);
   session.eyeSeparation = stereo.number("eye_separation", session.eyeSeparation,
@@ -201,7 +213,10 @@ std::string sessionText(const Session& session) {
                 {{"quality", r.quality},
                  {"interpolation", interpolationName(r.interpolation)},
                  {"early_termination", r.earlyTermination},
-                 {"opacity_correction", r.opacityCorrection},
+                 {"opacity_correction", opacityCorrectionName(r.opacityCorrection)},
+                 {"classification",
+                  r.classification == compositor::Classification::kPost ? "post" : "preintegrated"},
+                 {"slice_samples", r.sliceSamples},
                  {"background", vec3Json(r.background)}}},
                {"stereo", {{"mode", session.stereo}, {"eye_separation", session.eyeSeparation}}}};
   return json.dump(2) + "\n";

@@ -5,9 +5,10 @@
 namespace sw::tools {
 
 void refuseFlagsASessionFixes(const CLI::App& app) {
-  for (const char* flag : {"--eye", "--center", "--up", "--fovy", "--ortho", "--screen", "--near",
-                           "--size", "--stereo", "--tf", "--tf-file", "--quality", "--interp",
-                           "--early-termination", "--opacity-correction", "--background"}) {
+  for (const char* flag :
+       {"--eye", "--center", "--up", "--fovy", "--ortho", "--screen", "--near", "--size",
+        "--stereo", "--tf", "--tf-file", "--quality", "--interp", "--early-termination",
+        "--opacity-correction", "--classification", "--slice-samples", "--background"}) {
     const CLI::Option* option = app.get_option_no_throw(flag);
     if (option && option->count() > 0)
       fail("--session",
@@ -21,6 +22,8 @@ void takeSessionSettings(const RenderChoices& session, RenderChoices& choices) {
   choices.interpolation = session.interpolation;
   choices.earlyTermination = session.earlyTermination;
   choices.opacityCorrection = session.opacityCorrection;
+  choices.classification = session.classification;
+  choices.sliceSamples = session.sliceSamples;
   choices.background = session.background;
 }
 

@@ -53,6 +53,24 @@ const std::vector<TradeKnob> kKnobs = {
      [](TradeKnobs& k, const std::string& v) {
        k.luminance = oneOf(v, "luminance", {"auto", "off"}) == 0;
      }},
+    {"classification",
+     "post",
+     {"preintegrated"},
+     [](TradeKnobs& k, const std::string& v) {
+       k.classification = oneOf(v, "classification", {"post", "preintegrated"}) == 0
+                              ? compositor::Classification::kPost
+                              : compositor::Classification::kPreIntegrated;
+     }},
+    {"slice-samples",
+     "auto",
+     {"2", "4"},
+     [](TradeKnobs& k, const std::string& v) {
+       k.sliceSamples =
+           v == "auto"
+               ? 0
+               : static_cast<int>(sw::tools::integerIn(v, "slice-samples", "a sample count or auto",
+                                                       1, compositor::kMaxSliceSamples, "auto"));
+     }},
 };
 
 // Combinations a user would try for speed, or to buy back what one knob cost.
@@ -61,6 +79,9 @@ const std::vector<KnobChanges> kCombinations = {
     {{"quality", "0.5"}, {"early-termination", "0.9"}},
     {{"quality", "2"}, {"opacity-correction", "frame"}},
     {{"quality", "2"}, {"format", "float16"}},
+    // Pre-integration's accuracy for less: half the samples a slice, or the cheap correction.
+    {{"quality", "0.5"}, {"classification", "preintegrated"}},
+    {{"classification", "preintegrated"}, {"opacity-correction", "frame"}},
 };
 
 const TradeKnob& knobNamed(const std::string& name) {

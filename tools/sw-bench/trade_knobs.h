@@ -29,6 +29,8 @@ struct TradeKnobs {
   double earlyTermination = 0.99;
   WireFormat format = WireFormat::kNone;
   bool luminance = true;  // the luminance path where the TF has one hue (auto), else RGBA
+  compositor::Classification classification = compositor::Classification::kPost;
+  int sliceSamples = 0;  // 0: auto (CompositeOptions::sliceSamples)
 };
 
 struct TradeKnob {

@@ -19,6 +19,8 @@ compositor::FrameSettings frameSettingsOf(const TradeKnobs& knobs, const FrameLo
   s.options.earlyTermination = static_cast<float>(knobs.earlyTermination);
   s.options.opacityCorrection = knobs.opacityCorrection;
   s.options.luminance = knobs.luminance;
+  s.options.classification = knobs.classification;
+  s.options.sliceSamples = knobs.sliceSamples;
   s.threads = loop.threads;
   return s;
 }

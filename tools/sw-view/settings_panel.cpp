@@ -31,7 +31,19 @@ bool SettingsPanel::drawRender(Session& session) {
         interp == 0 ? compositor::Interpolation::kNearest : compositor::Interpolation::kBilinear;
     changed = true;
   }
-  changed |= ImGui::Checkbox("opacity correction", &r.opacityCorrection);
+  int correction = static_cast<int>(r.opacityCorrection);  // off, frame, ray
+  if (ImGui::Combo("opacity correction", &correction, "off\0per frame\0per ray\0")) {
+    r.opacityCorrection = static_cast<compositor::OpacityCorrection>(correction);
+    changed = true;
+  }
+  int classification = r.classification == compositor::Classification::kPost ? 0 : 1;
+  if (ImGui::Combo("classification", &classification, "post\0pre-integrated\0")) {
+    r.classification = classification == 0 ? compositor::Classification::kPost
+                                           : compositor::Classification::kPreIntegrated;
+    changed = true;
+  }
+  changed |= ImGui::SliderInt("slice samples (0: auto)", &r.sliceSamples, 0,
+                              compositor::kMaxSliceSamples, "%d", ImGuiSliderFlags_AlwaysClamp);
   changed |= sliderDouble("early termination", r.earlyTermination, 0.5f, 1.0f, "%.3f",
                           ImGuiSliderFlags_AlwaysClamp);
   float bg[3] = {static_cast<float>(r.background.r), static_cast<float>(r.background.g),

@@ -32,7 +32,9 @@ Session unusualSession() {
   s.render.quality = 1.75;
   s.render.interpolation = compositor::Interpolation::kNearest;
   s.render.earlyTermination = 0.95;
-  s.render.opacityCorrection = false;
+  s.render.opacityCorrection = compositor::OpacityCorrection::kPerFrame;
+  s.render.classification = compositor::Classification::kPreIntegrated;
+  s.render.sliceSamples = 7;
   s.render.background = {0.25, 0.5, 1.0 / 3.0};
   s.stereo = "anaglyph";
   s.eyeSeparation = 0.045;
@@ -58,6 +60,8 @@ TEST(SessionFile, RoundTripKeepsEveryField) {
   EXPECT_EQ(read.render.interpolation, written.render.interpolation);
   EXPECT_EQ(read.render.earlyTermination, written.render.earlyTermination);
   EXPECT_EQ(read.render.opacityCorrection, written.render.opacityCorrection);
+  EXPECT_EQ(read.render.classification, written.render.classification);
+  EXPECT_EQ(read.render.sliceSamples, written.render.sliceSamples);
   EXPECT_EQ(read.render.background, written.render.background);
   EXPECT_EQ(read.stereo, written.stereo);
   EXPECT_EQ(read.eyeSeparation, written.eyeSeparation);

@@ -23,7 +23,8 @@ constexpr const char* kSession = R"({
              "up": [0, 1, 0.1], "fovy_deg": 33},
   "transfer_function": "0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9",
   "render": {"quality": 1.5, "interpolation": "nearest", "early_termination": 0.97,
-             "opacity_correction": false, "background": [0.1, 0.2, 0.3]}
+             "opacity_correction": "frame", "classification": "preintegrated",
+             "slice_samples": 3, "background": [0.1, 0.2, 0.3]}
 })";
 
 TEST(SwRenderSession, RendersTheSameImageAsTheSameFlags) {
@@ -36,7 +37,8 @@ TEST(SwRenderSession, RendersTheSameImageAsTheSameFlags) {
       kRender +
       " --volume synthetic:engine:32x32x14 --size 48x36 --eye 1.1,0.7,1.9 --center 0.02,-0.03,0"
       " --up 0,1,0.1 --fovy 33 --tf 0:0:0:0:0,0.3:0:0:0:0,0.5:1:0.6:0.3:0.3,1:1:1:1:0.9"
-      " --quality 1.5 --interp nearest --early-termination 0.97 --opacity-correction off"
+      " --quality 1.5 --interp nearest --early-termination 0.97 --opacity-correction frame"
+      " --classification preintegrated --slice-samples 3"
       " --background 0.1,0.2,0.3 --out " +
       dir.file("flags.png"));
   ASSERT_EQ(b.status, 0) << b.output;
