@@ -153,6 +153,38 @@ ClassifiedVolume::ClassifiedVolume(const volume::Volume& volume, const TfTable& 
   }
 }
 
+size_t TfTable::memoryBytes() const {
+  return entries.size() * sizeof(TfEntry) + opaquePrefix.size() * sizeof(uint32_t);
+}
+
+namespace {
+// a * b + c, saturating at 2^64 - 1 (sizes from a header can be anything below 2^31 a side).
+uint64_t mulAdd(uint64_t a, uint64_t b, uint64_t c) {
+  uint64_t product = 0, sum = 0;
+  if (__builtin_mul_overflow(a, b, &product) || __builtin_add_overflow(product, c, &sum))
+    return UINT64_MAX;
+  return sum;
+}
+}  // namespace
+
+uint64_t ClassifiedVolume::memoryBound(const volume::Dims& dims, int axis) {
+  SW_CHECK(dims.x > 0 && dims.y > 0 && dims.z > 0);
+  const uint64_t ni = static_cast<uint64_t>(dims[(axis + 1) % 3]);
+  const uint64_t nj = static_cast<uint64_t>(dims[(axis + 2) % 3]);
+  const uint64_t nk = static_cast<uint64_t>(dims[axis]);
+  const uint64_t cellsI = std::max<uint64_t>(1, ni - 1);
+  const uint64_t cellRows = mulAdd(nk, std::max<uint64_t>(1, nj - 1), 0);
+  const uint64_t samples = mulAdd(mulAdd(ni, nj, 0), nk, kRowReadPadding);
+  const uint64_t runs = mulAdd(cellRows, (cellsI + 1) / 2, 0);
+  const uint64_t bytes[] = {mulAdd(samples, sizeof(uint16_t), 0),
+                            mulAdd(cellRows, sizeof(uint64_t), sizeof(uint64_t)),
+                            mulAdd(runs, sizeof(CellRun), 0)};
+  uint64_t total = 0;
+  for (const uint64_t b : bytes)
+    if (__builtin_add_overflow(total, b, &total)) return UINT64_MAX;
+  return total;
+}
+
 size_t ClassifiedVolume::memoryBytes() const {
   return mSamples.size() * sizeof(uint16_t) + mRuns.size() * sizeof(CellRun) +
          mRowStart.size() * sizeof(uint64_t);

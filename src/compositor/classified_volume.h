@@ -67,6 +67,7 @@ struct TfTable {
   bool anyVisible(uint16_t lo, uint16_t hi) const {
     return opaquePrefix[hi + 1u] > opaquePrefix[lo];
   }
+  size_t memoryBytes() const;
 };
 
 // Samples readable past the last one (zeros), so that a 16-sample vector load from any sample
@@ -96,6 +97,14 @@ class ClassifiedVolume {
   }
 
   size_t memoryBytes() const;
+  // What memoryBytes() can be for a volume of `dims` classified for `axis`, from the sizes
+  // alone, so that a memory budget can count it before classifying (frame_memory.h). The
+  // samples and the row starts are exact; the runs are counted at their most, one run in
+  // every second cell of a row (a run needs a transparent cell after it), which a volume
+  // alternating two transparent values across a visible one reaches: an upper bound that
+  // classified_volume_test compares with memoryBytes(). Dims must be positive; the product
+  // saturates at 2^64 - 1 instead of wrapping.
+  static uint64_t memoryBound(const volume::Dims& dims, int axis);
 
  private:
   int64_t cellRow(int64_t k, int64_t j) const { return k * mCellRows + j; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "compositor/frame_memory.h"
 #include "core/stopwatch.h"
 
 namespace sw::compositor {
@@ -29,12 +30,18 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
   FramePlan framePlan = planFrame(view, volume.dims(), volume.spacing(), settings.quality);
   result.plan = std::move(framePlan.plan);
   result.planMs = clock.elapsedMs();
+  CompositeOptions options = settings.options;
+  options.halfSpace = framePlan.halfSpaceIndex;
+  const PixelLayout layout = renderer.intermediateLayout(options);
+  checkIntermediateLimits(result.plan, settings.quality, "frame");
+  if (settings.memoryBudgetBytes > 0)
+    volume::checkMemoryTotal(
+        frameMemoryItems(renderer, result.plan, layout, view.width, view.height),
+        settings.memoryBudgetBytes, "frame", "lower --quality or --size");
   clock.restart();
   for (const Factorization& f : result.plan.parts) renderer.prepare(f);
   result.setupMs = clock.elapsedMs();
 
-  CompositeOptions options = settings.options;
-  options.halfSpace = framePlan.halfSpaceIndex;
   const std::vector<Factorization>& parts = result.plan.parts;
   buffers.intermediate.resize(parts.size());
   clock.restart();
@@ -49,7 +56,6 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
     int first, last;
   };
   std::vector<Task> tasks;
-  const PixelLayout layout = renderer.intermediateLayout(options);
   for (size_t p = 0; p < parts.size(); ++p) {
     buffers.intermediate[p].reshape(parts[p].imageWidth, parts[p].imageHeight, layout);
     buffers.intermediate[p].setTint(renderer.intermediateTint(options));

@@ -27,6 +27,9 @@ struct FrameSettings {
   CompositeOptions options;  // halfSpace is filled from the camera
   glm::dvec3 background{0.0};
   int threads = 1;  // 0: all cores
+  // The run's memory budget (volume/memory_budget.h), checked with frameMemoryItems before
+  // the frame classifies or allocates anything; 0: not checked.
+  uint64_t memoryBudgetBytes = 0;
 };
 
 // What a frame loop keeps from frame to frame: the images and the worker threads, so that
@@ -46,7 +49,9 @@ struct FrameResult {
 };
 
 // Renders into buffers.screen (resized to width x height). Throws sw::Error for a bad camera
-// or view (as cameraMatrices and planView do).
+// or view (as cameraMatrices and planView do), and before allocating anything for a view
+// whose intermediate images are over the limits or whose memory is over
+// settings.memoryBudgetBytes (frame_memory.h).
 FrameResult renderFrame(ShearWarpRenderer& renderer, const CameraSpec& camera,
                         const FrameSettings& settings, FrameBuffers& buffers);
 // The same from a view as a frame request carries it (settings.width and height are ignored:

@@ -116,6 +116,11 @@ class ShearWarpRenderer {
 
   size_t classifiedMemoryBytes() const;
   int builtAxes() const;
+  // The classified copy for views along `axis`, or null while no view has used that axis.
+  const ClassifiedVolume* classifiedAxis(int axis) const {
+    return mAxes[static_cast<size_t>(axis)].get();
+  }
+  size_t tableMemoryBytes() const { return mTable->memoryBytes(); }
   // Colour channels classification gathers per sample: 1 when the transfer function is grey
   // or composited as luminance-alpha (the kernel reads one channel), 3 otherwise.
   int classifiedColourChannels(const CompositeOptions& options) const {

@@ -9,6 +9,7 @@
 #include <span>
 #include <thread>
 
+#include "compositor/frame_memory.h"
 #include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_spec.h"
@@ -147,7 +148,7 @@ class GroupSession {
   void apply(Command command, const uint8_t* payload, size_t size);
   void frame(const FrameRequest& request, const Stopwatch& arrived);
   // Throws sw::Error (on every rank alike: planning is deterministic) for a view whose
-  // intermediate image the display could not take (protocol.h kMaxPartPixels), before
+  // intermediate image the display could not take (compositor/frame_memory.h), before
   // anything is allocated for it. The session goes on: the reply carries the error.
   void checkIntermediateImages(const FrameRequest& request, double quality) const;
   // Root: the reply to a finished upload (a failure to send is kept in mSendError).
@@ -318,20 +319,7 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
 void GroupSession::checkIntermediateImages(const FrameRequest& request, double quality) const {
   const swc::FramePlan plan =
       swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), quality);
-  char qualityText[32];
-  std::snprintf(qualityText, sizeof qualityText, "%g", quality);
-  for (const swc::Factorization& f : plan.plan.parts) {
-    const int64_t pixels = int64_t{f.imageWidth} * f.imageHeight;
-    if (f.imageWidth <= kMaxImageExtent && f.imageHeight <= kMaxImageExtent &&
-        pixels <= kMaxPartPixels)
-      continue;
-    fail("frame " + std::to_string(request.frameId),
-         "intermediate image " + std::to_string(f.imageWidth) + "x" +
-             std::to_string(f.imageHeight) + " (" + std::to_string(pixels) +
-             " pixels) is over the limit of " + std::to_string(kMaxPartPixels) + " pixels and " +
-             std::to_string(kMaxImageExtent) + " per side; lower the quality (now " +
-             std::string(qualityText) + ")");
-  }
+  swc::checkIntermediateLimits(plan.plan, quality, "frame " + std::to_string(request.frameId));
 }
 
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {

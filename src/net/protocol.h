@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "compositor/frame_memory.h"
 #include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_spec.h"
@@ -30,10 +31,12 @@
 
 namespace sw::net {
 
-constexpr int kMaxImageExtent = 16384;                    // screen and intermediate, each axis
-constexpr int64_t kMaxPartPixels = int64_t{4096} * 4096;  // one intermediate image
-constexpr int kMaxParts = 6;                              // pyramids of a view
-constexpr int kMaxSegments = 65536;                       // per part
+// Screen and intermediate, each axis; one intermediate image: the renderer's own limits
+// (compositor/frame_memory.h), so a group never sends what its display refuses.
+constexpr int kMaxImageExtent = compositor::kMaxIntermediateExtent;
+constexpr int64_t kMaxPartPixels = compositor::kMaxIntermediatePixels;
+constexpr int kMaxParts = 6;         // pyramids of a view
+constexpr int kMaxSegments = 65536;  // per part
 constexpr int kMaxGroupSize = 65536;
 constexpr size_t kMaxTextBytes = 4096;  // names, paths, notes, reasons
 constexpr size_t kMaxTransferFunctionBytes = 1 << 20;

@@ -50,4 +50,18 @@ uint64_t checkMemoryBudget(const Dims& dims, SampleType type, uint64_t budgetByt
   return bytes;
 }
 
+uint64_t checkMemoryTotal(const std::vector<MemoryItem>& items, uint64_t budgetBytes,
+                          const std::string& where, const std::string& fix) {
+  uint64_t total = 0;
+  for (const MemoryItem& item : items)
+    if (__builtin_add_overflow(total, item.bytes, &total)) total = UINT64_MAX;
+  if (total <= budgetBytes) return total;
+  std::string list;
+  for (const MemoryItem& item : items)
+    list += (list.empty() ? "" : ", ") + item.what + " " + bytesText(item.bytes);
+  fail(where, "needs " + bytesText(total) + " in all, " + bytesText(total - budgetBytes) +
+                  " more than the memory budget of " + bytesText(budgetBytes) + " (" + list +
+                  "); raise it with --memory-budget GIB" + (fix.empty() ? "" : " or " + fix));
+}
+
 }  // namespace sw::volume

@@ -76,7 +76,10 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   swc::ShearWarpRenderer renderer(volume, tf);
   result.setupMs = setupClock.elapsedMs();  // the table; classification is timed per axis below
 
-  const swc::FrameSettings frame = settings.render.frameSettings(settings.width, settings.height);
+  swc::FrameSettings frame = settings.render.frameSettings(settings.width, settings.height);
+  // One budget for the run: the volume was loaded within it, and the frame counts the volume
+  // again with what it adds (docs/architecture.md, "Memory").
+  frame.memoryBudgetBytes = settings.volume.load.memoryBudgetBytes;
   swc::FrameBuffers buffers;
   const swc::FrameResult r = swc::renderFrame(renderer, settings.camera, frame, buffers);
   result.image = std::move(buffers.screen);

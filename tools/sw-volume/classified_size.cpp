@@ -7,8 +7,7 @@ namespace sw::tools {
 ClassifiedSize classifiedSize(const volume::Volume& volume, const volume::TransferFunction& tf) {
   const compositor::TfTable table(tf, compositor::tableSizeFor(volume.type()));
   ClassifiedSize size;
-  size.tableBytes = table.entries.size() * sizeof(compositor::TfEntry) +
-                    table.opaquePrefix.size() * sizeof(uint32_t);
+  size.tableBytes = table.memoryBytes();
   for (int axis = 0; axis < 3; ++axis)
     size.perAxis[static_cast<size_t>(axis)] =
         compositor::ClassifiedVolume(volume, table, axis).memoryBytes();
