@@ -65,6 +65,7 @@ std::vector<volume::MemoryItem> frameMemoryItems(const ShearWarpRenderer& render
                          std::to_string(f.imageHeight) + " " + pixelLayoutName(layout),
                      intermediateImageBytes(f.imageWidth, f.imageHeight, layout)});
   }
+  if (screenWidth == 0 || screenHeight == 0) return items;
   items.push_back(
       {"screen image " + std::to_string(screenWidth) + "x" + std::to_string(screenHeight),
        static_cast<uint64_t>(screenWidth) * static_cast<uint64_t>(screenHeight) *

@@ -34,7 +34,8 @@ uint64_t intermediateImageBytes(int width, int height, PixelLayout layout);
 // Everything the frame will hold: the volume, for each axis the plan uses its classified copy
 // (measured when built, else ClassifiedVolume::memoryBound; an axis built for an earlier view
 // stays and is counted too), the transfer-function and opacity tables (at their cap), each
-// part's intermediate image in `layout`, and the screen image of screenWidth x screenHeight.
+// part's intermediate image in `layout`, and the screen image of screenWidth x screenHeight
+// (none when either is 0: a compositor group leaves the warp to its pipe).
 std::vector<volume::MemoryItem> frameMemoryItems(const ShearWarpRenderer& renderer,
                                                  const ViewPlan& plan, PixelLayout layout,
                                                  int screenWidth, int screenHeight);

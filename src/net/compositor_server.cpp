@@ -147,10 +147,12 @@ class GroupSession {
   // be carried out.
   void apply(Command command, const uint8_t* payload, size_t size);
   void frame(const FrameRequest& request, const Stopwatch& arrived);
-  // Throws sw::Error (on every rank alike: planning is deterministic) for a view whose
-  // intermediate image the display could not take (compositor/frame_memory.h), before
-  // anything is allocated for it. The session goes on: the reply carries the error.
-  void checkIntermediateImages(const FrameRequest& request, double quality) const;
+  // Throws sw::Error (on every rank alike: planning is deterministic, and every rank has
+  // classified the same axes) for a view whose intermediate image the display could not
+  // take, or whose frame would take the rank over its memory budget with the volume, the
+  // classified copies and the images (compositor/frame_memory.h), before anything is
+  // allocated for it. The session goes on: the reply carries the error.
+  void checkFrameMemory(const FrameRequest& request, const swc::ParallelSettings& settings) const;
   // Root: the reply to a finished upload (a failure to send is kept in mSendError).
   void sendVolumeReady();
   std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
@@ -316,10 +318,19 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
   return w.take();
 }
 
-void GroupSession::checkIntermediateImages(const FrameRequest& request, double quality) const {
+void GroupSession::checkFrameMemory(const FrameRequest& request,
+                                    const swc::ParallelSettings& settings) const {
   const swc::FramePlan plan =
-      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), quality);
-  swc::checkIntermediateLimits(plan.plan, quality, "frame " + std::to_string(request.frameId));
+      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), settings.quality);
+  const std::string where = "frame " + std::to_string(request.frameId);
+  swc::checkIntermediateLimits(plan.plan, settings.quality, where);
+  const uint64_t budget =
+      mOptions.memoryBudgetBytes > 0 ? mOptions.memoryBudgetBytes : volume::defaultMemoryBudget();
+  // No screen image here: the pipe warps.
+  volume::checkMemoryTotal(
+      swc::frameMemoryItems(*mRenderer, plan.plan, mRenderer->intermediateLayout(settings.options),
+                            0, 0),
+      budget, where, "lower the quality (sw-compositor --memory-budget is per rank)");
 }
 
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
@@ -341,7 +352,7 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   };
   std::vector<uint8_t> payload;
   try {
-    checkIntermediateImages(request, settings.quality);
+    checkFrameMemory(request, settings);
     const swc::ParallelFrame& f =
         mParallel->compositeFrame(request.view, request.screenWindow, settings,
                                   mParameters.encodeOnRanks ? &encoder : nullptr);

@@ -21,7 +21,7 @@
 namespace sw::net {
 
 struct ServerOptions {
-  uint64_t memoryBudgetBytes = 0;  // per rank, for the volume; 0: the default budget
+  uint64_t memoryBudgetBytes = 0;  // per rank, the volume and its frames; 0: the default
   int messageTimeoutMs = 30000;    // a started message must be complete within this
   int sendTimeoutMs = 60000;       // a reply must be taken by the pipe within this
   std::FILE* log = stderr;

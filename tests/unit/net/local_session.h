@@ -21,12 +21,15 @@ namespace sw::test {
 class LocalSession {
  public:
   enum class Client { kConnection, kRawSocket };
-  explicit LocalSession(int ranks, Client client = Client::kConnection, std::FILE* log = stderr)
+  // memoryBudgetBytes: each rank's (ServerOptions), 0 for the default.
+  explicit LocalSession(int ranks, Client client = Client::kConnection, std::FILE* log = stderr,
+                        uint64_t memoryBudgetBytes = 0)
       : mToken(net::SessionToken::generate()), mGroup(ranks) {
     net::TcpListener listener(0);
     const int port = listener.port();
     net::ServerOptions options;
     options.log = log;
+    options.memoryBudgetBytes = memoryBudgetBytes;
     options.messageTimeoutMs = 2000;
     options.sendTimeoutMs = 10000;
     mStatus.assign(static_cast<size_t>(ranks), -1);

@@ -184,6 +184,32 @@ TEST(ServerRobustness, AnOversizedIntermediateImageIsAnErrorReplyAndTheSessionGo
   for (int s : session.finish()) EXPECT_EQ(s, 0);
 }
 
+TEST(ServerRobustness, AFrameOverTheRankBudgetIsAnErrorReplyAndTheSessionGoesOn) {
+  // A 256x256x64 uint8 volume (4 MiB) loads within a budget of 64 MiB, but its first frame
+  // along z would add the classified copy (at most 25 MiB: 8 MiB of samples, 16 MiB of runs
+  // at one per two cells, the row starts) and the tables (48.1 MiB at their cap): the group
+  // says so in the reply, before classifying, naming the budget and the copy, and the
+  // session goes on (a second frame gets its own reply, the group exits cleanly).
+  test::LocalSession session(2, test::LocalSession::Client::kConnection, stderr,
+                             uint64_t{64} << 20);
+  CompositorConnection& link = session.connection();
+  link.uploadVolume("synthetic:fog:256x256x64", {});
+  link.setParameters(RenderParameters{});
+  ReceivedFrame frame;
+  for (const uint64_t id : {1u, 2u}) {
+    FrameRequest request{id, compositor::viewSpecOf(CameraSpec{}, 64, 64), {}};
+    ASSERT_TRUE(link.requestFrame(request));
+    ASSERT_EQ(link.receiveFrame(frame, 30000), FrameStatus::kOk) << link.lastError();
+    EXPECT_EQ(frame.frameId, id);
+    EXPECT_NE(frame.error.find("more than the memory budget of 64.0 MiB"), std::string::npos)
+        << frame.error;
+    EXPECT_NE(frame.error.find("its classified copy for views along z (at most)"),
+              std::string::npos)
+        << frame.error;
+  }
+  for (int s : session.finish()) EXPECT_EQ(s, 0);
+}
+
 TEST(ServerRobustness, AnAnnouncedVolumeIsNotZeroFilledBeforeItsBytesArrive) {
   // A volume begin announcing 512 MiB, then a volume end with no chunks: the group refuses
   // the short upload, and the announcement alone must not have cost the memory (the volume
