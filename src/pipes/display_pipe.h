@@ -73,6 +73,9 @@ class DisplayPipe {
   // that failed and was redone on the CPU); empty otherwise.
   const std::string& lastError() const { return mError; }
   net::CompositorConnection& link() { return mLink; }
+  // A new connection for a pipe whose group was lost and has been started again (ready:
+  // volume uploaded, parameters set); the old one is closed. On the pipe's own thread only.
+  void replaceLink(net::CompositorConnection link) { mLink = std::move(link); }
 
  private:
   std::string mName;

@@ -35,6 +35,8 @@ struct FrameSync::Worker {
   std::string error;
   double doneMs = 0.0;
   bool lost = false;
+  bool rejoinPosted = false;  // lost: the worker is to try FrameSync::Rejoin once
+  bool rejoining = false;     // in the Rejoin call now
   // Double buffer: the worker copies each finished image into `latest` (under the lock);
   // runFrame swaps it into `published`, which only the caller's thread reads.
   Image latest;
@@ -80,8 +82,21 @@ void FrameSync::work(size_t p) {
   w.started = true;
   mChanged.notify_all();
   for (;;) {
-    mChanged.wait(lock, [&] { return mStopping || w.job.has_value(); });
+    mChanged.wait(lock, [&] { return mStopping || w.job.has_value() || w.rejoinPosted; });
     if (mStopping) return;
+    if (w.rejoinPosted) {
+      w.rejoinPosted = false;
+      w.rejoining = true;
+      lock.unlock();
+      std::string note;
+      const bool back = mRejoin(p, note);
+      lock.lock();
+      w.rejoining = false;
+      w.lost = !back;
+      w.error = note;
+      mChanged.notify_all();
+      continue;
+    }
     const PipeJob job = *w.job;
     const uint64_t frameId = w.jobFrame;
     const int replyMs = w.jobReplyMs;
@@ -127,7 +142,8 @@ FrameReport FrameSync::runWithin(uint64_t frameId, const std::vector<PipeJob>& j
   for (size_t p = 0; p < mPipes.size(); ++p) {
     Worker& w = *mWorkers[p];
     w.finished = false;  // a late finish of an older frame was reported stale already
-    if (w.lost || w.busy) continue;
+    if (w.lost && mRejoin && !w.rejoining) w.rejoinPosted = true;
+    if (w.lost || w.busy || w.rejoining) continue;
     w.frameClock.restart();
     w.job = jobs[p];
     w.jobFrame = frameId;

@@ -5,13 +5,16 @@
 // the frame is complete when every pipe that got a job has warped it. A pipe that misses the
 // barrier's timeout is reported stale and shows its last image while the others go on; it
 // gets no new job until it has finished the old one, and then rejoins. A pipe whose
-// compositors are gone is lost and stays stale.
+// compositors are gone is lost and shows its last image; with a Rejoin set, its worker tries
+// between frames to bring it back (a new connection from a restarted group,
+// docs/architecture.md "Rejoining"), and once that succeeds the pipe gets jobs again.
 //
 // Images are double-buffered: a pipe renders into its own buffer and publishes it when done,
 // so the images read after a frame (PNGs, montage) are never half-written.
 
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -62,6 +65,14 @@ class FrameSync {
   FrameSync(const FrameSync&) = delete;
   FrameSync& operator=(const FrameSync&) = delete;
 
+  // How a lost pipe comes back: called on pipe p's worker (the thread that drives the pipe,
+  // so it may replace the pipe's link) while the pipe is lost, at most once per frame and
+  // never inside a barrier's wait; returns true once the pipe has a working connection again,
+  // and says what happened in `note` (the lost pipe's report shows it). It must return within
+  // a bounded time: the destructor waits for it. Set before the first frame.
+  using Rejoin = std::function<bool(size_t pipe, std::string& note)>;
+  void setRejoin(Rejoin rejoin) { mRejoin = std::move(rejoin); }
+
   // jobs: one per pipe. Returns when the barrier is released.
   FrameReport runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs);
   // Setup, before the first frame is due: every pipe renders `jobs` (the first frame's
@@ -83,6 +94,7 @@ class FrameSync {
 
   std::vector<DisplayPipe*> mPipes;
   int mBarrierTimeoutMs, mReplyTimeoutMs;
+  Rejoin mRejoin;
   std::vector<std::unique_ptr<Worker>> mWorkers;
   std::mutex mMutex;
   std::condition_variable mChanged;

@@ -7,7 +7,8 @@
 // What must happen (src/pipes/frame_sync.h, tools/sw-display/main.cpp):
 //  - the other pipe is fresh in every frame, before and after the kill: the failure is
 //    contained to the group (Open MPI ends only the job that lost a process);
-//  - the killed pipe is fresh until the kill and, from some frame on, stale or lost, and lost
+//  - with --restart-groups 0 (no restart; the second test below restarts it), the killed
+//    pipe is fresh until the kill and, from some frame on, stale or lost, and lost
 //    at the end; once lost it stays lost, and it keeps showing its last fresh frame;
 //  - the run goes on and ends on its own within a bound, with exit status 3 (a pipe-frame was
 //    stale or lost) and a line on stderr per such pipe-frame naming the pipe;
@@ -146,9 +147,9 @@ std::string folderOf(const std::string& out, int frame) {
   return out + name;
 }
 
-int framesDone(const std::string& out) {
+int framesDone(const std::string& out, int frames = kFrames) {
   int f = 0;
-  while (f < kFrames && fs::exists(folderOf(out, f))) ++f;
+  while (f < frames && fs::exists(folderOf(out, f))) ++f;
   return f;
 }
 
@@ -223,6 +224,36 @@ void PrintTo(const FailureCase& c, std::ostream* os) {
   for (const std::string& r : c.killRanks) *os << " " << r;
 }
 
+// Kills (SIGKILL) the ranks c.killRanks of group 1's mpirun job under sw-display (the
+// job whose stdout is OUT/compositors-group1.log) and adds them to `victims`. Call it under
+// ASSERT_NO_FATAL_FAILURE.
+void killGroupOne(Display& display, const std::string& out, const FailureCase& c,
+                  std::vector<ProcessInfo>& victims) {
+  // Group 1's mpirun and its ranks.
+  const std::vector<ProcessInfo> tree = display.snapshot();
+  std::optional<ProcessInfo> job1;
+  int jobs = 0;
+  for (const ProcessInfo& p : tree) {
+    const std::string log = fdTarget(p.pid, 1);
+    if (log.find("/compositors-group") == std::string::npos || p.parent != display.pid()) continue;
+    ++jobs;
+    if (log == out + "/compositors-group1.log") job1 = p;
+  }
+  ASSERT_EQ(jobs, 2) << "expected one mpirun job per group under sw-display";
+  ASSERT_TRUE(job1) << "no process under sw-display writes to compositors-group1.log";
+  std::vector<ProcessInfo> ranks;
+  for (const ProcessInfo& p : descendantsOf(job1->pid))
+    if (p.comm == "sw-compositor") {
+      ranks.push_back(p);
+      const std::string rank = environmentValue(p.pid, "OMPI_COMM_WORLD_RANK");
+      if (std::find(c.killRanks.begin(), c.killRanks.end(), rank) != c.killRanks.end())
+        victims.push_back(p);
+    }
+  ASSERT_EQ(ranks.size(), static_cast<size_t>(c.ranksPerPipe)) << "group 1's ranks";
+  ASSERT_EQ(victims.size(), c.killRanks.size()) << "group 1's ranks to kill";
+  for (const ProcessInfo& p : victims) ASSERT_EQ(::kill(p.pid, SIGKILL), 0) << std::strerror(errno);
+}
+
 class DisplayFailure : public ::testing::TestWithParam<FailureCase> {};
 
 TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
@@ -240,7 +271,8 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
       "--volume synthetic:engine:128x128x55 --launch local --path rotation --pipe-size 320x180 "
       "--frames " +
       std::to_string(kFrames) + " --sync-timeout-ms " + std::to_string(kSyncTimeoutMs) +
-      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf);
+      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf +
+      " --restart-groups 0");  // the group is not started again: the pipe stays lost
   for (std::string word; flags >> word;) args.push_back(word);
   for (const std::string& a : {std::string("--stats"), stats, std::string("--out"), out})
     args.push_back(a);
@@ -264,29 +296,8 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
       std::chrono::duration<double, std::milli>(Clock::now() - *firstFrame).count() /
       std::max(1, doneAtKill - 1);
 
-  // Group 1's mpirun and its ranks.
-  const std::vector<ProcessInfo> tree = display.snapshot();
-  std::optional<ProcessInfo> job1;
-  int jobs = 0;
-  for (const ProcessInfo& p : tree) {
-    const std::string log = fdTarget(p.pid, 1);
-    if (log.find("/compositors-group") == std::string::npos || p.parent != display.pid()) continue;
-    ++jobs;
-    if (log == out + "/compositors-group1.log") job1 = p;
-  }
-  ASSERT_EQ(jobs, 2) << "expected one mpirun job per group under sw-display";
-  ASSERT_TRUE(job1) << "no process under sw-display writes to compositors-group1.log";
-  std::vector<ProcessInfo> ranks, victims;
-  for (const ProcessInfo& p : descendantsOf(job1->pid))
-    if (p.comm == "sw-compositor") {
-      ranks.push_back(p);
-      const std::string rank = environmentValue(p.pid, "OMPI_COMM_WORLD_RANK");
-      if (std::find(c.killRanks.begin(), c.killRanks.end(), rank) != c.killRanks.end())
-        victims.push_back(p);
-    }
-  ASSERT_EQ(ranks.size(), static_cast<size_t>(c.ranksPerPipe)) << "group 1's ranks";
-  ASSERT_EQ(victims.size(), c.killRanks.size()) << "group 1's ranks to kill";
-  for (const ProcessInfo& p : victims) ASSERT_EQ(::kill(p.pid, SIGKILL), 0) << std::strerror(errno);
+  std::vector<ProcessInfo> victims;
+  ASSERT_NO_FATAL_FAILURE(killGroupOne(display, out, c, victims));
   const auto killed = Clock::now();
   // Dead (or a zombie) before counting: a frame requested from here on cannot be served, so
   // at most the one frame in flight now can still come back fresh.
@@ -366,6 +377,87 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
     ++lines;
   EXPECT_EQ(lines, lostFrames + staleFrames) << stderrText;
   EXPECT_EQ(stderrText.find("pipe monitor-left "), std::string::npos) << stderrText;
+}
+
+// Rejoining (docs/architecture.md, "Rejoining"): the same kill with the default
+// --restart-groups 3. sw-display starts group 1 again once its mpirun has ended (one line on
+// stderr), the restarted group dials the pipe's listener with the run's token and gets the
+// volume, and the pipe is fresh again. Oracle: the per-frame statuses of --stats: the other
+// pipe fresh in every frame; the killed pipe fresh until the kill, then stale or lost, then
+// fresh again from some frame on to the last; exit status 3 (some pipe-frames were not
+// fresh). kRejoinFrames is long enough (about 16 ms a frame here, 1000 frames) for the
+// restart, which took 3.7 s here (the job's end, a 250 ms pause, mpirun's start, the upload).
+// Nothing is left behind: the restarted job and its ranks are gone once sw-display has ended.
+constexpr int kRejoinFrames = 1000;
+
+TEST_P(DisplayFailure, KilledGroupIsStartedAgainAndItsPipeComesBackFresh) {
+  const FailureCase& c = GetParam();
+  const ScratchDir scratch;
+  const std::string out = scratch.file("out"), stats = scratch.file("stats.json");
+  const std::string stdoutPath = scratch.file("display.stdout");
+  const std::string stderrPath = scratch.file("display.stderr");
+  std::vector<std::string> args = {tool("sw-display"), "--config",
+                                   shippedConfig("desktop-stereo.toml")};
+  std::istringstream flags(
+      "--volume synthetic:engine:128x128x55 --launch local --path rotation --pipe-size 320x180 "
+      "--frames " +
+      std::to_string(kRejoinFrames) + " --sync-timeout-ms " + std::to_string(kSyncTimeoutMs) +
+      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf);
+  for (std::string word; flags >> word;) args.push_back(word);
+  for (const std::string& a : {std::string("--stats"), stats, std::string("--out"), out})
+    args.push_back(a);
+  Display display(args, stdoutPath, stderrPath);
+  ASSERT_GT(display.pid(), 0) << "cannot start " << tool("sw-display");
+  const auto started = Clock::now();
+  while (framesDone(out, kRejoinFrames) <= kKillAfterFrame && display.running() &&
+         Clock::now() < started + std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(display.running()) << readText(stdoutPath) << readText(stderrPath);
+  std::vector<ProcessInfo> victims;
+  ASSERT_NO_FATAL_FAILURE(killGroupOne(display, out, c, victims));
+  const int doneAtKill = framesDone(out, kRejoinFrames);
+  std::optional<int> status;
+  // Until it ends (within 240 s), noting the processes it starts (the restarted job).
+  while (!(status = display.waitUntil(Clock::now() + std::chrono::milliseconds(200))) &&
+         Clock::now() < started + std::chrono::seconds(240))
+    display.snapshot();
+  const std::string stdoutText = readText(stdoutPath), stderrText = readText(stderrPath);
+  ASSERT_TRUE(status) << "sw-display did not end within 240 s\n" << stderrText;
+  EXPECT_EQ(*status, 3) << stdoutText << stderrText;
+  EXPECT_NE(stderrText.find("sw-display: compositor group 1 ended (status "), std::string::npos)
+      << stderrText;
+  EXPECT_NE(stderrText.find("restarting it (1 of 3)"), std::string::npos) << stderrText;
+
+  const nlohmann::json perFrame = nlohmann::json::parse(readText(stats)).at("per_frame");
+  ASSERT_EQ(perFrame.size(), static_cast<size_t>(kRejoinFrames));
+  std::string statuses;  // the killed pipe's, one letter a frame
+  for (size_t f = 0; f < perFrame.size(); ++f) {
+    const nlohmann::json& pipes = perFrame[f].at("pipes");
+    EXPECT_EQ(pipes.at(0).at("status"), "fresh") << "frame " << f;
+    statuses += pipes.at(1).at("status").get<std::string>()[0];
+  }
+  const size_t down = statuses.find_first_not_of('f');
+  ASSERT_NE(down, std::string::npos) << "the killed pipe was never stale or lost";
+  EXPECT_GE(down, static_cast<size_t>(kKillAfterFrame)) << statuses;
+  const size_t back = statuses.find('f', down);
+  ASSERT_NE(back, std::string::npos) << "the pipe never came back: " << statuses;
+  EXPECT_EQ(statuses.find_first_not_of('f', back), std::string::npos)
+      << "the pipe failed again after it came back: " << statuses;
+  std::printf(
+      "  %d ranks per pipe, killed after %d frames: not fresh for frames %zu-%zu, fresh "
+      "from %zu of %d; %.1f s in all\n",
+      c.ranksPerPipe, doneAtKill, down, back - 1, back, kRejoinFrames,
+      std::chrono::duration<double>(Clock::now() - started).count());
+  const auto grace = Clock::now() + std::chrono::seconds(2);
+  std::vector<ProcessInfo> left;
+  do {
+    left.clear();
+    for (const ProcessInfo& p : display.seen())
+      if (alive(p)) left.push_back(p);
+    if (!left.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  } while (!left.empty() && Clock::now() < grace);
+  for (const ProcessInfo& p : left)
+    ADD_FAILURE() << "left behind: pid " << p.pid << " (" << p.comm << ")";
 }
 
 INSTANTIATE_TEST_SUITE_P(Kills, DisplayFailure,

@@ -52,6 +52,7 @@
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
 #include "sw-display/display_windows.h"
+#include "sw-display/group_rejoin.h"
 #include "volume/volume_description.h"
 
 namespace {
@@ -81,6 +82,7 @@ struct Options {
   int port = 0;
   int syncTimeoutMs = 2000;
   int connectTimeoutMs = 60000;
+  int restartGroups = 3;  // --launch local: restarts of each lost group (sw-display/group_rejoin.h)
   std::string stats;
   bool captureWindows = false;  // with --out: what each window shows, per frame
 };
@@ -266,25 +268,36 @@ std::string groupEndpoints(const sws::DisplayConfig& config, const Compositors& 
   return endpoints;
 }
 
+// Group g's mpirun job here (--launch local); `restart` > 0 for the restart of a lost group,
+// whose log is a new file beside the first (compositors-group<g>-restart<n>.log).
+std::unique_ptr<swn::MpiJob> startGroupJob(const sws::DisplayConfig& config, const Options& o,
+                                           Compositors& c, int g, int restart) {
+  int pipes = 0;
+  const std::string endpoints = groupEndpoints(config, c, g, o, pipes);
+  const int ranks = pipes * o.ranksPerPipe;
+  // Under --out (the user's folder) the log is truncated if there, never followed through
+  // a symlink (MpiJob); otherwise it is made afresh in the private folder.
+  const std::string name = "compositors-group" + std::to_string(g) +
+                           (restart > 0 ? "-restart" + std::to_string(restart) : "") + ".log";
+  const std::string log = o.out.empty() ? c.folder().createFile(name) : o.out + "/" + name;
+  return std::make_unique<swn::MpiJob>(
+      std::vector<std::string>{"-np", std::to_string(ranks)}, swn::compositorProgram(),
+      std::vector<std::string>{"--connect", endpoints}, c.token.text(), log);
+}
+
 // Starts each group here (--launch local) or prints the command that starts it elsewhere.
 void startCompositors(const sws::DisplayConfig& config, const Options& o, Compositors& c) {
   for (size_t p = 0; p < config.pipes.size(); ++p)
     c.listeners.push_back(std::make_unique<swn::TcpListener>(
         o.port > 0 ? o.port + static_cast<int>(p) : 0, o.listenAddress));
   for (int g = 0; g < config.groupCount; ++g) {
+    if (o.launch == "local") {
+      c.jobs.push_back(startGroupJob(config, o, c, g, 0));
+      continue;
+    }
     int pipes = 0;
     const std::string endpoints = groupEndpoints(config, c, g, o, pipes);
     const int ranks = pipes * o.ranksPerPipe;
-    if (o.launch == "local") {
-      // Under --out (the user's folder) the log is truncated if there, never followed through
-      // a symlink (MpiJob); otherwise it is made afresh in the private folder.
-      const std::string name = "compositors-group" + std::to_string(g) + ".log";
-      const std::string log = o.out.empty() ? c.folder().createFile(name) : o.out + "/" + name;
-      c.jobs.push_back(std::make_unique<swn::MpiJob>(
-          std::vector<std::string>{"-np", std::to_string(ranks)}, swn::compositorProgram(),
-          std::vector<std::string>{"--connect", endpoints}, c.token.text(), log));
-      continue;
-    }
     if (c.tokenFile.empty()) {
       c.tokenFile = c.token.writeFile(c.folder());
       std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
@@ -662,6 +675,28 @@ void showFrame(sw::display::DisplayWindows& windows, const swp::FrameSync& sync,
   if (o.captureWindows) windows.capture(o.out + "/" + frameFolder(f));
 }
 
+// With --launch local and --restart-groups > 0, what brings a lost pipe back; else null
+// (a lost pipe stays lost).
+std::unique_ptr<sw::display::GroupRejoin> makeRejoin(const sws::DisplayConfig& config,
+                                                     const Options& o, const Plan& plan,
+                                                     Compositors& c) {
+  if (o.launch != "local" || o.restartGroups <= 0) return nullptr;
+  std::vector<swn::TcpListener*> listeners;
+  for (auto& l : c.listeners) listeners.push_back(l.get());
+  std::vector<int> groupOfPipe;
+  for (const sws::Pipe& pipe : config.pipes) groupOfPipe.push_back(pipe.group);
+  sw::display::RejoinSettings settings;
+  settings.maxRestarts = o.restartGroups;
+  return std::make_unique<sw::display::GroupRejoin>(
+      listeners, groupOfPipe, c.token, c.jobs,
+      [&config, &o, &c](int g, int restart) { return startGroupJob(config, o, c, g, restart); },
+      [&o, &plan](swn::CompositorConnection& link) {
+        link.uploadVolume(o.volume.spec, o.volume.load);
+        link.setParameters(plan.parameters);
+      },
+      settings);
+}
+
 int runDisplay(sws::DisplayConfig config, const Options& o) {
   const Plan plan = planRun(config, o);
   if (o.captureWindows && o.out.empty()) sw::fail("--capture-windows", "needs --out DIR");
@@ -677,7 +712,16 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
 
   std::vector<swp::DisplayPipe*> raw;
   for (auto& p : pipes) raw.push_back(p.get());
-  swp::FrameSync sync(raw, o.syncTimeoutMs, std::max(o.syncTimeoutMs, 30000));
+  // Before the frame sync, whose workers call it; the sync ends first (below).
+  const std::unique_ptr<sw::display::GroupRejoin> rejoin = makeRejoin(config, o, plan, compositors);
+  std::optional<swp::FrameSync> syncSlot;
+  swp::FrameSync& sync = syncSlot.emplace(raw, o.syncTimeoutMs, std::max(o.syncTimeoutMs, 30000));
+  if (rejoin)
+    sync.setRejoin([&](size_t p, std::string& note) {
+      std::optional<swn::CompositorConnection> link = rejoin->rejoin(p, note);
+      if (link) pipes[p]->replaceLink(std::move(*link));
+      return link.has_value();
+    });
   std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s, uploaded in %.0f ms\n",
               kProgram, pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.spec.c_str(),
               sw::volume::dimsText(plan.volume.dims).c_str(), uploadMs);
@@ -704,6 +748,7 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
     showFrame(windows, sync, o, f, totals);
   }
   const double runMs = runClock.elapsedMs();
+  syncSlot.reset();  // no worker is rejoining while the links close and the jobs end
   printRunSummary(totals, frames, pipes.size(), runMs, o);
   if (live) summariseTracker(*live, frames, totals);
   if (!o.stats.empty())
@@ -739,6 +784,10 @@ void addDisplayFlags(CLI::App& app, Options& o) {
       ->check(CLI::Range(0, 65000));
   app.add_option("--sync-timeout-ms", o.syncTimeoutMs, "swap-barrier timeout (default 2000)")
       ->check(CLI::Range(1, 600000));
+  app.add_option("--restart-groups", o.restartGroups,
+                 "--launch local: times each lost compositor group is started again (default 3; "
+                 "0: a lost pipe stays lost)")
+      ->check(CLI::Range(0, 100));
   app.add_option("--connect-timeout-ms", o.connectTimeoutMs,
                  "wait for local compositors (default 60000)")
       ->check(CLI::Range(100, 3600000));

@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "net/local_session.h"
@@ -72,6 +75,68 @@ TEST(FrameSync, SyncedImagesEqualSerialOnesAndCulledPipesShowTheBackground) {
           << "frame " << frame << " pipe " << p;
     }
   }
+}
+
+TEST(FrameSync, ALostPipeRejoinsThroughItsRejoinAndIsFreshAgain) {
+  // The pipe's group goes away (the display side closes it, as a dead group's socket would
+  // be); the pipe is lost. The Rejoin hook, on the pipe's worker, gives it a connection to a
+  // second group with the same volume: the frame of the rejoin still reports the pipe
+  // lost (the hook runs outside the barrier), and from a later frame on it is fresh, its
+  // image the serial pipe's bit for bit. A Rejoin that fails keeps the pipe lost, with the
+  // hook's note. Frames are bounded: 10 to come back (it takes 3: the failed try, the
+  // rejoin, the fresh frame).
+  // The second group first, so that it outlives the pipe that ends up with its connection.
+  test::LocalSession second(2);
+  SessionPipe pipe("pipe"), serial("serial");
+  serial.pipe->startWarp();
+  std::atomic<int> tries{0};  // the hook runs on the pipe's worker
+  // Frames with only a lost pipe take no time, so each waits (at most 10 s) for the hook's
+  // try of the frame before it to have finished (frame f >= 3 for try f - 2: frame 1 finds
+  // the pipe lost, frame 2 posts the first try).
+  std::atomic<int> finished{0};
+  const auto waitForTry = [&](int count) {
+    for (int i = 0; i < 1000 && finished.load() < count; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return finished.load() >= count;
+  };
+  FrameSync sync({pipe.pipe.get()}, kTimeoutMs, kTimeoutMs);
+  sync.setRejoin([&](size_t p, std::string& note) {
+    EXPECT_EQ(p, 0u);
+    if (++tries == 1) {
+      note = "no group yet";
+      ++finished;
+      return false;
+    }
+    second.connection().uploadVolume("synthetic:sphere:24x24x24", {});
+    second.connection().setParameters(net::RenderParameters{});
+    pipe.pipe->replaceLink(std::move(second.connection()));
+    note = "rejoined";
+    ++finished;
+    return true;
+  });
+  const std::vector<PipeJob> jobs = {{cameraAt(0.1), false}};
+  ASSERT_EQ(sync.runFrame(0, jobs).pipes[0].status, PipeStatus::kFresh);
+  pipe.pipe->link().close();
+  const FrameReport lost = sync.runFrame(1, jobs);
+  EXPECT_EQ(lost.pipes[0].status, PipeStatus::kLost);
+  uint64_t frame = 2;
+  bool failedNoteSeen = false;
+  for (; frame < 12; ++frame) {
+    if (!waitForTry(std::min<int>(static_cast<int>(frame) - 2, 2))) {
+      ADD_FAILURE() << "frame " << frame << ": the hook's try did not come within 10 s";
+      break;
+    }
+    const FrameReport report = sync.runFrame(frame, jobs);
+    if (report.pipes[0].status == PipeStatus::kFresh) break;
+    EXPECT_EQ(report.pipes[0].status, PipeStatus::kLost) << "frame " << frame;
+    failedNoteSeen = failedNoteSeen || report.pipes[0].note == "no group yet";
+  }
+  ASSERT_LT(frame, 12u) << "the pipe did not come back within 10 frames";
+  EXPECT_EQ(tries.load(), 2);
+  EXPECT_TRUE(failedNoteSeen);
+  ASSERT_EQ(serial.pipe->render(frame, jobs[0].camera, false, kTimeoutMs), PipeResult::kDone);
+  EXPECT_EQ(test::maxChannelDifference(sync.image(0), serial.pipe->image()), 0.0);
+  EXPECT_EQ(sync.runFrame(frame + 1, jobs).pipes[0].status, PipeStatus::kFresh);
 }
 
 }  // namespace
