@@ -254,6 +254,21 @@ void killGroupOne(Display& display, const std::string& out, const FailureCase& c
   for (const ProcessInfo& p : victims) ASSERT_EQ(::kill(p.pid, SIGKILL), 0) << std::strerror(errno);
 }
 
+// Nothing left behind: every process seen under sw-display has ended (grace: 2 s for the
+// kernel and init to finish with orphans).
+void expectNothingLeftBehind(const Display& display) {
+  const auto grace = Clock::now() + std::chrono::seconds(2);
+  std::vector<ProcessInfo> left;
+  do {
+    left.clear();
+    for (const ProcessInfo& p : display.seen())
+      if (alive(p)) left.push_back(p);
+    if (!left.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  } while (!left.empty() && Clock::now() < grace);
+  for (const ProcessInfo& p : left)
+    ADD_FAILURE() << "left behind: pid " << p.pid << " (" << p.comm << ")";
+}
+
 class DisplayFailure : public ::testing::TestWithParam<FailureCase> {};
 
 TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
@@ -321,18 +336,7 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
       std::chrono::duration<double>(Clock::now() - started).count());
   EXPECT_EQ(*status, 3) << stdoutText << stderrText;
 
-  // Nothing left behind: every process seen under sw-display has ended (grace: 2 s for the
-  // kernel and init to finish with orphans).
-  const auto grace = Clock::now() + std::chrono::seconds(2);
-  std::vector<ProcessInfo> left;
-  do {
-    left.clear();
-    for (const ProcessInfo& p : display.seen())
-      if (alive(p)) left.push_back(p);
-    if (!left.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  } while (!left.empty() && Clock::now() < grace);
-  for (const ProcessInfo& p : left)
-    ADD_FAILURE() << "left behind: pid " << p.pid << " (" << p.comm << ")";
+  expectNothingLeftBehind(display);
 
   // The per-frame statuses.
   const nlohmann::json run = nlohmann::json::parse(readText(stats));
@@ -448,16 +452,7 @@ TEST_P(DisplayFailure, KilledGroupIsStartedAgainAndItsPipeComesBackFresh) {
       "from %zu of %d; %.1f s in all\n",
       c.ranksPerPipe, doneAtKill, down, back - 1, back, kRejoinFrames,
       std::chrono::duration<double>(Clock::now() - started).count());
-  const auto grace = Clock::now() + std::chrono::seconds(2);
-  std::vector<ProcessInfo> left;
-  do {
-    left.clear();
-    for (const ProcessInfo& p : display.seen())
-      if (alive(p)) left.push_back(p);
-    if (!left.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  } while (!left.empty() && Clock::now() < grace);
-  for (const ProcessInfo& p : left)
-    ADD_FAILURE() << "left behind: pid " << p.pid << " (" << p.comm << ")";
+  expectNothingLeftBehind(display);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kills, DisplayFailure,

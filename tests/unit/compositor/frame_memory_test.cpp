@@ -8,10 +8,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <functional>
 
 #include "compositor/frame_renderer.h"
 #include "core/error.h"
+#include "test_support.h"
 #include "volume/synthetic.h"
 
 namespace sw::compositor {
@@ -78,22 +78,13 @@ FrameSettings plateSettings(double quality, uint64_t budget) {
   return s;
 }
 
-std::string errorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(FrameMemory, AnIntermediateImageOverTheLimitIsRefusedBeforeClassifying) {
   // 64 voxels at quality 300 is about 19200 pixels a side, over 16384.
   const volume::Volume plate = volume::makeSynthetic("fog:64x64x1", {});
   ShearWarpRenderer renderer(plate, volume::TransferFunction::ramp());
   FrameBuffers buffers;
   const std::string error =
-      errorOf([&] { renderFrame(renderer, CameraSpec{}, plateSettings(300.0, 0), buffers); });
+      test::errorOf([&] { renderFrame(renderer, CameraSpec{}, plateSettings(300.0, 0), buffers); });
   EXPECT_THAT(error, HasSubstr("per side; lower the quality (now 300)"));
   EXPECT_EQ(renderer.builtAxes(), 0);
   EXPECT_TRUE(buffers.intermediate.empty());
@@ -120,8 +111,8 @@ TEST(FrameMemory, TheBudgetCountsEverythingTheFrameHoldsAndNamesIt) {
   EXPECT_EQ(items[4].bytes, 32u * 32u * 16u);  // RGBA floats
   uint64_t total = 0;
   for (const auto& item : items) total += item.bytes;
-  const std::string error =
-      errorOf([&] { renderFrame(renderer, CameraSpec{}, plateSettings(1.0, total - 1), buffers); });
+  const std::string error = test::errorOf(
+      [&] { renderFrame(renderer, CameraSpec{}, plateSettings(1.0, total - 1), buffers); });
   EXPECT_THAT(error, HasSubstr("1 B more than the memory budget"));
   EXPECT_THAT(error, HasSubstr("its classified copy for views along z (at most)"));
   EXPECT_THAT(error, HasSubstr("intermediate image " + std::to_string(f.imageWidth) + "x"));

@@ -5,18 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "test_support.h"
 
 namespace sw::volume {
 namespace {
 
 std::string errorOf(const std::vector<MemoryItem>& items, uint64_t budget) {
-  try {
-    checkMemoryTotal(items, budget, "frame", "lower --quality");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::errorOf([&] { checkMemoryTotal(items, budget, "frame", "lower --quality"); });
 }
 
 const uint64_t kMiB = uint64_t{1} << 20;
