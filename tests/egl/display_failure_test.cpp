@@ -269,6 +269,23 @@ void expectNothingLeftBehind(const Display& display) {
     ADD_FAILURE() << "left behind: pid " << p.pid << " (" << p.comm << ")";
 }
 
+// sw-display on the stereo desktop with --launch local, `frames` frames of the rotation path,
+// c.ranksPerPipe ranks per pipe, --stats and --out, and `extra` flags.
+std::vector<std::string> displayArgs(const FailureCase& c, int frames, const std::string& extra,
+                                     const std::string& stats, const std::string& out) {
+  std::vector<std::string> args = {tool("sw-display"), "--config",
+                                   shippedConfig("desktop-stereo.toml")};
+  std::istringstream flags(
+      "--volume synthetic:engine:128x128x55 --launch local --path rotation --pipe-size 320x180 "
+      "--frames " +
+      std::to_string(frames) + " --sync-timeout-ms " + std::to_string(kSyncTimeoutMs) +
+      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf + extra);
+  for (std::string word; flags >> word;) args.push_back(word);
+  for (const std::string& a : {std::string("--stats"), stats, std::string("--out"), out})
+    args.push_back(a);
+  return args;
+}
+
 class DisplayFailure : public ::testing::TestWithParam<FailureCase> {};
 
 TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
@@ -280,18 +297,9 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
   const std::string stderrPath = scratch.file("display.stderr");
   // 320x180 pipes and the engine at 128x128x55: frames of some 10-30 ms here, so the run is
   // still going when the test has seen frame 4 and killed the group.
-  std::vector<std::string> args = {tool("sw-display"), "--config",
-                                   shippedConfig("desktop-stereo.toml")};
-  std::istringstream flags(
-      "--volume synthetic:engine:128x128x55 --launch local --path rotation --pipe-size 320x180 "
-      "--frames " +
-      std::to_string(kFrames) + " --sync-timeout-ms " + std::to_string(kSyncTimeoutMs) +
-      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf +
-      " --restart-groups 0");  // the group is not started again: the pipe stays lost
-  for (std::string word; flags >> word;) args.push_back(word);
-  for (const std::string& a : {std::string("--stats"), stats, std::string("--out"), out})
-    args.push_back(a);
-  Display display(args, stdoutPath, stderrPath);
+  // The group is not started again: the pipe stays lost.
+  Display display(displayArgs(c, kFrames, " --restart-groups 0", stats, out), stdoutPath,
+                  stderrPath);
   ASSERT_GT(display.pid(), 0) << "cannot start " << tool("sw-display");
   const auto started = Clock::now();
 
@@ -389,8 +397,8 @@ TEST_P(DisplayFailure, KilledGroupGoesLostWhileTheOtherPipeGoesOn) {
 // volume, and the pipe is fresh again. Oracle: the per-frame statuses of --stats: the other
 // pipe fresh in every frame; the killed pipe fresh until the kill, then stale or lost, then
 // fresh again from some frame on to the last; exit status 3 (some pipe-frames were not
-// fresh). kRejoinFrames is long enough (about 16 ms a frame here, 1000 frames) for the
-// restart, which took 3.7 s here (the job's end, a 250 ms pause, mpirun's start, the upload).
+// fresh). kRejoinFrames is long enough for the restart (the job's end, a 250 ms pause,
+// mpirun's start, the upload), which took about 235 frames (3-4 s) here with either case.
 // Nothing is left behind: the restarted job and its ranks are gone once sw-display has ended.
 constexpr int kRejoinFrames = 1000;
 
@@ -400,17 +408,7 @@ TEST_P(DisplayFailure, KilledGroupIsStartedAgainAndItsPipeComesBackFresh) {
   const std::string out = scratch.file("out"), stats = scratch.file("stats.json");
   const std::string stdoutPath = scratch.file("display.stdout");
   const std::string stderrPath = scratch.file("display.stderr");
-  std::vector<std::string> args = {tool("sw-display"), "--config",
-                                   shippedConfig("desktop-stereo.toml")};
-  std::istringstream flags(
-      "--volume synthetic:engine:128x128x55 --launch local --path rotation --pipe-size 320x180 "
-      "--frames " +
-      std::to_string(kRejoinFrames) + " --sync-timeout-ms " + std::to_string(kSyncTimeoutMs) +
-      " --ranks-per-pipe " + std::to_string(c.ranksPerPipe) + " --tf " + kEngineTf);
-  for (std::string word; flags >> word;) args.push_back(word);
-  for (const std::string& a : {std::string("--stats"), stats, std::string("--out"), out})
-    args.push_back(a);
-  Display display(args, stdoutPath, stderrPath);
+  Display display(displayArgs(c, kRejoinFrames, "", stats, out), stdoutPath, stderrPath);
   ASSERT_GT(display.pid(), 0) << "cannot start " << tool("sw-display");
   const auto started = Clock::now();
   while (framesDone(out, kRejoinFrames) <= kKillAfterFrame && display.running() &&
