@@ -8,7 +8,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-
 #include "compositor/frame_renderer.h"
 #include "core/error.h"
 #include "test_support.h"
