@@ -43,8 +43,10 @@ class PreIntegration {
   Slab slab(uint16_t a, uint16_t b) const;
 
   uint64_t generation() const { return mGeneration; }  // the TfTable's
-  size_t memoryBytes() const {
-    return mExtinction.size() * sizeof(double) + mColour.size() * sizeof(glm::dvec3);
+  size_t memoryBytes() const { return memoryBytesFor(mTau.size()); }
+  // What the tables of a TF table of `entries` entries take.
+  static size_t memoryBytesFor(size_t entries) {
+    return (entries + 1) * (sizeof(double) + sizeof(glm::dvec3)) + entries * sizeof(float);
   }
 
  private:

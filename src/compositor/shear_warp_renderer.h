@@ -145,6 +145,15 @@ class ShearWarpRenderer {
 
   size_t classifiedMemoryBytes() const;
   int builtAxes() const;
+  // The classified copy for views along `axis`, or null while no view has used that axis.
+  // The classified copy of an axis, of the post runs or of the slab runs (compositesSlabs).
+  const ClassifiedVolume* classifiedAxis(int axis, bool slabs = false) const {
+    return (slabs ? mSlabAxes : mAxes)[static_cast<size_t>(axis)].get();
+  }
+  // The TF table, and the pre-integration tables once built.
+  size_t tableMemoryBytes() const {
+    return mTable->memoryBytes() + (mPreIntegration ? mPreIntegration->memoryBytes() : 0);
+  }
   // Colour channels classification gathers per sample: 1 when the transfer function is grey
   // or composited as luminance-alpha (the kernel reads one channel), 3 otherwise.
   int classifiedColourChannels(const CompositeOptions& options) const {

@@ -9,6 +9,7 @@
 #include <span>
 #include <thread>
 
+#include "compositor/frame_memory.h"
 #include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
 #include "compositor/view_spec.h"
@@ -146,10 +147,12 @@ class GroupSession {
   // be carried out.
   void apply(Command command, const uint8_t* payload, size_t size);
   void frame(const FrameRequest& request, const Stopwatch& arrived);
-  // Throws sw::Error (on every rank alike: planning is deterministic) for a view whose
-  // intermediate image the display could not take (protocol.h kMaxPartPixels), before
-  // anything is allocated for it. The session goes on: the reply carries the error.
-  void checkIntermediateImages(const FrameRequest& request, double quality) const;
+  // Throws sw::Error (on every rank alike: planning is deterministic, and every rank has
+  // classified the same axes) for a view whose intermediate image the display could not
+  // take, or whose frame would take the rank over its memory budget with the volume, the
+  // classified copies and the images (compositor/frame_memory.h), before anything is
+  // allocated for it. The session goes on: the reply carries the error.
+  void checkFrameMemory(const FrameRequest& request, const swc::ParallelSettings& settings) const;
   // Root: the reply to a finished upload (a failure to send is kept in mSendError).
   void sendVolumeReady();
   std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
@@ -315,23 +318,19 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
   return w.take();
 }
 
-void GroupSession::checkIntermediateImages(const FrameRequest& request, double quality) const {
+void GroupSession::checkFrameMemory(const FrameRequest& request,
+                                    const swc::ParallelSettings& settings) const {
   const swc::FramePlan plan =
-      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), quality);
-  char qualityText[32];
-  std::snprintf(qualityText, sizeof qualityText, "%g", quality);
-  for (const swc::Factorization& f : plan.plan.parts) {
-    const int64_t pixels = int64_t{f.imageWidth} * f.imageHeight;
-    if (f.imageWidth <= kMaxImageExtent && f.imageHeight <= kMaxImageExtent &&
-        pixels <= kMaxPartPixels)
-      continue;
-    fail("frame " + std::to_string(request.frameId),
-         "intermediate image " + std::to_string(f.imageWidth) + "x" +
-             std::to_string(f.imageHeight) + " (" + std::to_string(pixels) +
-             " pixels) is over the limit of " + std::to_string(kMaxPartPixels) + " pixels and " +
-             std::to_string(kMaxImageExtent) + " per side; lower the quality (now " +
-             std::string(qualityText) + ")");
-  }
+      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), settings.quality);
+  const std::string where = "frame " + std::to_string(request.frameId);
+  swc::checkIntermediateLimits(plan.plan, settings.quality, where);
+  const uint64_t budget =
+      mOptions.memoryBudgetBytes > 0 ? mOptions.memoryBudgetBytes : volume::defaultMemoryBudget();
+  // No screen image here: the pipe warps.
+  volume::checkMemoryTotal(
+      swc::frameMemoryItems(*mRenderer, plan.plan, mRenderer->intermediateLayout(settings.options),
+                            0, 0),
+      budget, where, "lower the quality (sw-compositor --memory-budget is per rank)");
 }
 
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
@@ -355,7 +354,7 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   };
   std::vector<uint8_t> payload;
   try {
-    checkIntermediateImages(request, settings.quality);
+    checkFrameMemory(request, settings);
     const swc::ParallelFrame& f =
         mParallel->compositeFrame(request.view, request.screenWindow, settings,
                                   mParameters.encodeOnRanks ? &encoder : nullptr);
