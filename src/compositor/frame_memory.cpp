@@ -61,12 +61,10 @@ std::vector<volume::MemoryItem> frameMemoryItems(const ShearWarpRenderer& render
   std::vector<volume::MemoryItem> items;
   items.push_back({"the volume", renderer.volume().byteSize()});
   addClassifiedCopies(renderer, plan, compositesSlabs(options), items);
-  const bool preTables = options.classification == Classification::kPreIntegrated;
-  items.push_back({"the transfer-function and opacity tables (at most)",
-                   renderer.tableMemoryBytes() + OpacityTables::kMemoryBudget +
-                       (preTables ? PreIntegration::memoryBytesFor(
-                                        static_cast<size_t>(renderer.tableEntries()) + 1)
-                                  : 0)});
+  items.push_back(
+      {"the transfer-function and opacity tables (at most)",
+       renderer.tableMemoryBytes(options.classification == Classification::kPreIntegrated) +
+           OpacityTables::kMemoryBudget});
   for (size_t p = 0; p < plan.parts.size(); ++p) {
     const Factorization& f = plan.parts[p];
     items.push_back({"intermediate image " + std::to_string(f.imageWidth) + "x" +

@@ -150,9 +150,14 @@ class ShearWarpRenderer {
   const ClassifiedVolume* classifiedAxis(int axis, bool slabs = false) const {
     return (slabs ? mSlabAxes : mAxes)[static_cast<size_t>(axis)].get();
   }
-  // The TF table, and the pre-integration tables once built.
-  size_t tableMemoryBytes() const {
-    return mTable->memoryBytes() + (mPreIntegration ? mPreIntegration->memoryBytes() : 0);
+  // The TF table, and the pre-integration tables: their size once built, else (for a frame
+  // about to build them, withPreIntegration) what they will take.
+  size_t tableMemoryBytes(bool withPreIntegration = false) const {
+    const size_t pre = mPreIntegration ? mPreIntegration->memoryBytes()
+                       : withPreIntegration
+                           ? PreIntegration::memoryBytesFor(static_cast<size_t>(mTable->size))
+                           : 0;
+    return mTable->memoryBytes() + pre;
   }
   // Colour channels classification gathers per sample: 1 when the transfer function is grey
   // or composited as luminance-alpha (the kernel reads one channel), 3 otherwise.

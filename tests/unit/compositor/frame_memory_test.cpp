@@ -122,5 +122,35 @@ TEST(FrameMemory, TheBudgetCountsEverythingTheFrameHoldsAndNamesIt) {
             items[1].bytes);
 }
 
+// Pre-integration builds its own classified copy (the slab runs) and the integral tables:
+// the budget counts them before the frame builds them, and the post copy once it exists.
+TEST(FrameMemory, PreIntegrationCountsItsSlabCopyAndItsTables) {
+  const volume::Volume plate = volume::makeSynthetic("fog:64x64x1", {});
+  ShearWarpRenderer renderer(plate, volume::TransferFunction::ramp());
+  const FramePlan plan =
+      planFrame(viewSpecOf(CameraSpec{}, 32, 32), plate.dims(), plate.spacing(), 1.0);
+  const int axis = plan.plan.parts[0].principalAxis;
+  CompositeOptions pre;
+  pre.classification = Classification::kPreIntegrated;
+  const std::vector<volume::MemoryItem> items =
+      frameMemoryItems(renderer, plan.plan, PixelLayout::kLuminanceAlpha, 32, 32, pre);
+  ASSERT_EQ(items.size(), 5u);
+  EXPECT_THAT(items[1].what, HasSubstr("slab runs (at most)"));
+  EXPECT_EQ(items[1].bytes, ClassifiedVolume::memoryBound(plate.dims(), axis));
+  // Its tables: prefix sums over the TF table's entries (the NaN entry is not summed).
+  const size_t preTables =
+      PreIntegration::memoryBytesFor(static_cast<size_t>(renderer.tableEntries()));
+  EXPECT_EQ(items[2].bytes, renderer.tableMemoryBytes() + OpacityTables::kMemoryBudget + preTables);
+  // Both copies built: both counted at their size, the tables at theirs (counted once).
+  renderer.prepare(plan.plan.parts[0]);
+  renderer.prepare(plan.plan.parts[0], pre);
+  const std::vector<volume::MemoryItem> built =
+      frameMemoryItems(renderer, plan.plan, PixelLayout::kLuminanceAlpha, 32, 32, pre);
+  ASSERT_EQ(built.size(), 6u);
+  EXPECT_EQ(built[1].bytes, renderer.classifiedAxis(axis)->memoryBytes());
+  EXPECT_EQ(built[2].bytes, renderer.classifiedAxis(axis, true)->memoryBytes());
+  EXPECT_EQ(built[3].bytes, items[2].bytes);  // the estimate is the built tables' size
+}
+
 }  // namespace
 }  // namespace sw::compositor
