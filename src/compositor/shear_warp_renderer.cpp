@@ -5,6 +5,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
+#include <optional>
 #include <vector>
 
 #include "compositor/opacity_math.h"
@@ -597,6 +598,7 @@ bool compositeStretch(const SlabRow& slab, const RayStretch& ray, const SlabPixe
 // Composites the open pixels x0 .. x1 of one cell run: eight at a time with the SIMD kernel
 // where the slice allows it, the rest (and whatever the kernel hands back) one by one.
 // Returns the pixels processed (the rest were skipped as opaque).
+template <bool kSlabs>
 [[gnu::always_inline]] inline int compositeRun(SpanRow& span, const ScalarRow& row,
                                                const RowsSetup& setup, bool useSpans,
                                                const CellRun& run, int x0, int x1, int width,
@@ -616,7 +618,7 @@ bool compositeStretch(const SlabRow& slab, const RayStretch& ray, const SlabPixe
       if (x > x1) break;
     }
     ++processed;
-    if (setup.slabs)
+    if constexpr (kSlabs)
       compositeSlabSample(row, setup, x, iBegin, iEnd, local.samples);
     else
       compositeSample(row, setup, x, iBegin, iEnd, local.samples);
@@ -684,6 +686,7 @@ SlabRow slabRowFor(const Factorization& f, const CompositeOptions& options,
 // Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
 // and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
 // read. `previous`: the slice before it, for pre-integration (null for the first).
+template <bool kSlabs>
 [[gnu::always_inline]] inline int64_t compositeSliceRow(
     const Factorization& f, const CompositeOptions& options, const ClassifiedVolume& classified,
     const SliceGeometry& slice, const SliceGeometry* previous, const SliceGeometry* next,
@@ -714,11 +717,13 @@ SlabRow slabRowFor(const Factorization& f, const CompositeOptions& options,
   row.iLast = ni - 2;
   row.sliceWeight = slice.sliceWeight;
   row.unitWeight = slice.unitWeight;
-  SlabRow slab;
-  if (setup.slabs) {
+  // Only slab compositing pays for its row (a SlabRow per slice row zeroed costs the plain
+  // loop a few percent).
+  std::optional<SlabRow> slab;
+  if constexpr (kSlabs) {
     row.slabWeight = slice.slabWeight;
     slab = slabRowFor(f, options, classified, setup, previous, slice, next, v);
-    row.slab = &slab;
+    row.slab = &*slab;
   }
   SpanRow span{row.out,
                row.links,
@@ -755,7 +760,7 @@ SlabRow slabRowFor(const Factorization& f, const CompositeOptions& options,
     ++local.runsVisited;
     local.pixelsVisited += x1 - x0 + 1;
     const int processed =
-        compositeRun(span, row, setup, slice.useSpans, *run, x0, x1, width, local);
+        compositeRun<kSlabs>(span, row, setup, slice.useSpans, *run, x0, x1, width, local);
     visited += x1 - x0 + 1;
     local.skippedOpaque += x1 - x0 + 1 - processed;
   }
@@ -812,15 +817,26 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   // Slices outermost, as Lacroute composites: each slice streams through memory once for
   // the whole row range. Every pixel still meets its slices front to back, in the same
   // order and with the same arithmetic, so the image does not depend on the row range.
-  SliceGeometry previous{}, slice = sliceGeometry(f, 0, setup.simd);
-  for (int64_t ks = 0; ks < f.nk; ++ks) {
-    const SliceGeometry next = sliceGeometry(f, std::min(ks + 1, f.nk - 1), setup.simd);
-    for (int r = 0; r < rows; ++r)
-      runsRead +=
-          compositeSliceRow(f, options, *classified, slice, ks > 0 ? &previous : nullptr,
-                            ks + 1 < f.nk ? &next : nullptr, rays, setup, first, r, image, local);
-    previous = slice;
-    slice = next;
+  // The slab path is its own instantiation, so the plain loop carries none of it (sharing
+  // one body cost it 16 % more instructions in callgrind).
+  if (slabs) {
+    SliceGeometry previous{}, slice = sliceGeometry(f, 0, setup.simd);
+    for (int64_t ks = 0; ks < f.nk; ++ks) {
+      const SliceGeometry next = sliceGeometry(f, std::min(ks + 1, f.nk - 1), setup.simd);
+      for (int r = 0; r < rows; ++r)
+        runsRead += compositeSliceRow<true>(
+            f, options, *classified, slice, ks > 0 ? &previous : nullptr,
+            ks + 1 < f.nk ? &next : nullptr, rays, setup, first, r, image, local);
+      previous = slice;
+      slice = next;
+    }
+  } else {
+    for (int64_t ks = 0; ks < f.nk; ++ks) {
+      const SliceGeometry slice = sliceGeometry(f, ks, setup.simd);
+      for (int r = 0; r < rows; ++r)
+        runsRead += compositeSliceRow<false>(f, options, *classified, slice, nullptr, nullptr, rays,
+                                             setup, first, r, image, local);
+    }
   }
   // What the loop loaded from the classified volume: each slice row's two run offsets, its
   // run records, and per sample the corner values it interpolates.
