@@ -717,9 +717,7 @@ template <bool kSlabs>
   row.iLast = ni - 2;
   row.sliceWeight = slice.sliceWeight;
   row.unitWeight = slice.unitWeight;
-  // Only slab compositing pays for its row (a SlabRow per slice row zeroed costs the plain
-  // loop a few percent).
-  std::optional<SlabRow> slab;
+  std::optional<SlabRow> slab;  // slab compositing only: the plain loop pays nothing for it
   if constexpr (kSlabs) {
     row.slabWeight = slice.slabWeight;
     slab = slabRowFor(f, options, classified, setup, previous, slice, next, v);
