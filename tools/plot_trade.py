@@ -51,7 +51,8 @@ def is_default(setting):
 
 
 DEFAULT_KNOBS = {"quality": "1", "interp": "bilinear", "opacity-correction": "ray",
-                 "early-termination": "0.99", "format": "none", "luminance": "auto"}
+                 "early-termination": "0.99", "format": "none", "luminance": "auto",
+                 "classification": "post", "slice-samples": "auto"}
 
 
 def plottable(setting):
@@ -64,9 +65,11 @@ def draw_panel(axes, title, rows, front):
             continue
         renderer = s["knobs"].get("renderer", "shearwarp")
         marker = PEER_MARKERS.get(renderer, "o")
-        colour = "tab:red" if renderer != "shearwarp" else "tab:blue"
+        pre = s["knobs"].get("classification") == "preintegrated"
+        colour = "tab:red" if renderer != "shearwarp" else ("tab:orange" if pre else "tab:blue")
+        label = renderer if renderer != "shearwarp" else ("pre-integrated" if pre else None)
         axes.scatter(s["frame_ms"], s["psnr_masked"], marker=marker, color=colour, s=22,
-                     zorder=3, label=renderer if renderer != "shearwarp" else None)
+                     zorder=3, label=label)
         if is_default(s):
             axes.scatter(s["frame_ms"], s["psnr_masked"], s=90, facecolors="none",
                          edgecolors="black", zorder=4, label="shear-warp default")
