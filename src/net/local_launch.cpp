@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -65,6 +66,18 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
   args.push_back(program);
   args.insert(args.end(), programArgs.begin(), programArgs.end());
   const int log = openLog(logPath);
+  // Open MPI's session directory, private to this job: mpiruns started together (the pipes of
+  // one sw-display, or parallel tests) otherwise share /tmp/ompi.HOST.UID, and one of them
+  // can fail with "mkdir ... File exists" while another creates or removes it (seen in CI with
+  // the eight groups of a 2x2 stereo wall). Made before the fork, removed once the job ends.
+  std::string sessionTemplate = sessionDirTemplate();
+  if (::mkdtemp(sessionTemplate.data()) == nullptr) {
+    const int error = errno;
+    ::close(log);
+    fail(sessionTemplate,
+         std::string("cannot make mpirun's session folder: ") + std::strerror(error));
+  }
+  mSessionDir = sessionTemplate;
   mPid = ::fork();
   if (mPid == 0) {
     ::dup2(log, 1);
@@ -73,6 +86,7 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
     ::setenv("SW_SESSION_TOKEN", token.c_str(), 1);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    ::setenv("OMPI_MCA_orte_tmpdir_base", mSessionDir.c_str(), 1);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -83,7 +97,23 @@ MpiJob::MpiJob(const std::vector<std::string>& mpirunArgs, const std::string& pr
   }
   const int forkError = errno;
   ::close(log);
-  if (mPid < 0) fail("mpirun", std::string("fork: ") + std::strerror(forkError));
+  if (mPid < 0) {
+    removeSessionDir();
+    fail("mpirun", std::string("fork: ") + std::strerror(forkError));
+  }
+}
+
+std::string MpiJob::sessionDirTemplate() {
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string base = tmp != nullptr && tmp[0] == '/' ? tmp : "/tmp";
+  return base + "/sw-mpirun-XXXXXX";
+}
+
+void MpiJob::removeSessionDir() {
+  if (mSessionDir.empty()) return;
+  std::error_code ignored;  // what Open MPI left; symlinks are removed, never followed
+  std::filesystem::remove_all(mSessionDir, ignored);
+  mSessionDir.clear();
 }
 
 void MpiJob::kill() {
@@ -98,7 +128,10 @@ void MpiJob::kill() {
   mStatus = 128 + SIGKILL;
 }
 
-MpiJob::~MpiJob() { kill(); }
+MpiJob::~MpiJob() {
+  kill();
+  removeSessionDir();
+}
 
 std::optional<int> MpiJob::wait(int timeoutMs) {
   if (mStatus) return mStatus;

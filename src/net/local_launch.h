@@ -43,9 +43,13 @@ class MpiJob {
   std::string log() const;
 
  private:
+  static std::string sessionDirTemplate();
+  void removeSessionDir();
+
   pid_t mPid = -1;
   std::optional<int> mStatus;
   std::string mLogPath;
+  std::string mSessionDir;  // Open MPI's session folder for this job (OMPI_MCA_orte_tmpdir_base)
 };
 
 }  // namespace sw::net

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <chrono>
@@ -317,6 +318,39 @@ TEST_F(Session, WithTcpOnlyTransportThreeRanksStillMatchAndPipeliningKeepsOrder)
   const std::optional<int> status = job->wait(kTimeoutMs);
   ASSERT_TRUE(status.has_value()) << job->log();
   EXPECT_EQ(*status, 0) << job->log();
+}
+
+// Jobs started together each get their own Open MPI session folder (mpiruns sharing
+// /tmp/ompi.HOST.UID failed "mkdir ... File exists" in CI), made private and gone once the
+// job ends. The job's program prints the folder mpirun hands its ranks.
+TEST_F(Session, EachJobHasItsOwnSessionFolderRemovedAtItsEnd) {
+  std::vector<std::string> folders;
+  {
+    std::vector<std::unique_ptr<MpiJob>> jobs;
+    for (int j = 0; j < 2; ++j)
+      jobs.push_back(std::make_unique<MpiJob>(
+          std::vector<std::string>{"-np", "1"}, "/bin/sh",
+          std::vector<std::string>{"-c", "echo \"folder=$OMPI_MCA_orte_tmpdir_base\""},
+          mToken.text(), mScratch.file("job" + std::to_string(j) + ".log")));
+    for (auto& job : jobs) {
+      ASSERT_EQ(job->wait(kTimeoutMs), std::optional<int>(0)) << job->log();
+      const std::string log = job->log();
+      const size_t at = log.find("folder=");
+      ASSERT_NE(at, std::string::npos) << log;
+      folders.push_back(log.substr(at + 7, log.find('\n', at) - at - 7));
+      struct stat st {};
+      ASSERT_EQ(::stat(folders.back().c_str(), &st), 0) << folders.back();
+      EXPECT_TRUE(S_ISDIR(st.st_mode));
+      EXPECT_EQ(st.st_mode & 0777, 0700u) << folders.back();
+    }
+  }
+  ASSERT_EQ(folders.size(), 2u);
+  EXPECT_NE(folders[0], folders[1]);
+  for (const std::string& folder : folders) {
+    EXPECT_NE(folder.find("/sw-mpirun-"), std::string::npos) << folder;
+    struct stat st {};
+    EXPECT_NE(::stat(folder.c_str(), &st), 0) << folder << " is still there";
+  }
 }
 
 TEST_F(Session, TheDisplayCanDialCompositorsThatListen) {
