@@ -379,6 +379,18 @@ struct ScalarRow {
   const SlabRow* slab = nullptr;
 };
 
+// Cell i0 of voxel rows row0, row1 at (fx, fy) in [0, 1]^2: the bilinear interpolation of
+// its four table indices (before rounding), or the nearest corner's index.
+[[gnu::always_inline]] inline float cellSample(const uint16_t* row0, const uint16_t* row1,
+                                               int64_t i0, float fx, float fy, bool bilinear) {
+  if (!bilinear) return static_cast<float>((fy < 0.5f ? row0 : row1)[fx < 0.5f ? i0 : i0 + 1]);
+  const float top = static_cast<float>(row0[i0]) +
+                    fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
+  const float bottom = static_cast<float>(row1[i0]) +
+                       fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
+  return top + fy * (bottom - top);
+}
+
 // The table index at pixel x of a slice row (rows row0, row1 at height fy; i = (x + 0.5 -
 // uOrigin) inverseScale clamped to [iBegin, iEnd]): bilinear, rounded, or the nearest sample.
 [[gnu::always_inline]] inline uint16_t sampleIndexAt(const uint16_t* row0, const uint16_t* row1,
@@ -388,15 +400,8 @@ struct ScalarRow {
   const double iFloat = std::clamp((x + 0.5 - uOrigin) * inverseScale, iBegin, iEnd);
   const int64_t i0 = std::min<int64_t>(static_cast<int64_t>(iFloat), iLast);
   const float fx = static_cast<float>(iFloat - static_cast<double>(i0));
-  if (bilinear) {
-    const float top = static_cast<float>(row0[i0]) +
-                      fx * (static_cast<float>(row0[i0 + 1]) - static_cast<float>(row0[i0]));
-    const float bottom = static_cast<float>(row1[i0]) +
-                         fx * (static_cast<float>(row1[i0 + 1]) - static_cast<float>(row1[i0]));
-    return static_cast<uint16_t>(top + fy * (bottom - top) + 0.5f);
-  }
-  const int64_t ix = fx < 0.5f ? i0 : i0 + 1;
-  return (fy < 0.5f ? row0 : row1)[ix];
+  const float value = cellSample(row0, row1, i0, fx, fy, bilinear);
+  return static_cast<uint16_t>(bilinear ? value + 0.5f : value);
 }
 
 // Composites pixel x of a cell run [iBegin, iEnd] the way span_kernel.h's oracle does: the
@@ -449,16 +454,10 @@ inline float indexAt(const SlabRow& slab, int64_t k, double i, double j) {
   const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(j), slab.nj - 2);
   const uint16_t* r0 = slab.classified->row(k, j0);
   const uint16_t* r1 = slab.classified->row(k, j0 + 1);
-  const uint16_t c00 = r0[i0], c10 = r0[i0 + 1], c01 = r1[i0], c11 = r1[i0 + 1];
   const uint16_t nan = slab.nanIndex;
-  if (c00 == nan || c10 == nan || c01 == nan || c11 == nan) return -1.0f;
-  const float fx = static_cast<float>(i - static_cast<double>(i0));
-  const float fy = static_cast<float>(j - static_cast<double>(j0));
-  if (!slab.bilinear)
-    return static_cast<float>(fy < 0.5f ? (fx < 0.5f ? c00 : c10) : (fx < 0.5f ? c01 : c11));
-  const float top = static_cast<float>(c00) + fx * (static_cast<float>(c10) - c00);
-  const float bottom = static_cast<float>(c01) + fx * (static_cast<float>(c11) - c01);
-  return top + fy * (bottom - top);
+  if (r0[i0] == nan || r0[i0 + 1] == nan || r1[i0] == nan || r1[i0 + 1] == nan) return -1.0f;
+  return cellSample(r0, r1, i0, static_cast<float>(i - static_cast<double>(i0)),
+                    static_cast<float>(j - static_cast<double>(j0)), slab.bilinear);
 }
 
 // One stretch of pixel x's ray between two slices: point a (t = 0) to point b (t = 1), each
