@@ -26,6 +26,13 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
                         const FrameSettings& settings, FrameBuffers& buffers) {
   FrameResult result;
   const volume::Volume& volume = renderer.volume();
+  const int threads = settings.threads > 0 ? settings.threads : ThreadPool::hardwareThreads();
+  if (!buffers.pool) buffers.pool = std::make_shared<ThreadPool>(threads);
+  buffers.pool->resize(threads);
+  // The workers may have slept since the last frame (a display waiting for its next pose, a
+  // benchmark running its peers): waking them now overlaps their wake-up (55 us here) with
+  // the planning and table building below (core/thread_pool.h).
+  buffers.pool->wake();
   Stopwatch clock;
   FramePlan framePlan = planFrame(view, volume.dims(), volume.spacing(), settings.quality);
   result.plan = std::move(framePlan.plan);
@@ -48,9 +55,6 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
   // Tasks are blocks of rows of any part, kTasksPerThread per thread and part, so the slices
   // stream through memory once per block; each worker keeps its own statistics and clears
   // the rows it composites.
-  const int threads = settings.threads > 0 ? settings.threads : ThreadPool::hardwareThreads();
-  if (!buffers.pool) buffers.pool = std::make_shared<ThreadPool>(threads);
-  buffers.pool->resize(threads);
   struct Task {
     size_t part;
     int first, last;

@@ -104,20 +104,32 @@ void ThreadPool::run(size_t tasks, const std::function<void(size_t task, int wor
   mTasks = 0;
 }
 
+void ThreadPool::wake() {
+  if (mWorkers.empty()) return;
+  {
+    const std::lock_guard lock(mMutex);
+    ++mWakeups;
+  }
+  mWake.notify_all();
+}
+
 void ThreadPool::workerLoop(int worker) {
-  uint64_t seen = 0;
+  uint64_t seen = 0, seenWakeups = 0;
+  const auto ready = [&] { return mStop || mGeneration != seen || mWakeups != seenWakeups; };
   std::unique_lock lock(mMutex);
   for (;;) {
-    if (!mStop && mGeneration == seen) {
+    if (!ready()) {
       lock.unlock();
-      spinUntil([&] {
-        return mStop.load(std::memory_order_acquire) ||
-               mGeneration.load(std::memory_order_acquire) != seen;
-      });
+      spinUntil(ready);
       lock.lock();
     }
-    mWake.wait(lock, [&] { return mStop || mGeneration != seen; });
+    if (!ready()) {
+      mWake.wait(lock, ready);
+      if (!mStop && mGeneration == seen) ++mWokenAhead;
+    }
     if (mStop) return;
+    seenWakeups = mWakeups;
+    if (mGeneration == seen) continue;  // a wake() ahead of a run: spin afresh for it
     seen = mGeneration;
     ++mBusy;
     drain(lock, worker);

@@ -8,6 +8,9 @@
 // else runnable), then sleeps on a condition variable. Waking a sleeping thread took about
 // 55 us on this 2-core VM, and a frame has two runs (composite, warp) a few ms apart: two
 // wake-ups were 5 % of a two-thread frame. The caller waits for the last task the same way.
+// A caller that knows a run is coming after a longer pause (a frame loop between frames)
+// calls wake() first, so the workers' wake-up overlaps its own serial work (planning the
+// view, building tables) instead of delaying the run's first tasks.
 //
 // run(tasks, fn) calls fn(task, worker) for every task in [0, tasks), spread over the
 // calling thread (worker 0) and the pool's threads (workers 1 .. threads - 1), and returns
@@ -45,6 +48,13 @@ class ThreadPool {
 
   void run(size_t tasks, const std::function<void(size_t task, int worker)>& fn);
 
+  // Wakes sleeping workers so that they spin (kSpinMicroseconds) waiting for the next run;
+  // does nothing to workers already spinning or busy, and runs no task.
+  void wake();
+  // How many times a worker left its sleep for a wake() rather than for a run (statistics and
+  // tests).
+  uint64_t wokenAhead() const { return mWokenAhead.load(std::memory_order_relaxed); }
+
   // Hardware threads, at least 1.
   static int hardwareThreads();
 
@@ -76,6 +86,8 @@ class ThreadPool {
   // Written under mMutex; atomic so that spinning threads can poll them without it.
   std::atomic<int> mBusy = 0;             // workers inside the current run's task loop
   std::atomic<uint64_t> mGeneration = 0;  // bumped for every run(), so each worker joins once
+  std::atomic<uint64_t> mWakeups = 0;     // bumped for every wake() (under mMutex)
+  std::atomic<uint64_t> mWokenAhead = 0;
   std::atomic<bool> mStop = false;
 };
 

@@ -4,7 +4,10 @@
 // of two fixed-length busy tasks takes after such a pause, against the task length. A
 // benchmark, not a test: it prints times and checks none.
 //
-//   sw-pool-bench [--runs N] [--task-us T] [--pause-us P] [--threads K]
+// With --wake-us W the caller calls the pool's wake() W us before the end of its work, as a
+// frame does before planning its view.
+//
+//   sw-pool-bench [--runs N] [--task-us T] [--pause-us P] [--wake-us W] [--threads K]
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -27,11 +30,13 @@ void busyFor(int microseconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 400, taskUs = 200, pauseUs = 1000, threads = 2;
+  int runs = 400, taskUs = 200, pauseUs = 1000, wakeUs = -1, threads = 2;
   CLI::App app{"sw-pool-bench: the thread pool's cost per run after the caller's serial work"};
   app.add_option("--runs", runs, "runs to time")->check(CLI::Range(1, 1000000));
   app.add_option("--task-us", taskUs, "length of each busy task")->check(CLI::Range(1, 100000));
   app.add_option("--pause-us", pauseUs, "caller's serial work before each run")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--wake-us", wakeUs, "call wake() this long before the caller's work ends")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--threads", threads, "pool size, caller included")->check(CLI::Range(2, 256));
   CLI11_PARSE(app, argc, argv);
@@ -40,7 +45,14 @@ int main(int argc, char** argv) {
   std::vector<double> us;
   us.reserve(static_cast<size_t>(runs));
   for (int r = 0; r < runs; ++r) {
-    busyFor(pauseUs);
+    if (wakeUs >= 0 && wakeUs < pauseUs) {
+      busyFor(pauseUs - wakeUs);
+      pool.wake();
+      busyFor(wakeUs);
+    } else {
+      if (wakeUs >= 0) pool.wake();
+      busyFor(pauseUs);
+    }
     const Clock::time_point start = Clock::now();
     pool.run(static_cast<size_t>(threads), [&](size_t, int) { busyFor(taskUs); });
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
@@ -48,9 +60,10 @@ int main(int argc, char** argv) {
   std::sort(us.begin(), us.end());
   const double median = us[us.size() / 2];
   std::printf(
-      "sw-pool-bench: %d threads, %d runs of %d x %d us tasks, each after %d us of caller work\n"
+      "sw-pool-bench: %d threads, %d runs of %d x %d us tasks, each after %d us of caller work "
+      "(wake() %d us before its end; -1: none)\n"
       "  run median %.1f us, 90th percentile %.1f us: %.1f us beyond the task\n",
-      threads, runs, threads, taskUs, pauseUs, median, us[us.size() * 9 / 10],
+      threads, runs, threads, taskUs, pauseUs, wakeUs, median, us[us.size() * 9 / 10],
       median - static_cast<double>(taskUs));
   return 0;
 }

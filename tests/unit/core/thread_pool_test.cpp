@@ -95,6 +95,26 @@ TEST(ThreadPool, WorkersStartOnTheirOwnShareAndStealFromTheEnd) {
   }
 }
 
+// wake() brings a sleeping worker out of its sleep without a run: after the pool has been idle
+// five times longer than a worker spins (so both workers sleep), wake() is counted once per
+// worker within 10 s (a wake() that did nothing never is), no task runs, and the next run
+// still runs every task once.
+TEST(ThreadPool, WakeBringsSleepingWorkersOutAheadOfARun) {
+  ThreadPool pool(3);
+  std::atomic<int> count{0};
+  pool.run(6, [&](size_t, int) { ++count; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const uint64_t before = pool.wokenAhead();
+  pool.wake();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (pool.wokenAhead() < before + 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  EXPECT_EQ(pool.wokenAhead(), before + 2);
+  EXPECT_EQ(count.load(), 6);
+  pool.run(6, [&](size_t, int) { ++count; });
+  EXPECT_EQ(count.load(), 12);
+}
+
 TEST(ThreadPool, ResizeAndZeroMeanHardware) {
   ThreadPool pool(1);
   pool.resize(4);
