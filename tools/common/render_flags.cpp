@@ -146,6 +146,10 @@ void RenderFlags::addCodec(CLI::App& app) {
                  "intermediate images on the wire: raw | rle-image | rle-window | lz4-window | "
                  "zstd-window")
       ->capture_default_str();
+  addFormat(app);
+}
+
+void RenderFlags::addFormat(CLI::App& app) {
   app.add_option("--format", mFormat, "pixels on the wire: float32 | float16 (lossy)")
       ->capture_default_str();
 }

@@ -91,8 +91,11 @@ class RenderFlags {
   void addClassification(CLI::App& app);
   void addThreads(CLI::App& app);     // --threads
   void addBackground(CLI::App& app);  // --background
-  void addCodec(CLI::App& app);       // --codec, --format
-  void addPartition(CLI::App& app);   // --partition
+  void addCodec(CLI::App& app);       // --codec, and --format below
+  // --format float32 | float16: the intermediate images' pixels on the wire (sw-render applies
+  // it in process, net/wire_round_trip.h).
+  void addFormat(CLI::App& app);
+  void addPartition(CLI::App& app);  // --partition
 
   // After app.parse(): every flag checked (the TF file read); throws sw::Error. Flags a tool
   // did not add keep their defaults.

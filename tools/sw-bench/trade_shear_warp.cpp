@@ -6,6 +6,7 @@
 #include "compositor/frame_renderer.h"
 #include "core/stopwatch.h"
 #include "net/codec.h"
+#include "net/wire_round_trip.h"
 
 namespace sw::bench {
 namespace {
@@ -25,33 +26,6 @@ compositor::FrameSettings frameSettingsOf(const TradeKnobs& knobs, const FrameLo
   return s;
 }
 
-// The display side of a compositor reply, kept across frames as a display keeps it.
-struct WireRoundTrip {
-  std::vector<compositor::IntermediateImage> decoded;
-  net::EncodedSegment segment;
-  net::CodecScratch scratch;
-
-  // Encodes and decodes every part's image, then warps the decoded ones into buffers.screen.
-  // Returns the encode and decode milliseconds (not the warp's: see the header).
-  double run(const compositor::FrameResult& frame, compositor::FrameBuffers& buffers,
-             net::PixelFormat format) {
-    const Stopwatch clock;
-    decoded.resize(buffers.intermediate.size());
-    for (size_t p = 0; p < buffers.intermediate.size(); ++p) {
-      const compositor::IntermediateImage& image = buffers.intermediate[p];
-      const compositor::PixelWindow whole{0, 0, image.width(), image.height()};
-      net::encodeRegion(image, whole, net::Codec::kRleWindow, format, segment, scratch);
-      decoded[p].resize(image.width(), image.height(), image.layout());
-      decoded[p].setTint(image.tint());
-      net::decodeSegment(segment, net::Codec::kRleWindow, format, decoded[p], scratch);
-    }
-    const double ms = clock.elapsedMs();
-    compositor::warpPlanToScreen(frame.plan, decoded, glm::dvec3(0.0), buffers.screen,
-                                 buffers.pool.get());
-    return ms;
-  }
-};
-
 }  // namespace
 
 struct ShearWarpSetting::Loop {
@@ -66,14 +40,22 @@ struct ShearWarpSetting::Loop {
   bool wire = false;
   net::PixelFormat format = net::PixelFormat::kFloat32;
   compositor::FrameBuffers buffers;
-  WireRoundTrip roundTrip;
+  net::WireRoundTrip roundTrip;
   std::vector<double> ms;
 
   // Frame f into buffers.screen; returns its time (see the header).
   double frame(int f) {
     const compositor::FrameResult r =
         compositor::renderFrame(renderer, view.camera(f, loop.stepDeg), settings, buffers);
-    const double wireMs = wire ? roundTrip.run(r, buffers, format) : 0.0;
+    if (!wire) return r.planMs + r.compositeMs + r.warpMs;
+    // The display's side: the replies decoded, then warped (the warp of the undecoded images
+    // above is replaced, and not counted: see the header).
+    const Stopwatch clock;
+    const std::vector<compositor::IntermediateImage>& decoded =
+        roundTrip.run(buffers.intermediate, net::Codec::kRleWindow, format);
+    const double wireMs = clock.elapsedMs();
+    compositor::warpPlanToScreen(r.plan, decoded, glm::dvec3(0.0), buffers.screen,
+                                 buffers.pool.get());
     return r.planMs + r.compositeMs + r.warpMs + wireMs;
   }
 };

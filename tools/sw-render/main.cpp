@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/stopwatch.h"
+#include "net/wire_round_trip.h"
 #include "reference/ray_caster.h"
 #include "sw-render/render_options.h"
 #include "volume/header_window.h"
@@ -83,9 +84,18 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
   frame.memoryBudgetBytes = settings.volume.load.memoryBudgetBytes;
   swc::FrameBuffers buffers;
   const swc::FrameResult r = swc::renderFrame(renderer, settings.camera, frame, buffers);
-  result.image = std::move(buffers.screen);
   result.setupMs += r.setupMs;
   result.renderMs = r.planMs + r.compositeMs + r.warpMs;
+  const sw::net::PixelFormat format = settings.render.pixelFormat;
+  if (format != sw::net::PixelFormat::kFloat32) {
+    // What a display receiving this format shows: the images through the wire's encoding,
+    // then warped again (net/wire_round_trip.h).
+    sw::net::WireRoundTrip wire;
+    swc::warpPlanToScreen(r.plan,
+                          wire.run(buffers.intermediate, sw::net::Codec::kRleWindow, format),
+                          frame.background, buffers.screen, buffers.pool.get());
+  }
+  result.image = std::move(buffers.screen);
 
   const swc::ViewPlan& plan = r.plan;
   const char* axisNames[] = {"x", "y", "z"};
@@ -127,6 +137,7 @@ Rendered renderShearWarp(const sw::tools::RenderSettings& settings,
       {"slice_rows", r.stats.sliceRows},
       {"classified_bytes_read", r.stats.bytesRead},
       {"warped_pixels", r.warpedPixels},
+      {"format", sw::net::pixelFormatName(format)},
       {"classified_axes", renderer.builtAxes()},
       {"classified_colour_channels", renderer.classifiedColourChannels(frame.options)},
       {"intermediate_layout", swc::pixelLayoutName(renderer.intermediateLayout(frame.options))},

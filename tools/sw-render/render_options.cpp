@@ -139,6 +139,7 @@ std::optional<RenderSettings> parseRenderArguments(int argc, char** argv) {
   renderFlags.addClassification(app);
   renderFlags.addLuminance(app);
   renderFlags.addBackground(app);
+  renderFlags.addFormat(app);
   addOutputFlags(app, settings);
 
   if (!parseOrHelp(app, argc, argv)) return std::nullopt;

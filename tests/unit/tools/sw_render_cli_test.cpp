@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -148,6 +149,7 @@ TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
       {"--volume synthetic:fog:8x8x8 --interp cubic", "--interp"},
       {"--volume synthetic:fog:8x8x8 --early-termination 1.5", "--early-termination"},
       {"--volume synthetic:fog:8x8x8 --opacity-correction maybe", "--opacity-correction"},
+      {"--volume synthetic:fog:8x8x8 --format half", "--format"},
   };
   for (const auto& c : cases) {
     const auto r = test::runCommand(base + c.args);
@@ -160,6 +162,49 @@ TEST(SwRenderCli, EveryBadArgumentIsOneLineAndNoOutput) {
   // And no temporary files were left behind either.
   for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(entry.path().filename(), "short.den");
+}
+
+// The float RGB of a PFM that sw-render wrote (core/image_io.cpp: "PF", width height, -1.0,
+// then little-endian floats, bottom row first).
+std::vector<float> readPfmFloats(const std::string& path) {
+  const std::vector<uint8_t> bytes = test::readBytes(path);
+  size_t pos = 0;
+  for (int lines = 0; lines < 3 && pos < bytes.size(); ++pos)
+    if (bytes[pos] == '\n') ++lines;
+  std::vector<float> floats((bytes.size() - pos) / 4);
+  std::memcpy(floats.data(), bytes.data() + pos, floats.size() * 4);
+  return floats;
+}
+
+// --format float16 shows what a display receiving half-precision pixels shows: against the
+// float32 image of the same view every channel moves by at most the half rounding of the
+// intermediate pixels (relative 2^-11 of values <= 1, carried through the warp's convex
+// weights and compositing: 2^-11 plus float slack), and some channel moves at all; the stats
+// name the format.
+TEST(SwRenderCli, Float16FormatRoundsTheIntermediateImagesAsTheWireWould) {
+  test::ScratchDir dir;
+  const std::string base = kRender +
+                           " --volume synthetic:marschner-lobb:24x24x24 --size 48x40"
+                           " --eye 0.5,0.4,2.2 --threads 1 --out ";
+  for (const char* format : {"float32", "float16"}) {
+    const auto r =
+        test::runCommand(base + dir.file(std::string(format) + ".png") + " --format " + format +
+                         " --out-float " + dir.file(std::string(format) + ".pfm") + " --stats " +
+                         dir.file(std::string(format) + ".json"));
+    ASSERT_EQ(r.status, 0) << r.output;
+    const auto stats =
+        nlohmann::json::parse(test::readBytes(dir.file(std::string(format) + ".json")));
+    EXPECT_EQ(stats["format"], format);
+  }
+  const std::vector<float> exact = readPfmFloats(dir.file("float32.pfm"));
+  const std::vector<float> half = readPfmFloats(dir.file("float16.pfm"));
+  ASSERT_EQ(exact.size(), 48u * 40u * 3u);
+  ASSERT_EQ(half.size(), exact.size());
+  float largest = 0.0f;
+  for (size_t i = 0; i < exact.size(); ++i)
+    largest = std::max(largest, std::abs(half[i] - exact[i]));
+  EXPECT_GT(largest, 0.0f);
+  EXPECT_LE(largest, 1.0f / 2048.0f + 1e-6f);
 }
 
 TEST(SwRenderCli, MissingOutputFolderFailsBeforeRendering) {
