@@ -21,3 +21,7 @@ foreach(source ${sources})
   gtest_discover_tests(${name} PROPERTIES LABELS window RUN_SERIAL TRUE TIMEOUT 120
                        DISCOVERY_TIMEOUT 60)
 endforeach()
+# sw-view's list of the settings compositor ranks cannot take, checked beside its end-to-end runs.
+target_sources(sw_view_ranks_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/sw-view/rank_settings.cpp)
+target_include_directories(sw_view_ranks_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(sw_view_ranks_test PRIVATE sw_tool_flags)

@@ -70,12 +70,14 @@ bool SettingsPanel::drawProjection(Session& session) {
 }
 
 bool SettingsPanel::drawStereo(Session& session, pipes::StereoMode& stereo) {
-  static const char* const kModes[] = {"mono", "side-by-side", "top-bottom", "anaglyph"};
+  // quad-buffer: the frame loop opens a new window with a GL_STEREO visual (or says why not).
+  static const char* const kModes[] = {"mono", "side-by-side", "top-bottom", "anaglyph",
+                                       "quad-buffer"};
   int current = 0;
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < 5; ++i)
     if (session.stereo == kModes[i]) current = i;
   bool changed = false;
-  if (ImGui::Combo("stereo", &current, kModes, 4)) {
+  if (ImGui::Combo("stereo", &current, kModes, 5)) {
     session.stereo = kModes[current];
     stereo = *viewStereoMode(session.stereo);
     changed = true;

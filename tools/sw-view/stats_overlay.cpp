@@ -26,8 +26,22 @@ void StatsOverlay::draw(double nowS, int eyeWidth, int eyeHeight, bool moving) c
               mLast.compositeMs, mLast.warpMs);
   ImGui::Text("%.1f ms per frame, %.2f M samples", mLast.totalMs(),
               static_cast<double>(mLast.samples) / 1e6);
-  ImGui::Text("compositing on local threads");
+  if (mLast.ranks.empty()) {
+    ImGui::Text("compositing on local threads");
+  } else {
+    drawRanks();
+  }
   ImGui::End();
+}
+
+void StatsOverlay::drawRanks() const {
+  ImGui::Text("compositing on %s", mLast.where.c_str());
+  ImGui::Text("round trip %.1f  decode %.1f ms, reply %.1f KiB", mLast.roundTripMs, mLast.decodeMs,
+              static_cast<double>(mLast.replyBytes) / 1024.0);
+  for (const compositor::RankReport& r : mLast.ranks)
+    ImGui::Text("rank %d: %lld rows, setup %.1f  composite %.1f  encode %.1f  %s %.1f ms", r.rank,
+                static_cast<long long>(r.rows), r.setupMs, r.compositeMs, r.encodeMs,
+                r.rank == 0 ? "gather" : "wait", r.rank == 0 ? r.gatherMs : r.waitMs);
 }
 
 }  // namespace sw::tools

@@ -12,6 +12,7 @@
 #include "core/image_io.h"
 #include "sw-view/framebuffer_capture.h"
 #include "sw-view/pointer_navigation.h"
+#include "sw-view/rank_settings.h"
 #include "volume/volume_loader.h"
 
 namespace sw::tools {
@@ -27,6 +28,14 @@ std::unique_ptr<ViewRenderer> loadRenderer(const VolumeChoices& volume, const Se
                                      session.render.transferFunction, session.render.threads);
   histogram = volumeHistogram(renderer->volume(), kHistogramBins);
   return renderer;
+}
+
+// Null for local threads; else connected (or launched) with the volume uploaded.
+std::unique_ptr<RankCompositing> startRanks(const ViewOptions& options) {
+  if (options.ranks.where == RankChoice::Where::kThreads) return nullptr;
+  auto ranks = std::make_unique<RankCompositing>(options.ranks, options.start.render.threads);
+  ranks->uploadVolume(options.volume.spec, options.volume.load);
+  return ranks;
 }
 
 std::unique_ptr<pipes::WindowOutput> openWindow(const Session& session, pipes::StereoMode stereo) {
@@ -46,6 +55,7 @@ ViewApp::ViewApp(const ViewOptions& options)
       mSession(options.start),
       mStereo(options.stereo),
       mRenderer(loadRenderer(options.volume, options.start, mHistogram)),
+      mRanks(startRanks(options)),
       mWindow(openWindow(mSession, mStereo)),
       mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())) {}
 
@@ -77,8 +87,9 @@ void ViewApp::renderIfDue() {
   const std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
   if (!quality) return;
   try {
-    mStats.rendered(
-        now, mRenderer->render(eyeCameras(width, height), mSession, *quality, width, height));
+    const std::vector<CameraSpec> cameras = eyeCameras(width, height);
+    mStats.rendered(now, mRanks ? mRanks->render(cameras, mSession, *quality, width, height)
+                                : mRenderer->render(cameras, mSession, *quality, width, height));
     mRenderError.clear();
   } catch (const Error& e) {
     if (mOptions.frames > 0) throw;  // a scripted run must not write a stale screenshot
@@ -96,11 +107,16 @@ void ViewApp::loadSession(const std::string& path) {
     VolumeChoices volume = mOptions.volume;
     volume.spec = loaded.volume;
     mRenderer = loadRenderer(volume, loaded, mHistogram);
+    if (mRanks) mRanks->uploadVolume(volume.spec, volume.load);
     mSession.volume = loaded.volume;
   }
+  const pipes::StereoMode before = mStereo;
   takeSessionView(loaded, mSession);
   mStereo = stereo;
-  showStereo(loaded.width, loaded.height);
+  if (mStereo == pipes::StereoMode::kQuadBuffer || before == pipes::StereoMode::kQuadBuffer)
+    mReopen = Reopen{before, loaded.width, loaded.height};
+  else
+    showStereo(loaded.width, loaded.height);
   mRenderer->setTransferFunction(mSession.render.transferFunction);
 }
 
@@ -152,11 +168,52 @@ void ViewApp::drawPanels() {
     int eyeWidth = 0, eyeHeight = 0;
     eyeSize(eyeWidth, eyeHeight);
     applyPanelActions(mSettingsPanel.draw(mSession, mStereo));
-    if (mStereo != before) showStereo(eyeWidth, eyeHeight);
+    if (mStereo != before &&
+        (mStereo == pipes::StereoMode::kQuadBuffer || before == pipes::StereoMode::kQuadBuffer))
+      mReopen = Reopen{before, eyeWidth, eyeHeight};
+    else if (mStereo != before)
+      showStereo(eyeWidth, eyeHeight);
+    drawRankNotes();
   }
   if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
   ImGui::End();
   mStats.draw(nowS(), mRenderedWidth, mRenderedHeight, mPolicy.moving(nowS()));
+}
+
+std::vector<const Image*> ViewApp::shownImages() const {
+  return mRanks ? mRanks->images() : mRenderer->images();
+}
+
+void ViewApp::drawRankNotes() const {
+  if (!mRanks) return;
+  for (const std::string& note : rankSettingNotes(mSession.render))
+    ImGui::TextWrapped("on the compositor ranks: %s", note.c_str());
+}
+
+void ViewApp::reopenWindow() {
+  const Reopen reopen = *mReopen;
+  mReopen.reset();
+  Session sized = mSession;
+  sized.width = reopen.eyeWidth;
+  sized.height = reopen.eyeHeight;
+  std::unique_ptr<pipes::WindowOutput> window;
+  try {
+    window = openWindow(sized, mStereo);
+  } catch (const Error& e) {
+    // The old window stays, in the mode it had (its context is still current).
+    mStereo = reopen.previous;
+    mSession.stereo = pipes::stereoModeName(reopen.previous);
+    mSettingsPanel.setMessage(std::string("stereo: ") + e.what());
+    return;
+  }
+  // The GUI's textures belong to the old window's context: shut it down there.
+  glfwMakeContextCurrent(static_cast<GLFWwindow*>(mWindow->glfwHandle()));
+  mGui.reset();
+  glfwMakeContextCurrent(static_cast<GLFWwindow*>(window->glfwHandle()));
+  mWindow = std::move(window);
+  mGui = std::make_unique<GuiContext>(mWindow->glfwHandle());
+  mSettingsPanel.setMessage(std::string("stereo: ") + pipes::stereoModeName(mStereo));
+  mPolicy.changed();
 }
 
 void ViewApp::frame(bool last) {
@@ -166,7 +223,7 @@ void ViewApp::frame(bool last) {
   if (navigate(mSession.camera)) mPolicy.moved(nowS());
   if (mOptions.frames > 0) mPolicy.changed();  // scripted: every frame rendered afresh
   renderIfDue();
-  mWindow->draw(mRenderer->images());
+  mWindow->draw(shownImages());
   mGui->endFrame(!mOptions.hideUi);
   if (last && !mOptions.screenshot.empty())
     writePng(readBackBuffer(mWindow->width(), mWindow->height()), mOptions.screenshot);
@@ -178,6 +235,7 @@ int ViewApp::run() {
     const bool last = mOptions.frames > 0 && n + 1 == mOptions.frames;
     frame(last);
     if (last) break;
+    if (mReopen) reopenWindow();
   }
   if (!mOptions.saveSession.empty()) saveSession(mOptions.saveSession);
   return 0;

@@ -1,6 +1,7 @@
 #include "sw-view/view_options.h"
 
 #include <CLI/CLI.hpp>
+#include <vector>
 
 #include "cli_support.h"
 #include "common/flag_grammar.h"
@@ -17,14 +18,16 @@ constexpr int64_t kMaxFrames = 1000000;
 constexpr int64_t kMaxEdge = 16384;
 
 struct ViewOnlyFlags {
-  std::string session, size, stereo = "mono", frames = "0";
+  std::string session, size, stereo = "mono", frames = "0", connect;
+  std::vector<std::string> launch;
 };
 
 void addViewFlags(CLI::App& app, ViewOnlyFlags& flags, ViewOptions& options) {
   app.add_option("--session", flags.session,
                  "a session file (docs/sessions.md): volume, camera, size, TF, settings, stereo");
   app.add_option("--size", flags.size, "one eye's image WxH, the window's size (default 512x512)");
-  app.add_option("--stereo", flags.stereo, "mono | side-by-side | top-bottom | anaglyph")
+  app.add_option("--stereo", flags.stereo,
+                 "mono | side-by-side | top-bottom | anaglyph | quad-buffer")
       ->capture_default_str();
   app.add_option("--frames", flags.frames,
                  "scripted: draw N frames, write --screenshot, exit (default 0: interactive)");
@@ -33,11 +36,12 @@ void addViewFlags(CLI::App& app, ViewOnlyFlags& flags, ViewOptions& options) {
   app.add_option("--save-session", options.saveSession,
                  "at exit, write the session (view, size, TF, settings) to this file");
   app.add_flag("--hide-ui", options.hideUi, "draw no panels or overlay (the volume alone)");
+  addRankFlags(app, flags.connect, flags.launch);
 }
 
 pipes::StereoMode stereoOf(const std::string& name, const std::string& where) {
   const std::optional<pipes::StereoMode> mode = viewStereoMode(name);
-  if (!mode) badValue(where, "mono, side-by-side, top-bottom or anaglyph", name);
+  if (!mode) badValue(where, "mono, side-by-side, top-bottom, anaglyph or quad-buffer", name);
   return *mode;
 }
 
@@ -68,9 +72,7 @@ void resolveStart(const CLI::App& app, const ViewOnlyFlags& flags, const RenderC
 }  // namespace
 
 std::optional<pipes::StereoMode> viewStereoMode(const std::string& name) {
-  const std::optional<pipes::StereoMode> mode = pipes::stereoModeFromName(name);
-  if (mode == pipes::StereoMode::kQuadBuffer) return std::nullopt;
-  return mode;
+  return pipes::stereoModeFromName(name);
 }
 
 pipes::StereoMode sessionStereo(const Session& session, const std::string& path) {
@@ -98,6 +100,7 @@ std::optional<ViewOptions> parseViewArguments(int argc, char** argv) {
   resolveStart(app, flags, renderFlags.resolve(), options);
   options.frames = static_cast<int>(
       integerIn(flags.frames, "--frames", "a frame count", 0, kMaxFrames, "0: interactive"));
+  options.ranks = resolveRankFlags(flags.connect, flags.launch);
   if (!options.screenshot.empty() && options.frames == 0)
     fail("--screenshot", "a screenshot is written at the end of a scripted run: give --frames N");
   return options;

@@ -9,6 +9,7 @@
 #include "common/session_file.h"
 #include "common/volume_flags.h"
 #include "pipes/stereo_mode.h"
+#include "sw-view/rank_flags.h"
 
 namespace sw::tools {
 
@@ -22,10 +23,12 @@ struct ViewOptions {
   std::string screenshot;
   std::string saveSession;  // when given: the session as it stands at exit, written there
   bool hideUi = false;      // no panels or overlay drawn (a screenshot of the volume alone)
+  RankChoice ranks;         // where compositing runs: local threads (the default) or ranks
 };
 
-// The stereo modes sw-view draws (pipes/stereo_mode.h names; quad-buffer needs a stereo
-// visual chosen when the window is made, which a desktop window does not ask for).
+// The stereo modes sw-view draws: every pipes/stereo_mode.h name. Quad-buffer needs a
+// GL_STEREO visual, chosen when the window is made: where the driver offers none, opening
+// the window fails with the message that says so (pipes/window_output.h).
 std::optional<pipes::StereoMode> viewStereoMode(const std::string& name);
 // The session's stereo mode; throws sw::Error "PATH: stereo.mode: expected ..." when sw-view
 // cannot draw it.

@@ -6,23 +6,34 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "common/session_file.h"
 #include "compositor/frame_renderer.h"
+#include "compositor/parallel_compositor.h"
 #include "compositor/shear_warp_renderer.h"
 #include "core/image.h"
 #include "volume/volume.h"
 
 namespace sw::tools {
 
-// What the last frame cost, summed over its eyes, for the statistics overlay.
+// What the last frame cost, summed over its eyes, for the statistics overlay. On compositor
+// ranks (rank_compositing.h), setup and compositing are the slowest rank's, plan the group
+// root's, and the frame is the round trip, the decoding and the warp here.
 struct FrameCost {
   double planMs = 0.0, setupMs = 0.0, compositeMs = 0.0, warpMs = 0.0;
   int64_t samples = 0;
   double quality = 0.0;
   int eyes = 0;
-  double totalMs() const { return planMs + setupMs + compositeMs + warpMs; }
+  std::vector<compositor::RankReport> ranks;  // per rank, summed over the eyes; empty: threads
+  double roundTripMs = 0.0, decodeMs = 0.0;
+  uint64_t replyBytes = 0;
+  std::string where;  // the ranks (RankCompositing::description); empty: local threads
+  double totalMs() const {
+    return ranks.empty() ? planMs + setupMs + compositeMs + warpMs
+                         : roundTripMs + decodeMs + warpMs;
+  }
 };
 
 class ViewRenderer {
