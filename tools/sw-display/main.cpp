@@ -51,6 +51,7 @@
 #include "stereo/tracker_receiver.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
+#include "sw-display/display_session.h"
 #include "sw-display/display_windows.h"
 #include "sw-display/group_rejoin.h"
 #include "volume/volume_description.h"
@@ -85,6 +86,8 @@ struct Options {
   int restartGroups = 3;  // --launch local: restarts of each lost group (sw-display/group_rejoin.h)
   std::string stats;
   bool captureWindows = false;  // with --out: what each window shows, per frame
+  std::string session;          // --session: sw-display/display_session.h
+  glm::dmat3 viewFromWorld{1.0};
 };
 
 std::string frameFolder(int frame) {
@@ -141,7 +144,8 @@ int runCheck(const sws::DisplayConfig& config, const Options& o) {
   std::vector<sws::PipeCheck> checks = sws::checkReport(config, 0);
   // With --volume, whether each pipe sees that volume's own box, as the display culls.
   const glm::dvec3 halfDomain = halfDomainOf(o.volume);
-  const sws::FrameState state = config.path.frame(0);
+  sws::FrameState state = config.path.frame(0);
+  state.volume.roomFromWorldRotation *= o.viewFromWorld;
   for (size_t p = 0; p < checks.size(); ++p)
     checks[p].seesVolume = sws::screenSeesVolume(config.screens[config.pipes[p].screenIndex],
                                                  checks[p].eyeRoom, state.volume, halfDomain);
@@ -208,6 +212,7 @@ struct Plan {
   int frames = 1;
   sw::volume::VolumeDescription volume;
   glm::dvec3 halfDomain{0.5};
+  glm::dmat3 viewFromWorld{1.0};  // a session's view orientation (sw-display/display_session.h)
 };
 
 // Everything that can be wrong with the flags is checked here, before any process starts.
@@ -233,6 +238,7 @@ Plan planRun(sws::DisplayConfig& config, const Options& o) {
       o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, plan.path.frameCount()));
   plan.volume = sw::volume::describeVolume(o.volume.spec, o.volume.load);
   plan.halfDomain = halfDomainOf(o.volume);
+  plan.viewFromWorld = o.viewFromWorld;
   return plan;
 }
 
@@ -429,7 +435,8 @@ sws::LatchedHead latchHead(const Plan& plan, LiveHead* live, int f) {
 // The head sample of frame f, latched once for every pipe: each pipe's view, or culled.
 std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Plan& plan, int f,
                                       const sws::HeadPose& head) {
-  const sws::FrameState state = plan.path.frame(f);
+  sws::FrameState state = plan.path.frame(f);
+  state.volume.roomFromWorldRotation *= plan.viewFromWorld;
   sws::Observer observer = config.observer;
   observer.head = head;
   std::vector<swp::PipeJob> jobs;
@@ -792,6 +799,8 @@ void addDisplayFlags(CLI::App& app, Options& o) {
                  "wait for local compositors (default 60000)")
       ->check(CLI::Range(100, 3600000));
   app.add_option("--stats", o.stats, "per-frame, per-pipe timings as JSON");
+  app.add_option("--session", o.session,
+                 "a session file (docs/sessions.md): its volume, TF and settings on every pipe");
   app.add_flag("--capture-windows", o.captureWindows,
                "with --out: what each window shows, as f0000/window-<name>.png (X screenshot)");
 }
@@ -817,6 +826,8 @@ int main(int argc, char** argv) {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
     o.volume = volumeFlags.resolve();
     o.render = renderFlags.resolve();
+    if (!o.session.empty())
+      o.viewFromWorld = sw::tools::applyDisplaySession(app, o.session, o.volume, o.render);
     if (o.check) return runCheck(config, o);
     if (o.volume.spec.empty())
       sw::fail("--volume", "required unless --check (a file or synthetic:engine)");
