@@ -10,7 +10,8 @@ namespace sw::display {
 GroupRejoin::GroupRejoin(std::vector<net::TcpListener*> listeners, std::vector<int> groupOfPipe,
                          const net::SessionToken& token,
                          std::vector<std::unique_ptr<net::MpiJob>>& jobs, StartGroup start,
-                         PrepareLink prepare, RejoinSettings settings)
+                         PrepareLink prepare, RejoinSettings settings,
+                         std::vector<std::string> handStartLines)
     : mListeners(std::move(listeners)),
       mGroupOfPipe(std::move(groupOfPipe)),
       mToken(token),
@@ -20,7 +21,9 @@ GroupRejoin::GroupRejoin(std::vector<net::TcpListener*> listeners, std::vector<i
       mSettings(settings),
       mRestarts(jobs.size(), 0),
       mGeneration(jobs.size(), 0),
-      mPipeGeneration(mGroupOfPipe.size(), 0) {
+      mPipeGeneration(mGroupOfPipe.size(), 0),
+      mHandStartLines(std::move(handStartLines)),
+      mHandAnnounced(mHandStartLines.size(), false) {
   for (size_t g = 0; g < jobs.size(); ++g) mGroupMutex.push_back(std::make_unique<std::mutex>());
 }
 
@@ -57,11 +60,24 @@ bool GroupRejoin::restartIfEnded(int group, size_t pipe, std::string& note) {
   return true;
 }
 
+void GroupRejoin::announceHandRestart(int group) {
+  const size_t g = static_cast<size_t>(group);
+  if (g >= mHandStartLines.size() || mHandAnnounced[g]) return;
+  mHandAnnounced[g] = true;
+  std::fprintf(stderr,
+               "sw-display: compositor group %d is gone; waiting for it to be started again "
+               "with:\n%s\n",
+               group, mHandStartLines[g].c_str());
+}
+
 std::optional<net::CompositorConnection> GroupRejoin::rejoin(size_t pipe, std::string& note) {
   const int group = mGroupOfPipe[pipe];
   if (!mJobs.empty()) {
     const std::lock_guard<std::mutex> lock(*mGroupMutex[static_cast<size_t>(group)]);
     if (!restartIfEnded(group, pipe, note)) return std::nullopt;
+  } else {
+    const std::lock_guard<std::mutex> lock(mHandMutex);
+    announceHandRestart(group);
   }
   net::ConnectionOptions options;
   options.handshakeTimeoutMs = mSettings.acceptTimeoutMs;
@@ -72,6 +88,9 @@ std::optional<net::CompositorConnection> GroupRejoin::rejoin(size_t pipe, std::s
     if (!mJobs.empty()) {
       const std::lock_guard<std::mutex> lock(*mGroupMutex[static_cast<size_t>(group)]);
       mPipeGeneration[pipe] = mGeneration[static_cast<size_t>(group)];
+    } else if (static_cast<size_t>(group) < mHandAnnounced.size()) {
+      const std::lock_guard<std::mutex> lock(mHandMutex);
+      mHandAnnounced[static_cast<size_t>(group)] = false;  // a later loss says it again
     }
     note = "rejoined: compositor group " + std::to_string(group) + " connected again";
     return link;

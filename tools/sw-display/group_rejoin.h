@@ -6,7 +6,10 @@
 // one that has not ended within jobEndTimeoutMs of its pipe's loss is ended), it is
 // restarted at most maxRestarts times, after a pause that doubles each time (250 ms, 500 ms,
 // 1 s, ...), each restart one line on stderr. The restarted group is given the volume
-// and the run's parameters before the pipe takes frames again.
+// and the run's parameters before the pipe takes frames again. Without --launch the user
+// starts the group again by hand with the line sw-display printed at start-up (its token file
+// is kept for the whole run for that); the first try after the loss prints that line again
+// on stderr, and every try waits for the group to dial in, with no limit on how often.
 //
 // Threads: rejoin() runs on the lost pipe's frame-sync worker (pipes/frame_sync.h Rejoin);
 // the pipes of one group share its restart under that group's mutex, so a group serving
@@ -41,10 +44,13 @@ class GroupRejoin {
   using PrepareLink = std::function<void(net::CompositorConnection& link)>;
 
   // listeners and groupOfPipe: one per pipe. jobs: one per group with --launch local (kept
-  // by the caller, replaced here on a restart), empty when the groups are started by hand.
+  // by the caller, replaced here on a restart), empty when the groups are started by hand;
+  // then handStartLines holds, per group, the command line that starts it (printed again
+  // when the group is gone).
   GroupRejoin(std::vector<net::TcpListener*> listeners, std::vector<int> groupOfPipe,
               const net::SessionToken& token, std::vector<std::unique_ptr<net::MpiJob>>& jobs,
-              StartGroup start, PrepareLink prepare, RejoinSettings settings);
+              StartGroup start, PrepareLink prepare, RejoinSettings settings,
+              std::vector<std::string> handStartLines = {});
 
   // One try for pipe p: restart its group if that is due, wait for it to dial in, prepare
   // the connection. The new connection, or nothing with the reason in `note`.
@@ -55,6 +61,9 @@ class GroupRejoin {
   // current one (it broke), or the current one has ended, end it and start it again (within
   // the limit). False, with `note`, when it is given up on. Under the group's mutex.
   bool restartIfEnded(int group, size_t pipe, std::string& note);
+  // Without --launch: the first try after group g was lost says on stderr how to start it
+  // again. Under mHandMutex.
+  void announceHandRestart(int group);
 
   std::vector<net::TcpListener*> mListeners;
   std::vector<int> mGroupOfPipe;
@@ -68,6 +77,9 @@ class GroupRejoin {
   // Which start of a group is running (0: the first), and which one each pipe connected to.
   std::vector<int> mGeneration;
   std::vector<int> mPipeGeneration;
+  std::vector<std::string> mHandStartLines;
+  std::mutex mHandMutex;
+  std::vector<bool> mHandAnnounced;  // per group: its start line was printed since its loss
 };
 
 }  // namespace sw::display

@@ -246,6 +246,7 @@ struct Compositors {
   std::vector<std::unique_ptr<swn::TcpListener>> listeners;
   std::vector<std::unique_ptr<swn::MpiJob>> jobs;
   std::string tokenFile;  // without --launch: where the printed commands read the token
+  std::vector<std::string> handStartLines;  // without --launch: the printed command per group
 
   swn::PrivateDir& folder() {
     if (!privateDir) privateDir = std::make_unique<swn::PrivateDir>();
@@ -303,10 +304,10 @@ void startCompositors(const sws::DisplayConfig& config, const Options& o, Compos
       std::printf("%s: waiting for the compositors; start each group (the token is in %s):\n",
                   kProgram, c.tokenFile.c_str());
     }
-    std::printf(
-        "  SW_SESSION_TOKEN_FILE=%s mpirun -np %d -x SW_SESSION_TOKEN_FILE sw-compositor "
-        "--connect %s\n",
-        c.tokenFile.c_str(), ranks, endpoints.c_str());
+    c.handStartLines.push_back("  SW_SESSION_TOKEN_FILE=" + c.tokenFile + " mpirun -np " +
+                               std::to_string(ranks) +
+                               " -x SW_SESSION_TOKEN_FILE sw-compositor --connect " + endpoints);
+    std::printf("%s\n", c.handStartLines.back().c_str());
   }
   std::fflush(stdout);
 }
@@ -342,8 +343,10 @@ std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayCo
     pipes.push_back(std::make_unique<swp::DisplayPipe>(
         spec.name, spec.width, spec.height, std::move(*link), plan.backend, o.render.background));
   }
-  // Connected: the token has done its work and leaves no file behind.
-  if (!c.tokenFile.empty()) c.privateDir->removeFile(c.tokenFile);
+  // Connected: the token has done its work and leaves no file behind, unless a group may be
+  // started again by hand with the printed line (group_rejoin.h): then it stays, in the
+  // private folder, until the run ends.
+  if (!c.tokenFile.empty() && o.restartGroups == 0) c.privateDir->removeFile(c.tokenFile);
   return pipes;
 }
 
@@ -675,12 +678,13 @@ void showFrame(sw::display::DisplayWindows& windows, const swp::FrameSync& sync,
   if (o.captureWindows) windows.capture(o.out + "/" + frameFolder(f));
 }
 
-// With --launch local and --restart-groups > 0, what brings a lost pipe back; else null
-// (a lost pipe stays lost).
+// With --restart-groups > 0, what brings a lost pipe back (restarting its group itself with
+// --launch local, else waiting for the user to start it by hand); else null (a lost pipe
+// stays lost).
 std::unique_ptr<sw::display::GroupRejoin> makeRejoin(const sws::DisplayConfig& config,
                                                      const Options& o, const Plan& plan,
                                                      Compositors& c) {
-  if (o.launch != "local" || o.restartGroups <= 0) return nullptr;
+  if (o.restartGroups <= 0) return nullptr;
   std::vector<swn::TcpListener*> listeners;
   for (auto& l : c.listeners) listeners.push_back(l.get());
   std::vector<int> groupOfPipe;
@@ -694,7 +698,7 @@ std::unique_ptr<sw::display::GroupRejoin> makeRejoin(const sws::DisplayConfig& c
         link.uploadVolume(o.volume.spec, o.volume.load);
         link.setParameters(plan.parameters);
       },
-      settings);
+      settings, c.handStartLines);
 }
 
 int runDisplay(sws::DisplayConfig config, const Options& o) {
@@ -786,7 +790,8 @@ void addDisplayFlags(CLI::App& app, Options& o) {
       ->check(CLI::Range(1, 600000));
   app.add_option("--restart-groups", o.restartGroups,
                  "--launch local: times each lost compositor group is started again (default 3; "
-                 "0: a lost pipe stays lost)")
+                 "0: a lost pipe stays lost); without --launch, 0 refuses a group started "
+                 "again by hand")
       ->check(CLI::Range(0, 100));
   app.add_option("--connect-timeout-ms", o.connectTimeoutMs,
                  "wait for local compositors (default 60000)")
