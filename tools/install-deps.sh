@@ -35,6 +35,7 @@ test_packages=(
   python3-pydicom python3-nibabel            # DICOM series and their NIfTI twin the tests write
                                              # (tests/formats)
   python3-matplotlib                         # tools/plot_trade.py (bench_smoke_trade_plot)
+  iproute2                                   # ip netns and tc: the multi-host tests (tests/netns)
 )
 
 case "${1:-}" in

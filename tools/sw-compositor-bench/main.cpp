@@ -335,7 +335,11 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
                   const std::vector<double>& uploadMs, nlohmann::json& results) {
   const swc::PartitionMode mode = sw::tools::parsePartition(name, "--partition");
   for (Group& g : groups) setParameters(g, s, mode);
+  const sw::Stopwatch rotationClock;
   runRotation(groups, s, serialVolume, name);
+  // Every group's frames interleaved: with one group (--listen) its throughput, which is what
+  // pipelining changes (frame_ms is one frame's latency).
+  const double rotationMs = rotationClock.elapsedMs();
   std::optional<double> oneRank;
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
@@ -347,6 +351,8 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
     row["ranks"] = g.ranks;
     row["partition"] = name;
     row["upload_ms"] = uploadMs[gi];
+    row["rotation_ms"] = rotationMs;
+    row["rotation_fps"] = 1000.0 * (s.frames + 1) / rotationMs;
     if (g.ranks == 1) oneRank = median(g.series.compositeMax);
     if (oneRank && median(g.series.compositeMax) > 0.0) {
       row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
