@@ -15,6 +15,7 @@ add_library(sw_stereo
   off_axis_camera.cpp
   off_axis_projection.cpp
   orientation.cpp
+  pose_motion.cpp
   screen.cpp
   screen_seams.cpp
   tracker_receiver.cpp

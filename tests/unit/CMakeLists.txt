@@ -66,7 +66,7 @@ sw_add_unit_tests(volume sw_volume sw_core ZLIB::ZLIB)
 sw_add_unit_tests(reference sw_reference sw_volume sw_core)
 sw_add_unit_tests(compositor sw_compositor sw_reference sw_volume sw_core)
 sw_add_unit_tests(net sw_net sw_compositor sw_volume sw_core)
-sw_add_unit_tests(tools sw_view_state sw_tool_flags sw_trade_score sw_reference sw_volume sw_core)
+sw_add_unit_tests(tools sw_quality_control sw_view_state sw_tool_flags sw_trade_score sw_reference sw_volume sw_core)
 sw_add_unit_tests(stereo sw_stereo sw_core)
 sw_add_unit_tests(core sw_core)
 # pipes/ uses the CPU warp only: it links sw_pipes (and so EGL) but opens no GL context.

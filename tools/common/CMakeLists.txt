@@ -12,3 +12,8 @@ add_library(sw_view_state STATIC session_file.cpp session_flags.cpp interaction_
 target_link_libraries(sw_view_state PUBLIC sw_tool_flags sw_volume sw_core glm::glm
                                     PRIVATE nlohmann_json::nlohmann_json)
 sw_set_warnings(sw_view_state)
+
+# Adaptive quality (quality_controller.h) and its flags, for sw-display, sw-view and the tests.
+add_library(sw_quality_control STATIC quality_controller.cpp adaptive_flags.cpp)
+target_link_libraries(sw_quality_control PUBLIC sw_tool_flags sw_core CLI11::CLI11)
+sw_set_warnings(sw_quality_control)
