@@ -335,7 +335,7 @@ void GroupSession::checkFrameMemory(const FrameRequest& request,
 
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
   swc::ParallelSettings settings;
-  settings.quality = mParameters.quality;
+  settings.quality = request.quality.value_or(mParameters.quality);
   settings.options.interpolation = mParameters.interpolation;
   settings.options.earlyTermination = static_cast<float>(mParameters.earlyTermination);
   settings.options.opacityCorrection = mParameters.opacityCorrection

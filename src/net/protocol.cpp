@@ -371,6 +371,8 @@ std::vector<uint8_t> encodeFrameRequest(const FrameRequest& m) {
   w.i64(m.view.height);
   w.boolean(m.screenWindow.has_value());
   writeWindow(w, m.screenWindow.value_or(compositor::PixelWindow{}));
+  w.boolean(m.quality.has_value());
+  w.f64(m.quality.value_or(0.0));
   return w.take();
 }
 
@@ -389,6 +391,13 @@ FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload) {
   const compositor::PixelWindow w =
       readWindow(r, "screen window", {0, 0, m.view.width, m.view.height});
   if (window) m.screenWindow = w;
+  const bool hasQuality = r.boolean("has quality");
+  const double quality = r.finite("quality");
+  if (hasQuality && !(quality > 0.0 && quality <= 16.0))
+    fail("frame request", "quality " + std::to_string(quality) + " is not in (0, 16]");
+  if (!hasQuality && quality != 0.0)
+    fail("frame request", "quality " + std::to_string(quality) + " without its flag (expected 0)");
+  if (hasQuality) m.quality = quality;
   r.finish();
   return m;
 }

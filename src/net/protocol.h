@@ -6,6 +6,7 @@
 //   group -> display     volume ready (or error)
 //   display -> group     parameters (before the first frame, and whenever one changes)
 //   display -> group     frame request x n; group -> display frame reply x n, in request order
+//                        (a request may carry its own quality; the reply's plan says which)
 //   display -> group     bye (or just closing the socket): the group exits cleanly
 // Anything else (a frame before a volume, a chunk out of order, a second hello) is a
 // protocol error: the receiver logs it, sends an error message and closes the connection.
@@ -94,6 +95,9 @@ struct FrameRequest {
   uint64_t frameId = 0;
   compositor::ViewSpec view;
   std::optional<compositor::PixelWindow> screenWindow;  // the part of the screen to cover
+  // This frame's quality in (0, 16], in place of the parameters' (adaptive quality picks one a
+  // frame: docs/speed-vs-accuracy.md); absent: the parameters' quality.
+  std::optional<double> quality = std::nullopt;
 };
 
 // One part's encoded image as it travels.

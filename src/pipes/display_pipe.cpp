@@ -66,7 +66,7 @@ void DisplayPipe::startWarp() {
 }
 
 PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool culled,
-                               int timeoutMs) {
+                               int timeoutMs, std::optional<double> quality) {
   const Stopwatch total;
   mTimings = PipeTimings{};
   mError.clear();
@@ -79,6 +79,7 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
   }
   net::FrameRequest request;
   request.frameId = frameId;
+  request.quality = quality;
   try {
     request.view = compositor::viewSpecOf(camera, mWidth, mHeight);
   } catch (const Error& e) {
@@ -123,6 +124,8 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
     mTimings.compositedRows += r.rows;
   }
   for (const compositor::Factorization& f : mFrame.plan.parts) mTimings.planRows += f.imageHeight;
+  mTimings.quality = quality.value_or(mLink.parameters().quality);
+  if (!mFrame.plan.parts.empty()) mTimings.planQuality = mFrame.plan.parts.front().quality;
   const Stopwatch warpClock;
   bool warped = false;
   if (mGl) {

@@ -40,6 +40,10 @@ struct PipeTimings {
   int64_t replyBytes = 0;
   // Work the screen window saved: intermediate rows the view plan holds and rows composited.
   int64_t planRows = 0, compositedRows = 0;
+  // The quality this frame was asked for (its own or the link's parameters'), and the first
+  // part's as the compositors planned it (perspective scales it by the eye's distance to the
+  // front slice, view_factorization.h), which shows that the asked-for quality arrived.
+  double quality = 0.0, planQuality = 0.0;
 };
 
 enum class PipeResult { kDone, kCulled, kFailed, kLost };
@@ -57,8 +61,10 @@ class DisplayPipe {
   void startWarp();
   // One frame: request, receive (waiting up to timeoutMs), decode, warp into image().
   // `culled`: the screen does not see the volume for this eye: no request, the image is
-  // the background.
-  PipeResult render(uint64_t frameId, const CameraSpec& camera, bool culled, int timeoutMs);
+  // the background. `quality`: this frame's, in place of the link's parameters' (adaptive
+  // quality); the caller keeps it in (0, 16].
+  PipeResult render(uint64_t frameId, const CameraSpec& camera, bool culled, int timeoutMs,
+                    std::optional<double> quality = std::nullopt);
 
   const std::string& name() const { return mName; }
   int width() const { return mWidth; }

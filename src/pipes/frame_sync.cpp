@@ -103,7 +103,7 @@ void FrameSync::work(size_t p) {
     w.job.reset();
     w.busy = true;
     lock.unlock();
-    const PipeResult result = pipe.render(frameId, job.camera, job.culled, replyMs);
+    const PipeResult result = pipe.render(frameId, job.camera, job.culled, replyMs, job.quality);
     lock.lock();
     w.busy = false;
     w.finished = true;

@@ -17,6 +17,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -30,6 +31,7 @@ namespace sw::pipes {
 struct PipeJob {
   CameraSpec camera;
   bool culled = false;
+  std::optional<double> quality;  // this frame's (adaptive quality); absent: the link's
 };
 
 enum class PipeStatus {

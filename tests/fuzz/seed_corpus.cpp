@@ -190,7 +190,7 @@ std::vector<std::pair<std::string, Bytes>> sampleMessages() {
   sw::CameraSpec camera;
   camera.near = 0.5;
   const swn::FrameRequest request{7, swc::viewSpecOf(camera, 64, 48),
-                                  swc::PixelWindow{1, 2, 30, 40}};
+                                  swc::PixelWindow{1, 2, 30, 40}, 0.75};
   return {{"hello", swn::encodeHello(hello)},
           {"welcome", swn::encodeWelcome({swn::Role::kDisplay})},
           {"error", swn::encodeError("no volume yet")},

@@ -132,6 +132,28 @@ TEST(Protocol, FrameRequestRoundTripAndBadViews) {
             std::string::npos);
 }
 
+// A request's own quality (adaptive quality): absent and present round trip; out of (0, 16], or a
+// value without its flag, is refused naming the quality. Oracle: the protocol's stated range.
+TEST(Protocol, FrameRequestQualityRoundTripAndRange) {
+  FrameRequest request{3, swc::viewSpecOf(CameraSpec{}, 64, 48), std::nullopt};
+  EXPECT_FALSE(decodeFrameRequest(encodeFrameRequest(request)).quality.has_value());
+  request.quality = 0.625;
+  const std::vector<uint8_t> bytes = encodeFrameRequest(request);
+  EXPECT_EQ(decodeFrameRequest(bytes).quality, 0.625);
+  expectTruncationsRefused(bytes, decodeFrameRequest);
+  for (const double bad : {0.0, -1.0, 16.5, double(NAN), double(INFINITY)}) {
+    request.quality = bad;
+    EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(request)); }).find("quality"),
+              std::string::npos)
+        << bad;
+  }
+  // The flag byte cleared under a value: the value must then be 0 (nothing hides in it).
+  request.quality = 2.0;
+  std::vector<uint8_t> flagless = encodeFrameRequest(request);
+  flagless[flagless.size() - 9] = 0;
+  EXPECT_NE(messageOf([&] { decodeFrameRequest(flagless); }).find("quality"), std::string::npos);
+}
+
 TEST(Protocol, VolumeBeginChecksSizes) {
   VolumeBegin begin;
   begin.spec = "/data/ct.nrrd";
