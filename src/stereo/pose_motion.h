@@ -12,8 +12,8 @@
 namespace sw::stereo {
 
 struct MotionThresholds {
-  double positionM = 0.001;  // head or volume centre moved farther than this
-  double angleDeg = 0.1;     // head or volume turned by more than this
+  double positionM = 0.001;    // head or volume centre moved farther than this
+  double angleDeg = 0.1;       // head or volume turned by more than this
   double relativeSize = 1e-3;  // volume size changed by more than this fraction
 };
 

@@ -26,8 +26,8 @@ std::optional<AdaptiveChoices> AdaptiveFlags::resolve() const {
     return std::nullopt;
   }
   AdaptiveChoices c;
-  c.targetFps = numberIn(mTargetFps, "--target-fps", "frames per second",
-                         Interval{0.0, 1000.0, true, false});
+  c.targetFps =
+      numberIn(mTargetFps, "--target-fps", "frames per second", Interval{0.0, 1000.0, true, false});
   const std::vector<std::string_view> ends = split(mRange, ':');
   if (ends.size() != 2) badValue("--quality-range", "LO:HI", mRange);
   c.settings.minQuality = numberIn(std::string(ends[0]), "--quality-range",

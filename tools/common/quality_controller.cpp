@@ -26,8 +26,7 @@ double QualityController::clamped(double quality) const {
 }
 
 void QualityController::measured(double frameQuality, double costMs) {
-  if (!(frameQuality > 0.0 && std::isfinite(frameQuality) && costMs > 0.0 &&
-        std::isfinite(costMs)))
+  if (!(frameQuality > 0.0 && std::isfinite(frameQuality) && costMs > 0.0 && std::isfinite(costMs)))
     return;
   const double logK = std::log(costMs) - mSettings.costExponent * std::log(frameQuality);
   if (!mLogK) {

@@ -20,8 +20,7 @@ TEST(PoseMotion, TurnDegIsTheRelativeAngle) {
   const glm::dquat a = turn(30.0, {1, 2, 3});
   EXPECT_NEAR(turnDeg(a, turn(12.5, {0, 1, 0}) * a), 12.5, 1e-9);
   EXPECT_NEAR(turnDeg(a, -a), 0.0, 1e-6);  // q and -q: the same rotation
-  EXPECT_NEAR(turnDeg(glm::mat3_cast(a), glm::mat3_cast(turn(170.0, {0, 0, 1}) * a)), 170.0,
-              1e-6);
+  EXPECT_NEAR(turnDeg(glm::mat3_cast(a), glm::mat3_cast(turn(170.0, {0, 0, 1}) * a)), 170.0, 1e-6);
 }
 
 TEST(PoseMotion, EachThresholdAlone) {
