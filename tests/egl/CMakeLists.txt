@@ -12,7 +12,7 @@ foreach(source ${sources})
   target_link_libraries(${name} PRIVATE sw_pipes sw_stereo sw_reference sw_compositor sw_volume
                                         sw_core sw_test_support nlohmann_json::nlohmann_json
                                         GTest::gtest_main Threads::Threads)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tools)
   # The display tests start the programs, so they are built first.
   target_compile_definitions(${name} PRIVATE
     SW_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools"

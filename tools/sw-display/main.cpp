@@ -29,6 +29,7 @@
 
 #include "bench_support.h"
 #include "cli_support.h"
+#include "common/adaptive_flags.h"
 #include "common/flag_grammar.h"
 #include "common/render_flags.h"
 #include "common/volume_flags.h"
@@ -51,6 +52,7 @@
 #include "stereo/tracker_receiver.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
+#include "sw-display/display_quality.h"
 #include "sw-display/display_windows.h"
 #include "sw-display/group_rejoin.h"
 #include "volume/volume_description.h"
@@ -85,6 +87,7 @@ struct Options {
   int restartGroups = 3;  // --launch local: restarts of each lost group (sw-display/group_rejoin.h)
   std::string stats;
   bool captureWindows = false;  // with --out: what each window shows, per frame
+  std::optional<sw::tools::AdaptiveChoices> adaptive;  // --target-fps (display_quality.h)
 };
 
 std::string frameFolder(int frame) {
@@ -452,8 +455,15 @@ struct RunTotals {
   size_t windows = 0;
   std::string hardwareSwapGroup = "absent";
   int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
-  nlohmann::json tracker;  // a live tracker's datagram and held-frame counts; null without
+  nlohmann::json tracker;   // a live tracker's datagram and held-frame counts; null without
+  nlohmann::json adaptive;  // --target-fps: target, achieved rate, median quality per pipe
 };
+
+std::vector<std::string> pipeNames(const sws::DisplayConfig& config) {
+  std::vector<std::string> names;
+  for (const sws::Pipe& pipe : config.pipes) names.push_back(pipe.name);
+  return names;
+}
 
 nlohmann::json vec3Json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
@@ -506,6 +516,8 @@ nlohmann::json pipeJson(const std::string& name, const swp::PipeReport& r) {
           {"reply_bytes", t.replyBytes},
           {"plan_rows", t.planRows},
           {"composited_rows", t.compositedRows},
+          {"quality", r.status == swp::PipeStatus::kFresh ? nlohmann::json(t.quality) : nullptr},
+          {"plan_quality", t.planQuality},
           {"note", r.note}};
 }
 
@@ -629,6 +641,7 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
       {"median_swap_skew_ms", t.swapSkewMs.empty() ? 0.0 : median(t.swapSkewMs)},
       {"hardware_swap_group", t.hardwareSwapGroup},
       {"tracker", t.tracker},
+      {"adaptive", t.adaptive},
       {"per_frame", t.frameStats}};
   sw::writeFileAtomically(o.stats,
                           [&](std::FILE* file) { std::fputs((out.dump(1) + "\n").c_str(), file); });
@@ -735,14 +748,18 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   RunTotals totals;
   totals.windows = windows.size();
   totals.hardwareSwapGroup = windows.hardwareSwapGroup();
+  std::optional<sw::display::DisplayQuality> adaptive;
+  if (o.adaptive) adaptive.emplace(*o.adaptive, pipes.size(), o.render.quality);
   const sw::Stopwatch runClock;
   int frames = 0;
   while (frames < plan.frames && !windows.closeRequested()) {
     const int f = frames++;
     const sws::LatchedHead head = latchHead(plan, live.get(), f);
-    const swp::FrameReport report =
-        sync.runFrame(static_cast<uint64_t>(f), jobsOfFrame(config, plan, f, head.head));
+    std::vector<swp::PipeJob> jobs = jobsOfFrame(config, plan, f, head.head);
+    if (adaptive) adaptive->assign({head.head, plan.path.frame(f).volume}, jobs);
+    const swp::FrameReport report = sync.runFrame(static_cast<uint64_t>(f), jobs);
     recordFrame(report, pipes, f, totals);
+    if (adaptive) adaptive->record(report, totals.frameStats.back());
     recordHead(config, head, totals);
     if (!o.out.empty()) writeFramePngs(config, sync, o, f);
     showFrame(windows, sync, o, f, totals);
@@ -750,6 +767,8 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
   const double runMs = runClock.elapsedMs();
   syncSlot.reset();  // no worker is rejoining while the links close and the jobs end
   printRunSummary(totals, frames, pipes.size(), runMs, o);
+  if (adaptive) std::printf("%s\n", adaptive->summary(pipeNames(config)).c_str());
+  if (adaptive) totals.adaptive = adaptive->statsJson(pipeNames(config));
   if (live) summariseTracker(*live, frames, totals);
   if (!o.stats.empty())
     writeRunStats(config, totals, frames, pipes.size(), runMs, uploadMs, setupMs, o);
@@ -811,12 +830,15 @@ int main(int argc, char** argv) {
   renderFlags.addBackground(app);
   renderFlags.addCodec(app);
   renderFlags.addPartition(app);
+  sw::tools::AdaptiveFlags adaptiveFlags;
+  adaptiveFlags.add(app);
   if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
     return *exit;
   try {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
     o.volume = volumeFlags.resolve();
     o.render = renderFlags.resolve();
+    o.adaptive = adaptiveFlags.resolve();
     if (o.check) return runCheck(config, o);
     if (o.volume.spec.empty())
       sw::fail("--volume", "required unless --check (a file or synthetic:engine)");
