@@ -8,8 +8,8 @@ find_package(glfw3 3.3 REQUIRED)
 
 add_executable(sw-view main.cpp view_options.cpp view_app.cpp view_renderer.cpp gui_context.cpp
                        tf_editor.cpp tf_panel.cpp settings_panel.cpp stats_overlay.cpp
-                       pointer_navigation.cpp framebuffer_capture.cpp)
+                       pointer_navigation.cpp framebuffer_capture.cpp view_rate.cpp)
 target_include_directories(sw-view PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(sw-view PRIVATE sw_view_state sw_tool_flags sw_pipes sw_compositor sw_volume
+target_link_libraries(sw-view PRIVATE sw_quality_control sw_view_state sw_tool_flags sw_pipes sw_compositor sw_volume
                                       sw_core PkgConfig::IMGUI glfw OpenGL::GL CLI11::CLI11)
 sw_set_warnings(sw-view)

@@ -47,7 +47,8 @@ ViewApp::ViewApp(const ViewOptions& options)
       mStereo(options.stereo),
       mRenderer(loadRenderer(options.volume, options.start, mHistogram)),
       mWindow(openWindow(mSession, mStereo)),
-      mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())) {}
+      mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())),
+      mRate(options.adaptive, options.start.render.quality) {}
 
 double ViewApp::nowS() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - mStart).count();
@@ -74,11 +75,16 @@ void ViewApp::renderIfDue() {
   if (width <= 0 || height <= 0) return;  // minimised
   if (width != mRenderedWidth || height != mRenderedHeight) mPolicy.changed();
   const double now = nowS();
-  const std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
+  std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
   if (!quality) return;
+  const bool rateFrame = mRate.on() && mPolicy.moving(now);
+  if (rateFrame) quality = mRate.movingQuality(now);
+  if (!rateFrame) mRate.stopped();
   try {
-    mStats.rendered(
-        now, mRenderer->render(eyeCameras(width, height), mSession, *quality, width, height));
+    const FrameCost cost =
+        mRenderer->render(eyeCameras(width, height), mSession, *quality, width, height);
+    mStats.rendered(now, cost);
+    if (rateFrame) mRate.rendered(*quality, cost.totalMs());
     mRenderError.clear();
   } catch (const Error& e) {
     if (mOptions.frames > 0) throw;  // a scripted run must not write a stale screenshot
@@ -154,6 +160,7 @@ void ViewApp::drawPanels() {
     applyPanelActions(mSettingsPanel.draw(mSession, mStereo));
     if (mStereo != before) showStereo(eyeWidth, eyeHeight);
   }
+  if (ImGui::CollapsingHeader("Frame rate") && mRate.drawControls()) mPolicy.changed();
   if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
   ImGui::End();
   mStats.draw(nowS(), mRenderedWidth, mRenderedHeight, mPolicy.moving(nowS()));

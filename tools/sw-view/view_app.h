@@ -18,6 +18,7 @@
 #include "sw-view/stats_overlay.h"
 #include "sw-view/tf_panel.h"
 #include "sw-view/view_options.h"
+#include "sw-view/view_rate.h"
 #include "sw-view/view_renderer.h"
 
 namespace sw::tools {
@@ -52,6 +53,7 @@ class ViewApp {
   SettingsPanel mSettingsPanel;
   StatsOverlay mStats;
   InteractionQuality mPolicy;
+  ViewRate mRate;            // --target-fps: the moving frames' quality
   std::string mRenderError;  // the last frame the renderer refused, shown in the panel
   int mRenderedWidth = 0, mRenderedHeight = 0;
   std::chrono::steady_clock::time_point mStart = std::chrono::steady_clock::now();

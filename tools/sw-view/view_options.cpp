@@ -93,7 +93,10 @@ std::optional<ViewOptions> parseViewArguments(int argc, char** argv) {
   renderFlags.addThreads(app);
   renderFlags.addBackground(app);
   addViewFlags(app, flags, options);
+  AdaptiveFlags adaptiveFlags;
+  adaptiveFlags.add(app);
   if (!parseOrHelp(app, argc, argv)) return std::nullopt;
+  options.adaptive = adaptiveFlags.resolve();
   options.volume = volumeFlags.resolve();
   resolveStart(app, flags, renderFlags.resolve(), options);
   options.frames = static_cast<int>(

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "common/adaptive_flags.h"
 #include "common/session_file.h"
 #include "common/volume_flags.h"
 #include "pipes/stereo_mode.h"
@@ -22,6 +23,7 @@ struct ViewOptions {
   std::string screenshot;
   std::string saveSession;  // when given: the session as it stands at exit, written there
   bool hideUi = false;      // no panels or overlay drawn (a screenshot of the volume alone)
+  std::optional<AdaptiveChoices> adaptive;  // --target-fps: moving frames hold this rate
 };
 
 // The stereo modes sw-view draws (pipes/stereo_mode.h names; quad-buffer needs a stereo
