@@ -31,7 +31,7 @@ namespace sw::pipes {
 struct PipeJob {
   CameraSpec camera;
   bool culled = false;
-  std::optional<double> quality;  // this frame's (adaptive quality); absent: the link's
+  std::optional<double> quality = std::nullopt;  // this frame's (adaptive quality); else the link's
 };
 
 enum class PipeStatus {

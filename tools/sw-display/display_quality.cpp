@@ -14,6 +14,16 @@ constexpr double kOverheadSmoothing = 0.3;
 // However large the overhead, each pipe keeps this share of the target period: with less, no
 // quality in the range meets the target, and the lowest is picked anyway.
 constexpr double kMinBudgetShare = 0.2;
+// The rate's integral term: each moving frame's period error (clipped to half the target period,
+// so one frame a loaded machine stalled is half a period late, not ten) adds 5 % of itself to
+// the correction taken off the budget, which stays within half the target period. It removes
+// the bias the other terms leave: the controllers smooth the cost in log space (a median),
+// while the rate is frames over time (the mean period, which a loaded machine's slow frames
+// pull above the median). 5 % a frame takes ~20 frames, slower than the controllers, so
+// the two do not fight.
+constexpr double kRateGain = 0.05;
+constexpr double kMaxRateError = 0.5;
+constexpr double kMaxCorrection = 0.5;
 }  // namespace
 
 DisplayQuality::DisplayQuality(const tools::AdaptiveChoices& choices, size_t pipes,
@@ -24,16 +34,26 @@ DisplayQuality::DisplayQuality(const tools::AdaptiveChoices& choices, size_t pip
 
 void DisplayQuality::assign(const stereo::PoseSample& pose, std::vector<pipes::PipeJob>& jobs) {
   const double nowMs = mClock.elapsedMs();
+  const double target = mChoices.targetMs();
   if (!mStartsMs.empty() && mPipeMs > 0.0) {
-    const double overhead = std::max(0.0, nowMs - mStartsMs.back() - mPipeMs);
+    const double periodMs = nowMs - mStartsMs.back();
+    const double overhead = std::max(0.0, periodMs - mPipeMs);
     mOverheadMs =
         mOverheadMs ? *mOverheadMs + kOverheadSmoothing * (overhead - *mOverheadMs) : overhead;
+    // Only frames that regulated the rate count: a refining frame is slow on purpose, and a
+    // frame whose pipes all sat at the top of the range was fast with nothing left to give
+    // (counting it would wind the correction up while nothing can act on it).
+    if (mMoving && !mRefining && mRegulating)
+      mCorrectionMs = std::clamp(
+          mCorrectionMs + kRateGain * std::clamp(periodMs - target, -kMaxRateError * target,
+                                                 kMaxRateError * target),
+          -kMaxCorrection * target, kMaxCorrection * target);
   }
   mStartsMs.push_back(nowMs);
   mMoving = mLastPose && stereo::poseMoved(*mLastPose, pose);
   mLastPose = pose;
-  const double target = mChoices.targetMs();
-  mBudgetMs = std::max(kMinBudgetShare * target, target - mOverheadMs.value_or(0.0));
+  mBudgetMs =
+      std::max(kMinBudgetShare * target, target - mOverheadMs.value_or(0.0) - mCorrectionMs);
   for (size_t p = 0; p < jobs.size() && p < mControllers.size(); ++p) {
     const double q = mControllers[p].next(mBudgetMs, mMoving);
     mAssigned[p] = jobs[p].culled ? std::nullopt : std::optional<double>(q);
@@ -64,11 +84,14 @@ void DisplayQuality::record(const pipes::FrameReport& report, nlohmann::json& fr
     }
   }
   mPipeMs = regulating > 0 ? pipeMs / regulating : slowestMs;
+  mRefining = refining;
+  mRegulating = regulating > 0;
   frameStats["adaptive"] = {{"start_ms", mStartsMs.empty() ? 0.0 : mStartsMs.back()},
                             {"moving", mMoving},
                             {"refining", refining},
                             {"budget_ms", mBudgetMs},
-                            {"overhead_ms", mOverheadMs.value_or(0.0)}};
+                            {"overhead_ms", mOverheadMs.value_or(0.0)},
+                            {"correction_ms", mCorrectionMs}};
 }
 
 double DisplayQuality::achievedFps() const {

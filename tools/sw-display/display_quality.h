@@ -9,7 +9,8 @@
 // that it also holds the slowest pipe's excess over the others (the pipes' times scatter around
 // their budget, and the barrier waits for the slowest): once every pipe's time is the budget on
 // average, the period is the target. Pipes at the top of the range are left out: they are
-// faster than they need to be and would make the budget smaller for the others.
+// faster than they need to be and would make the budget smaller for the others. A slow integral
+// term on the period's error takes off what bias remains (display_quality.cpp says which).
 //
 // Per frame, on the frame loop's thread: assign() before the frame sync runs the frame (it sets
 // each job's quality), record() after it (measurements in, quality and rate into the frame's
@@ -56,8 +57,10 @@ class DisplayQuality {
   std::vector<double> mStartsMs;      // each frame's start on mClock
   double mPipeMs = 0.0;               // the last recorded frame's pipe time (see the header)
   std::optional<double> mOverheadMs;  // smoothed
+  double mCorrectionMs = 0.0;         // the rate's integral term (display_quality.cpp)
   double mBudgetMs = 0.0;
-  bool mMoving = false;
+  bool mMoving = false, mRefining = false;  // of the frame last assigned / recorded
+  bool mRegulating = false;                 // the last recorded frame had a pipe below the top
 };
 
 }  // namespace sw::display

@@ -31,13 +31,16 @@ void ViewRate::restart() {
 }
 
 double ViewRate::movingQuality(double nowS) {
-  if (mLastFrameS) {
-    const double overhead = std::max(0.0, 1000.0 * (nowS - *mLastFrameS) - mLastRenderMs);
+  const double target = mChoices.targetMs();
+  // A moving frame is drawn only after the pointer moved: a gap of more than twice the target
+  // period is the pointer resting, not what the loop costs, and is not counted.
+  const double periodMs = mLastFrameS ? 1000.0 * (nowS - *mLastFrameS) : 0.0;
+  if (mLastFrameS && periodMs <= 2.0 * target) {
+    const double overhead = std::max(0.0, periodMs - mLastRenderMs);
     mOverheadMs =
         mOverheadMs ? *mOverheadMs + kOverheadSmoothing * (overhead - *mOverheadMs) : overhead;
   }
   mLastFrameS = nowS;
-  const double target = mChoices.targetMs();
   const double budget = std::max(kMinBudgetShare * target, target - mOverheadMs.value_or(0.0));
   return mController.next(budget, true);
 }
