@@ -57,7 +57,8 @@ ViewApp::ViewApp(const ViewOptions& options)
       mRenderer(loadRenderer(options.volume, options.start, mHistogram)),
       mRanks(startRanks(options)),
       mWindow(openWindow(mSession, mStereo)),
-      mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())) {}
+      mGui(std::make_unique<GuiContext>(mWindow->glfwHandle())),
+      mRate(options.adaptive, options.start.render.quality) {}
 
 double ViewApp::nowS() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - mStart).count();
@@ -84,12 +85,17 @@ void ViewApp::renderIfDue() {
   if (width <= 0 || height <= 0) return;  // minimised
   if (width != mRenderedWidth || height != mRenderedHeight) mPolicy.changed();
   const double now = nowS();
-  const std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
+  std::optional<double> quality = mPolicy.frameQuality(now, mSession.render.quality);
   if (!quality) return;
+  const bool rateFrame = mRate.on() && mPolicy.moving(now);
+  if (rateFrame) quality = mRate.movingQuality(now);
+  if (!rateFrame) mRate.stopped();
   try {
     const std::vector<CameraSpec> cameras = eyeCameras(width, height);
-    mStats.rendered(now, mRanks ? mRanks->render(cameras, mSession, *quality, width, height)
-                                : mRenderer->render(cameras, mSession, *quality, width, height));
+    const FrameCost cost = mRanks ? mRanks->render(cameras, mSession, *quality, width, height)
+                                  : mRenderer->render(cameras, mSession, *quality, width, height);
+    mStats.rendered(now, cost);
+    if (rateFrame) mRate.rendered(*quality, cost.totalMs());
     mRenderError.clear();
   } catch (const Error& e) {
     if (mOptions.frames > 0) throw;  // a scripted run must not write a stale screenshot
@@ -175,6 +181,7 @@ void ViewApp::drawPanels() {
       showStereo(eyeWidth, eyeHeight);
     drawRankNotes();
   }
+  if (ImGui::CollapsingHeader("Frame rate") && mRate.drawControls()) mPolicy.changed();
   if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
   ImGui::End();
   mStats.draw(nowS(), mRenderedWidth, mRenderedHeight, mPolicy.moving(nowS()));
