@@ -96,7 +96,7 @@ VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
   const std::string where = "uploading " + spec;
   if (!mSocket.valid()) fail(where, "not connected");
   const volume::VolumeDescription d = volume::describeVolume(spec, options);
-  VolumeBegin begin{d.synthetic, d.spec, d.type, d.dims, d.spacing, d.info, d.byteSize()};
+  VolumeBegin begin{d.synthetic, d.spec, d.type, d.dims, d.spacing, d.info, d.byteSize(), d.order};
   std::string error;
   const auto send = [&](MessageType type, const std::vector<uint8_t>& payload) {
     const IoStatus s = sendMessage(mSocket, type, payload, mOptions.sendTimeoutMs, &error);

@@ -180,6 +180,25 @@ class GroupSession {
   std::string mSendError;
 };
 
+// The received volume, and with --orientation header its reordered copy (world_axes.h).
+void checkUploadBudget(const VolumeBegin& begin, uint64_t budgetBytes) {
+  const std::string where = "volume " + begin.spec;
+  const uint64_t bytes = volume::checkMemoryBudget(begin.dims, begin.type, budgetBytes, where);
+  if (begin.order.identity()) return;
+  volume::checkMemoryTotal({{"the volume as its file stores it", bytes},
+                            {"its copy on the header's axes (--orientation header)", bytes}},
+                           budgetBytes, where, "or use --orientation voxel, which needs no copy");
+}
+
+// A file volume's samples are all in: finished, then with --orientation header put on the
+// header's axes (the one copy checkUploadBudget counted), before anything classifies it.
+void finishReceived(std::unique_ptr<volume::Volume>& received, const VolumeBegin& upload,
+                    uint64_t overflowed) {
+  volume::finishVolume(*received, volume::SampleReport{overflowed});
+  if (!upload.order.identity())
+    received = std::make_unique<volume::Volume>(volume::reorderAxes(*received, upload.order));
+}
+
 void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
   const std::vector<uint8_t> bytes(payload, payload + size);
   switch (command) {
@@ -197,8 +216,7 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
           fail("volume begin", "'" + begin.spec + "' is not a synthetic:NAME volume");
         mVolume = std::make_unique<volume::Volume>(volume::loadVolume(begin.spec, load));
       } else {
-        volume::checkMemoryBudget(begin.dims, begin.type, load.memoryBudgetBytes,
-                                  "volume " + begin.spec);
+        checkUploadBudget(begin, load.memoryBudgetBytes);
         // Not zero-filled: the chunks must cover every byte (consecutive offsets, and volume
         // end checks the count) before a renderer is made, so nothing reads an unwritten one;
         // an upload that stops short costs only what it sent.
@@ -236,7 +254,7 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
           (end.byteSize != mUpload->byteSize || mReceived != mUpload->byteSize))
         fail("volume end", "received " + std::to_string(mReceived) + " of " +
                                std::to_string(mUpload->byteSize) + " bytes");
-      if (!mUpload->synthetic) volume::finishVolume(*mVolume, volume::SampleReport{end.overflowed});
+      if (!mUpload->synthetic) finishReceived(mVolume, *mUpload, end.overflowed);
       mProgress.reset();
       mUpload.reset();
       mRenderer = std::make_unique<swc::ShearWarpRenderer>(*mVolume, mTf);

@@ -16,7 +16,8 @@ namespace sw::net {
 
 constexpr uint32_t kMagic = 0x504e5753;  // "SWNP" as little-endian bytes
 // 2: frame replies carry the pixel layout and tint (luminance-alpha images).
-constexpr uint16_t kProtocolVersion = 2;
+// 3: volume begin carries the axis order of --orientation header.
+constexpr uint16_t kProtocolVersion = 3;
 constexpr size_t kHeaderBytes = 12;
 
 enum class MessageType : uint16_t {

@@ -221,6 +221,10 @@ std::vector<uint8_t> encodeVolumeBegin(const VolumeBegin& m) {
   for (const std::string* s : {&m.info.source, &m.info.format, &m.info.orientation, &m.info.note})
     w.string(s->substr(0, kMaxTextBytes));
   w.u64(m.byteSize);
+  for (int n = 0; n < 3; ++n) {
+    w.u8(static_cast<uint8_t>(m.order.fileAxis[n]));
+    w.boolean(m.order.flip[n]);
+  }
   return w.take();
 }
 
@@ -244,6 +248,16 @@ VolumeBegin decodeVolumeBegin(const std::vector<uint8_t>& payload) {
   m.info.orientation = r.string("orientation", kMaxTextBytes);
   m.info.note = r.string("note", kMaxTextBytes);
   m.byteSize = r.u64("byte size");
+  bool seen[3] = {false, false, false};
+  for (int n = 0; n < 3; ++n) {
+    const int axis = r.u8("axis order");
+    if (axis > 2) fail("volume begin", "axis order: " + std::to_string(axis) + " is not 0..2");
+    if (seen[axis])
+      fail("volume begin", "axis order names file axis " + std::to_string(axis) + " twice");
+    seen[axis] = true;
+    m.order.fileAxis[n] = axis;
+    m.order.flip[n] = r.boolean("axis flip");
+  }
   r.finish();
   uint64_t bytes = 0;
   const bool overflow =

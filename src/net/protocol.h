@@ -28,6 +28,7 @@
 #include "net/codec.h"
 #include "net/wire.h"
 #include "volume/volume.h"
+#include "volume/world_axes.h"
 
 namespace sw::net {
 
@@ -63,6 +64,9 @@ struct VolumeBegin {
   glm::dvec3 spacing{1.0};
   volume::VolumeInfo info;
   uint64_t byteSize = 0;  // of the samples that follow
+  // --orientation header (volume/world_axes.h): the receivers reorder the file's samples,
+  // which arrive in file order, once they are all in; the identity for voxel orientation.
+  volume::AxisOrder order;
 };
 
 struct VolumeReady {

@@ -122,7 +122,7 @@ AnglesDeg readAngles(const ConfigTable& table) {
 VolumePlacement readVolume(const ConfigTable& root) {
   root.require("volume");
   const ConfigTable table = root.subtable("volume");
-  table.allowOnly({"centre", "size", "orientation", "heading", "pitch", "roll"});
+  table.allowOnly({"centre", "size", "orientation", "heading", "pitch", "roll", "axes"});
   VolumePlacement volume;
   volume.centreRoom = table.position("centre");
   volume.size = table.length("size", kMinVolumeSize, kMaxVolumeSize, "a volume size");
@@ -138,6 +138,16 @@ VolumePlacement readVolume(const ConfigTable& root) {
     volume.roomFromWorldRotation = rotationFromHeadingPitchRoll(a.heading, a.pitch, a.roll);
   }
   return volume;
+}
+
+// [volume] axes: "voxel" (the default) or "header" (docs/orientation.md).
+bool readVolumeAxesFromHeader(const ConfigTable& root) {
+  const ConfigTable table = root.subtable("volume");
+  if (!table.has("axes")) return false;
+  const std::string axes = table.string("axes");
+  if (axes == "voxel") return false;
+  if (axes == "header") return true;
+  table.failKey("axes", "expected \"voxel\" or \"header\", got \"" + axes + "\"");
 }
 
 // The first corner key and the first centre key a [[screen]] table has (nullptr: none);
@@ -631,6 +641,7 @@ DisplayConfig parseDisplayConfig(std::string_view text, const std::string& sourc
   root.allowOnly({"units", "observer", "volume", "screen", "window", "pipe", "path", "tracker"});
   config.observer = readObserver(root);
   config.volume = readVolume(root);
+  config.volumeAxesFromHeader = readVolumeAxesFromHeader(root);
 
   root.require("screen");
   std::vector<ConfigTable> screenTables = root.tableArray("screen", "[[screen]]");

@@ -54,6 +54,9 @@ struct DisplayConfig {
   double metresPerUnit = 1.0;  // what `units` said; already applied to every length here
   Observer observer;           // at the head pose of frame 0 before any path moves it
   VolumePlacement volume;
+  // [volume] axes = "header": the volume is loaded with --orientation header, its anatomy on
+  // the world axes that `volume` places (docs/orientation.md); false: its voxel axes.
+  bool volumeAxesFromHeader = false;
   std::vector<Screen> screens;  // in file order, a wall's tiles in row-major order
   std::vector<Pipe> pipes;      // in file order
   std::vector<Window> windows;  // in file order; empty when every pipe is offscreen

@@ -50,6 +50,12 @@ VolumeDescription describeDicom(const std::string& path, const LoadOptions& opti
   d.info.source = path;
   d.info.format = "dicom";
   d.info.orientation = orientationText(s);
+  // Image Orientation / Position (Patient) are LPS: columns x, y (the row and column
+  // directions) and the stacking normal, each times its spacing.
+  d.info.rasFromVoxel =
+      rasFromLps(glm::dmat3(s.rowDirection * s.spacing.x, s.columnDirection * s.spacing.y,
+                            s.normal * s.spacing.z),
+                 s.slices.front().position);
   d.info.note = seriesNote(s);
   d.info.window = s.window;
   d.source.path = s.slices.front().path;

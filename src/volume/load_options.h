@@ -23,12 +23,17 @@ struct RawOptions {
   uint64_t headerBytes = 0;  // bytes to skip before the samples
 };
 
+// How the volume's axes are placed (docs/orientation.md): `voxel`, the contract's voxel axes
+// on world axes, or `header`, reordered so that the header's anatomy is on world axes.
+enum class Orientation { kVoxel, kHeader };
+
 struct LoadOptions {
   uint64_t memoryBudgetBytes = defaultMemoryBudget();
   RawOptions raw;
   bool progress = true;  // on a terminal only, see core/progress.h
   // Of a 4-D file (a time series), the volume to read: 0 to timepoints - 1 (--timepoint).
   int64_t timepoint = 0;
+  Orientation orientation = Orientation::kVoxel;  // --orientation
 };
 
 }  // namespace sw::volume

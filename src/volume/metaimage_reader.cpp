@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <initializer_list>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -189,6 +191,49 @@ std::string orientationText(const MetaHeader& header) {
   return text.empty() ? text : text + " (reported, not applied)";
 }
 
+// `count` numbers from the first of `keys` the header has (synonyms), or none.
+std::optional<std::vector<double>> readNumbers(const MetaHeader& header,
+                                               std::initializer_list<const char*> keys,
+                                               size_t count) {
+  for (const char* key : keys) {
+    const Field* field = header.find(key);
+    if (!field) continue;
+    const auto parts = words(field->value);
+    if (parts.size() != count)
+      fail(header.at(*field, key),
+           "expected " + std::to_string(count) + " numbers, got '" + field->value + "'");
+    std::vector<double> numbers;
+    for (const auto part : parts) numbers.push_back(parseDouble(part, header.at(*field, key)));
+    return numbers;
+  }
+  return std::nullopt;
+}
+
+// ITK's convention (docs/orientation.md): TransformMatrix lists the direction of each axis in
+// turn (axis 0's NDims cosines first), Offset is voxel 0's centre, both in LPS mm; ITK writes
+// AnatomicalOrientation from the same matrix, so it is reported, not used. Neither field:
+// no orientation.
+std::optional<RasFromVoxel> metaRasFromVoxel(const MetaHeader& header, const glm::dvec3& spacing) {
+  const size_t n = static_cast<size_t>(
+      parseInt(header.required("NDims").value, header.at(header.required("NDims"), "NDims")));
+  const auto matrix = readNumbers(header, {"TransformMatrix", "Rotation", "Orientation"}, n * n);
+  const auto offset = readNumbers(header, {"Offset", "Position", "Origin"}, n);
+  if (!matrix && !offset) return std::nullopt;
+  glm::dmat3 axesLps(1.0);
+  glm::dvec3 originLps(0.0);
+  const int spatial = static_cast<int>(std::min<size_t>(n, 3));
+  for (int axis = 0; axis < spatial; ++axis) {
+    if (matrix) {
+      axesLps[axis] = glm::dvec3(0.0);
+      for (int c = 0; c < spatial; ++c)
+        axesLps[axis][c] = (*matrix)[static_cast<size_t>(axis) * n + static_cast<size_t>(c)];
+    }
+    if (offset) originLps[axis] = (*offset)[static_cast<size_t>(axis)];
+  }
+  for (int axis = 0; axis < 3; ++axis) axesLps[axis] *= spacing[axis];
+  return rasFromLps(axesLps, originLps);
+}
+
 // The checks on fields that must have one value here.
 void checkSupported(const MetaHeader& header) {
   if (const Field* field = header.find("ObjectType"); field && lowercase(field->value) != "image")
@@ -280,6 +325,7 @@ VolumeDescription describeMetaImage(const std::string& path, const LoadOptions& 
   VolumeDescription description =
       describeSamples(path, "metaimage", source, layout, options, orientationText(header), note);
   description.timepoints = timepoints;
+  description.info.rasFromVoxel = metaRasFromVoxel(header, layout.spacing);
   return description;
 }
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -211,6 +212,33 @@ std::string orientationText(const NiftiHeader& h) {
   return text + " (reported, not applied)";
 }
 
+// The voxel-to-RAS map nifti1.h defines: the sform when sform_code > 0, else the qform when
+// qform_code > 0 (pixdim as loaded, qfac the sign of pixdim[0]), else none. Scaled to mm
+// where xyzt_units says metres or micrometres.
+std::optional<RasFromVoxel> niftiRasFromVoxel(const NiftiHeader& h, const glm::dvec3& spacing) {
+  RasFromVoxel map;
+  if (h.sformCode > 0) {
+    for (int row = 0; row < 3; ++row) {
+      for (int axis = 0; axis < 3; ++axis) map.axes[axis][row] = h.srow[4 * row + axis];
+      map.originRas[row] = h.srow[4 * row + 3];
+    }
+  } else if (h.qformCode > 0) {
+    map = niftiQuaternionForm(glm::dvec3(h.quatern[0], h.quatern[1], h.quatern[2]),
+                              glm::dvec3(h.quatern[3], h.quatern[4], h.quatern[5]), spacing,
+                              h.pixdim[0] < 0.0 ? -1.0 : 1.0);
+  } else {
+    return std::nullopt;
+  }
+  const int unit = h.xyztUnits & 7;
+  const double mm = unit == 1 ? 1000.0 : (unit == 3 ? 0.001 : 1.0);
+  map.axes *= mm;
+  map.originRas *= mm;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int row = 0; row < 3; ++row)
+      if (!std::isfinite(map.axes[axis][row])) return std::nullopt;
+  return map;
+}
+
 // sizeof_hdr decides the version (348 or 540) and the byte order it is stored in.
 int headerVersion(const std::vector<unsigned char>& bytes, const std::string& path,
                   ByteOrder& order) {
@@ -380,6 +408,7 @@ VolumeDescription describeNifti(const std::string& path, const LoadOptions& opti
   VolumeDescription description =
       describeSamples(path, "nifti", source, layout, options, orientationText(h), note);
   description.timepoints = timepoints;
+  description.info.rasFromVoxel = niftiRasFromVoxel(h, spacing);
   return description;
 }
 

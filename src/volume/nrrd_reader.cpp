@@ -349,6 +349,66 @@ void readGeometry(const RawHeader& header, const std::string& path,
   layout.spacing = glm::dvec3(spacing[0], spacing[1], spacing[2]);
 }
 
+// "(x,y,z)" or "none" for each header axis, in order (the syntax parseSpaceDirections has
+// already checked); a vector of another length is refused for an anatomical space.
+std::vector<std::optional<glm::dvec3>> directionVectors(const Field& field,
+                                                        const std::string& where) {
+  std::vector<std::optional<glm::dvec3>> vectors;
+  std::string_view text = field.value;
+  while (true) {
+    const size_t open = text.find_first_of("(nN");
+    if (open == std::string_view::npos) break;
+    if (text[open] != '(') {
+      vectors.emplace_back();
+      text.remove_prefix(open + 4);
+      continue;
+    }
+    const size_t close = text.find(')', open);
+    const auto parts = split(text.substr(open + 1, close - open - 1), ',');
+    if (parts.size() != 3)
+      fail(where,
+           "expected 3 components per vector in an anatomical space, got '" + field.value + "'");
+    vectors.emplace_back(glm::dvec3(parseDouble(parts[0], where), parseDouble(parts[1], where),
+                                    parseDouble(parts[2], where)));
+    text.remove_prefix(close + 1);
+  }
+  return vectors;
+}
+
+// The kept axes' "space directions" and the "space origin" as a RAS map, for a "space" that
+// names an anatomical frame (RAS, LAS or LPS, converted by sign); none for any other space
+// (scanner-xyz, 3D-right-handed, the time-varying ones) or without space directions.
+std::optional<RasFromVoxel> nrrdRasFromVoxel(const RawHeader& header, const std::string& path,
+                                             const std::vector<int>& kept) {
+  const Field* space = optionalField(header, "space");
+  const Field* directions = optionalField(header, "space directions");
+  if (!space || !directions) return std::nullopt;
+  const std::string name = lowercase(space->value);
+  glm::dvec3 sign(1.0);
+  if (name == "left-anterior-superior" || name == "las") {
+    sign = glm::dvec3(-1.0, 1.0, 1.0);
+  } else if (name == "left-posterior-superior" || name == "lps") {
+    sign = glm::dvec3(-1.0, -1.0, 1.0);
+  } else if (name != "right-anterior-superior" && name != "ras") {
+    return std::nullopt;
+  }
+  const auto vectors = directionVectors(*directions, at(path, *directions, "space directions"));
+  RasFromVoxel map;
+  for (size_t i = 0; i < kept.size() && i < 3; ++i) {
+    const auto& vector = vectors[static_cast<size_t>(kept[i])];
+    if (!vector) return std::nullopt;  // a spatial axis without a direction
+    map.axes[static_cast<int>(i)] = sign * *vector;
+  }
+  if (const Field* origin = optionalField(header, "space origin")) {
+    const std::string where = at(path, *origin, "space origin");
+    const auto originVector = directionVectors(*origin, where);
+    if (originVector.size() != 1 || !originVector[0])
+      fail(where, "expected one vector (x,y,z), got '" + origin->value + "'");
+    map.originRas = sign * *originVector[0];
+  }
+  return map;
+}
+
 // Where the samples are: the attached data after the header's blank line, or a detached
 // "data file" (relative to the header's folder); the LIST and format-string forms are refused.
 // Returns the data file's path and sets `start` to the byte the data starts at.
@@ -478,6 +538,7 @@ VolumeDescription describeNrrd(const std::string& path, const LoadOptions& optio
   VolumeDescription description =
       describeSamples(path, "nrrd", source, layout, options, orientation, note);
   description.timepoints = timepoints;
+  description.info.rasFromVoxel = nrrdRasFromVoxel(header, path, kept);
   return description;
 }
 

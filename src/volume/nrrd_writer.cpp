@@ -1,7 +1,9 @@
 // NRRD writer (NRRD0004, teem.sourceforge.net/nrrd/format.html): a 3-D scalar volume with
-// "spacings", raw or gzip (zlib's gzip wrapper, readable by gunzip and teem), either byte
-// order, attached (.nrrd) or detached (.nhdr plus "<stem>.raw[.gz]" beside it). Spacings
-// are written in the shortest form that reads back to the same double.
+// "spacings", or, when the volume has a voxel-to-RAS map (VolumeInfo::rasFromVoxel), with
+// "space: right-anterior-superior", "space directions" (whose lengths are the spacing) and
+// "space origin" (docs/orientation.md), raw or gzip (zlib's gzip wrapper, readable by gunzip and
+// teem), either byte order, attached (.nrrd) or detached (.nhdr plus "<stem>.raw[.gz]" beside it).
+// Spacings are written in the shortest form that reads back to the same double.
 
 #include <zlib.h>
 
@@ -110,6 +112,16 @@ void writeSamples(std::FILE* file, const Volume& volume, const NrrdWriteOptions&
   if (deflater) deflater->finish();
 }
 
+std::string vectorText(const glm::dvec3& v) {
+  return "(" + shortestText(v.x) + "," + shortestText(v.y) + "," + shortestText(v.z) + ")";
+}
+
+std::string spaceFields(const RasFromVoxel& map) {
+  return "space: right-anterior-superior\nspace directions: " + vectorText(map.axes[0]) + " " +
+         vectorText(map.axes[1]) + " " + vectorText(map.axes[2]) +
+         "\nkinds: domain domain domain\nspace origin: " + vectorText(map.originRas) + "\n";
+}
+
 }  // namespace
 
 void writeNrrd(const Volume& volume, const std::string& path, const NrrdWriteOptions& options) {
@@ -123,8 +135,12 @@ void writeNrrd(const Volume& volume, const std::string& path, const NrrdWriteOpt
   header += "dimension: 3\n";
   header += "sizes: " + std::to_string(dims.x) + " " + std::to_string(dims.y) + " " +
             std::to_string(dims.z) + "\n";
-  header += "spacings: " + shortestText(spacing.x) + " " + shortestText(spacing.y) + " " +
-            shortestText(spacing.z) + "\n";
+  if (volume.info.rasFromVoxel) {
+    header += spaceFields(*volume.info.rasFromVoxel);
+  } else {
+    header += "spacings: " + shortestText(spacing.x) + " " + shortestText(spacing.y) + " " +
+              shortestText(spacing.z) + "\n";
+  }
   if (bytesPerSample(volume.type()) > 1)
     header += std::string("endian: ") + byteOrderName(options.byteOrder) + "\n";
   header += options.encoding == NrrdEncoding::kGzip ? "encoding: gzip\n" : "encoding: raw\n";

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/check.h"
+#include "volume/ras_from_voxel.h"
 
 namespace sw::volume {
 
@@ -40,12 +41,17 @@ struct VolumeWindow {
   double width = 0.0;
 };
 
-// Extra facts from a file header that the contract says to report, not apply.
+// Extra facts from a file header that the contract says to report, not apply (unless
+// --orientation header applies rasFromVoxel, docs/orientation.md).
 struct VolumeInfo {
   std::string source;       // file path or synthetic:NAME:DIMS
   std::string format;       // "nrrd", "nifti", "den", "raw", "synthetic"
   std::string orientation;  // e.g. NIfTI qform/sform or NRRD space directions, as text
-  std::string note;         // anything else worth reporting (units, scl_slope, converted type)
+  // The header's voxel-to-RAS map (NIfTI sform, else qform; NRRD space directions in an
+  // anatomical space; MetaImage TransformMatrix/Offset; DICOM patient orientation/position),
+  // in this volume's voxel indices; none when the header gives no anatomical orientation.
+  std::optional<RasFromVoxel> rasFromVoxel;
+  std::string note;  // anything else worth reporting (units, scl_slope, converted type)
   std::optional<VolumeWindow> window;  // offered as a TF range (docs/dicom.md), never applied
 };
 

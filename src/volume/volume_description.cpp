@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "volume/dicom_series.h"
 #include "volume/formats.h"
+#include "volume/memory_budget.h"
 #include "volume/synthetic.h"
 
 namespace sw::volume {
@@ -44,10 +45,36 @@ VolumeDescription describeByFormat(const std::string& spec, const LoadOptions& o
        "or folder, or .raw with --raw-dims and --raw-type)");
 }
 
+// --orientation header: the order that puts the header's anatomy on world axes, checked
+// against the budget for the copy reordering makes.
+void orderByHeader(VolumeDescription& description, const LoadOptions& options) {
+  if (!description.info.rasFromVoxel)
+    fail(description.spec,
+         "--orientation header: this " + description.info.format +
+             " volume has no anatomical orientation in its header; use --orientation voxel, "
+             "or give the volume an oriented header (NIfTI "
+             "sform/qform, NRRD space directions in an anatomical space, MetaImage "
+             "TransformMatrix, DICOM)");
+  description.order = axisOrderFromHeader(*description.info.rasFromVoxel, description.spec);
+  std::string& text = description.info.orientation;
+  const std::string reported = " (reported, not applied)";
+  if (text.size() >= reported.size() &&
+      text.compare(text.size() - reported.size(), reported.size(), reported) == 0)
+    text.resize(text.size() - reported.size());
+  text += " (applied: --orientation header)";
+  appendClause(description.info.note, axisOrderClause(description.order));
+  if (description.order.identity()) return;
+  checkMemoryTotal({{"the volume as the file stores it", description.byteSize()},
+                    {"its copy on the header's axes", description.byteSize()}},
+                   options.memoryBudgetBytes, description.spec,
+                   "or use --orientation voxel, which needs no copy");
+}
+
 }  // namespace
 
 VolumeDescription describeVolume(const std::string& spec, const LoadOptions& options) {
   VolumeDescription description = describeByFormat(spec, options);
+  if (options.orientation == Orientation::kHeader) orderByHeader(description, options);
   // Readers of 4-D files check the timepoint against their count; every other volume is one.
   if (description.timepoints == 1 && options.timepoint != 0) {
     SampleSource unused;

@@ -13,6 +13,7 @@
 #include "volume/load_options.h"
 #include "volume/sample_reader.h"
 #include "volume/volume.h"
+#include "volume/world_axes.h"
 
 namespace sw::volume {
 
@@ -34,6 +35,9 @@ struct VolumeDescription {
   // A DICOM series (dicom_series.h): its samples are those of its slices' files, decoded by
   // GDCM, not `source`; null for every other format.
   std::shared_ptr<const DicomSeries> dicom;
+  // How the loaded volume's axes are reordered from the file's (--orientation header); dims,
+  // spacing and info above are the file's, orderedDims(dims, order) those of the volume.
+  AxisOrder order;
 
   // Bytes of the loaded samples: what Volume::byteSize() of the loaded volume is.
   uint64_t byteSize() const { return static_cast<uint64_t>(dims.count()) * bytesPerSample(type); }
@@ -45,7 +49,9 @@ struct VolumeDescription {
 // against options.memoryBudgetBytes, and a plain file's size. (The budget is that of the
 // process that will hold the volume: an uploader passes the receivers' budget.) A gzip
 // stream is not decoded beyond its header, so that one that ends early is found when its
-// samples are read, as when loading.
+// samples are read, as when loading. With options.orientation kHeader it also sets `order`
+// (world_axes.h): a header without an anatomical orientation is an error, and the budget
+// then holds the file's volume and its reordered copy.
 VolumeDescription describeVolume(const std::string& spec, const LoadOptions& options);
 
 // For the readers: the description of a file's samples at `source`, laid out as `layout`,

@@ -15,6 +15,12 @@ Volume loadVolume(const std::string& spec, const LoadOptions& options) {
 
 namespace {
 
+// --orientation header (world_axes.h): the file's volume on the header's axes.
+Volume ordered(Volume volume, const VolumeDescription& description) {
+  if (description.order.identity()) return volume;
+  return reorderAxes(volume, description.order);
+}
+
 // `reader` (a SampleReader or a DicomSliceReader) has checked the budget: the volume is
 // allocated, filled and finished as the description says.
 template <class Reader>
@@ -40,13 +46,13 @@ Volume readVolume(const VolumeDescription& description, const LoadOptions& optio
   const std::string label = "loading " + baseName(description.spec);
   if (description.dicom) {
     DicomSliceReader reader(*description.dicom, options, label);
-    return readAll(reader, description);
+    return ordered(readAll(reader, description), description);
   }
   SW_CHECK(loadedType(description.layout.type) == description.type);
   SW_CHECK(description.layout.dims == description.dims);
   // The reader checks the budget before the volume is allocated.
   SampleReader reader(description.source, description.layout, options, description.spec, label);
-  return readAll(reader, description);
+  return ordered(readAll(reader, description), description);
 }
 
 }  // namespace sw::volume

@@ -19,3 +19,10 @@ add_test(NAME dicom_renders_like_nifti
                  $<TARGET_FILE:sw-render> ${CMAKE_CURRENT_BINARY_DIR}/dicom_render_scratch)
 set_tests_properties(dicom_renders_like_nifti PROPERTIES LABELS formats SKIP_RETURN_CODE 77
                                                          TIMEOUT 120)
+# --orientation header: a marker voxel lands where its header (NRRD RAS/LPS/mirrored/permuted,
+# NIfTI sform/qform) says, projected by hand (docs/orientation.md).
+add_test(NAME orientation_renders_marker
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orientation_renders_marker.py
+                 $<TARGET_FILE:sw-render> ${CMAKE_CURRENT_BINARY_DIR}/orientation_scratch)
+set_tests_properties(orientation_renders_marker PROPERTIES LABELS formats SKIP_RETURN_CODE 77
+                                                           TIMEOUT 120)

@@ -76,6 +76,57 @@ def check(sw_volume, scratch, index, case, encoding, big_endian):
     return None
 
 
+def check_oriented(sw_volume, scratch):
+    """A MetaImage with an LPS TransformMatrix and Offset (ITK's convention): the NRRD that
+    convert writes has `space: right-anterior-superior`, space directions that are the matrix's
+    axes times the spacing with x and y negated, and the offset so negated as its origin
+    (worked out here with numpy); VTK reads its spacing as the lengths of those directions."""
+    array = numpy.arange(5 * 6 * 11, dtype=numpy.uint8).reshape(5, 6, 11)
+    spacing = (0.5, 1.25, 2.0)
+    # Axis 0 runs along LPS y (posterior), axis 1 along LPS -x (right), axis 2 along S.
+    directions = numpy.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    offset = numpy.array([10.0, -20.0, 30.0])
+    source = os.path.join(scratch, "oriented.mha")
+    target = os.path.join(scratch, "oriented.nrrd")
+    with open(source, "wb") as out:
+        out.write((
+            "ObjectType = Image\nNDims = 3\nDimSize = 11 6 5\n"
+            "ElementSpacing = 0.5 1.25 2.0\n"
+            "TransformMatrix = " + " ".join(str(v) for v in directions.reshape(-1)) + "\n"
+            "Offset = " + " ".join(str(v) for v in offset) + "\n"
+            "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n").encode("ascii") +
+            array.tobytes())
+    run = subprocess.run([sw_volume, "convert", source, target], capture_output=True, text=True,
+                         timeout=60)
+    if run.returncode != 0:
+        return f"oriented: sw-volume failed: {run.stderr.strip()}"
+    with open(target, "rb") as f:
+        header = f.read().split(b"\n\n", 1)[0].decode("ascii")
+    fields = dict(line.split(": ", 1) for line in header.splitlines()[1:] if ": " in line)
+    lps_to_ras = numpy.array([-1.0, -1.0, 1.0])
+    expected_axes = [directions[a] * spacing[a] * lps_to_ras for a in range(3)]
+    written = [numpy.array([float(c) for c in v.strip("()").split(",")])
+               for v in fields.get("space directions", "").split()]
+    origin = numpy.array([float(c) for c in fields.get("space origin", "(0,0,0)").strip("()").split(",")])
+    if fields.get("space") != "right-anterior-superior":
+        return f"oriented: space is {fields.get('space')!r}"
+    if len(written) != 3 or any(not numpy.array_equal(w, e) for w, e in zip(written, expected_axes)):
+        return f"oriented: space directions {fields.get('space directions')!r}, expected {expected_axes}"
+    if not numpy.array_equal(origin, offset * lps_to_ras):
+        return f"oriented: space origin {fields.get('space origin')!r}"
+    reader = vtkNrrdReader()
+    reader.SetFileName(target)
+    reader.Update()
+    image = reader.GetOutput()
+    if image.GetDimensions() != (11, 6, 5) or tuple(image.GetSpacing()) != spacing:
+        return (f"oriented: VTK reads dimensions {image.GetDimensions()}, spacing "
+                f"{image.GetSpacing()}, expected (11, 6, 5), {spacing}")
+    samples = vtk_to_numpy(image.GetPointData().GetScalars())
+    if not numpy.array_equal(samples, array.reshape(-1)):
+        return "oriented: samples differ"
+    return None
+
+
 def main():
     sw_volume, scratch = sys.argv[1], sys.argv[2]
     os.makedirs(scratch, exist_ok=True)
@@ -88,6 +139,10 @@ def main():
                 if failure:
                     failures.append(failure)
                 index += 1
+    failure = check_oriented(sw_volume, scratch)
+    if failure:
+        failures.append(failure)
+    index += 1
     for failure in failures:
         print("FAIL:", failure)
     print(f"{index - len(failures)} of {index} conversions read back exactly by vtkNrrdReader")

@@ -81,6 +81,11 @@ void VolumeFlags::addLoading(CLI::App& app) {
   app.add_option("--raw-offset", mRawOffset, "raw header bytes to skip")->capture_default_str();
   app.add_option("--timepoint", mTimepoint, "the volume of a 4-D series to read, from 0")
       ->capture_default_str();
+  mOrientationOption =
+      app.add_option("--orientation", mOrientation,
+                     "voxel (voxel axes on world axes) | header (the header's anatomy: "
+                     "left +x, superior +y, anterior +z; docs/orientation.md)")
+          ->capture_default_str();
 }
 
 void VolumeFlags::addMemoryBudget(CLI::App& app, const std::string& help) {
@@ -106,6 +111,10 @@ VolumeChoices VolumeFlags::resolve() const {
   raw.headerBytes =
       static_cast<uint64_t>(countFlag(mRawOffset, "--raw-offset", "a byte count >= 0"));
   c.load.timepoint = countFlag(mTimepoint, "--timepoint", "a timepoint index >= 0");
+  c.load.orientation = oneOf(mOrientation, "--orientation", {"voxel", "header"}) == 0
+                           ? volume::Orientation::kVoxel
+                           : volume::Orientation::kHeader;
+  c.orientationGiven = mOrientationOption && mOrientationOption->count() > 0;
   return c;
 }
 

@@ -8,6 +8,8 @@
 //   --raw-offset BYTES >= 0                  header bytes to skip
 //   --timepoint T >= 0                       the volume of a 4-D series to read (default 0;
 //                                            past the end: an error naming the count)
+//   --orientation voxel | header             voxel axes on world axes (default), or the
+//                                            header's anatomy (docs/orientation.md)
 // sw-compositor takes --memory-budget alone (the volume arrives over the socket).
 
 #include <CLI/CLI.hpp>
@@ -22,6 +24,7 @@ struct VolumeChoices {
   std::string spec;
   volume::LoadOptions load;
   bool memoryBudgetGiven = false;  // --memory-budget was on the command line
+  bool orientationGiven = false;   // --orientation was (sw-display: it overrides the config)
 };
 
 class VolumeFlags {
@@ -40,8 +43,10 @@ class VolumeFlags {
 
  private:
   std::string mSpec, mMemoryBudget, mRawDims, mRawType,
-      mRawSpacing = "1,1,1", mRawEndian = "little", mRawOffset = "0", mTimepoint = "0";
+      mRawSpacing = "1,1,1", mRawEndian = "little", mRawOffset = "0", mTimepoint = "0",
+      mOrientation = "voxel";
   const CLI::Option* mMemoryBudgetOption = nullptr;
+  const CLI::Option* mOrientationOption = nullptr;
 };
 
 }  // namespace sw::tools

@@ -99,11 +99,12 @@ glm::dvec3 halfDomainOf(const sw::tools::VolumeChoices& choices) {
   if (choices.spec.empty()) return glm::dvec3(0.5);
   const sw::volume::VolumeDescription volume =
       sw::volume::describeVolume(choices.spec, choices.load);
-  const glm::dvec3 extent =
-      glm::dvec3(volume.dims.x, volume.dims.y, volume.dims.z) * volume.spacing;
+  // The volume as the compositors hold it: on the header's axes with --orientation header.
+  const sw::volume::Dims dims = sw::volume::orderedDims(volume.dims, volume.order);
+  const glm::dvec3 spacing = sw::volume::orderedSpacing(volume.spacing, volume.order);
+  const glm::dvec3 extent = glm::dvec3(dims.x, dims.y, dims.z) * spacing;
   const double longest = std::max({extent.x, extent.y, extent.z});
-  return (glm::dvec3(volume.dims.x - 1, volume.dims.y - 1, volume.dims.z - 1) * volume.spacing) /
-         (2.0 * longest);
+  return (glm::dvec3(dims.x - 1, dims.y - 1, dims.z - 1) * spacing) / (2.0 * longest);
 }
 
 // "fullscreen on monitor 'DP-1'", "fullscreen on monitor 0" or "at 10,20 (natural size)".
@@ -816,6 +817,9 @@ int main(int argc, char** argv) {
   try {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
     o.volume = volumeFlags.resolve();
+    // The config names the volume's axes ([volume] axes); --orientation overrides it.
+    if (config.volumeAxesFromHeader && !o.volume.orientationGiven)
+      o.volume.load.orientation = sw::volume::Orientation::kHeader;
     o.render = renderFlags.resolve();
     if (o.check) return runCheck(config, o);
     if (o.volume.spec.empty())

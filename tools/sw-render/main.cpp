@@ -19,6 +19,7 @@
 #include "volume/header_window.h"
 #include "volume/transfer_function.h"
 #include "volume/volume_loader.h"
+#include "volume/world_axes.h"
 
 namespace {
 
@@ -148,6 +149,12 @@ int run(const sw::tools::RenderSettings& settings) {
                                               ? sw::volume::headerWindowRamp(volume)
                                               : settings.render.transferFunction;
   const double loadMs = loadClock.elapsedMs();
+  if (settings.volume.load.orientation == sw::volume::Orientation::kHeader &&
+      volume.info.rasFromVoxel) {
+    const std::string tilt = sw::volume::droppedTiltNote(
+        sw::volume::axisOrderFromHeader(*volume.info.rasFromVoxel, settings.volume.spec));
+    if (!tilt.empty()) std::fprintf(stderr, "sw-render: note: %s\n", tilt.c_str());
+  }
 
   const Rendered rendered = settings.renderer == sw::tools::Renderer::kShearWarp
                                 ? renderShearWarp(settings, volume, tf)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <glm/matrix.hpp>
 
 #include "volume/header_window.h"
 #include "volume/memory_budget.h"
@@ -19,6 +20,24 @@ std::string number(double value) {
 std::string orientationOf(const volume::Volume& v) {
   return v.info.orientation.empty() ? "voxel axes (the header gives no orientation)"
                                     : v.info.orientation;
+}
+
+// The header's voxel-to-RAS map (docs/orientation.md), or why there is none.
+std::string rasText(const volume::Volume& v) {
+  return v.info.rasFromVoxel ? volume::rasFromVoxelText(*v.info.rasFromVoxel)
+                             : "none (the header gives no anatomical orientation; "
+                               "--orientation header refuses this volume)";
+}
+
+nlohmann::json rasJson(const volume::Volume& v) {
+  if (!v.info.rasFromVoxel) return nullptr;
+  const volume::RasFromVoxel& m = *v.info.rasFromVoxel;
+  nlohmann::json axes = nlohmann::json::array();
+  for (int a = 0; a < 3; ++a) axes.push_back({m.axes[a].x, m.axes[a].y, m.axes[a].z});
+  return {{"axes_mm", axes},
+          {"origin_mm", {m.originRas.x, m.originRas.y, m.originRas.z}},
+          {"axis_codes", volume::axisCodes(m)},
+          {"mirrored", glm::determinant(m.axes) < 0.0}};
 }
 
 // One line per bin: its range, its count and a bar scaled to the fullest bin.
@@ -85,6 +104,7 @@ std::string reportText(const VolumeReport& r) {
   text += "timepoints: " + std::to_string(r.timepoints) + " (this is timepoint " +
           std::to_string(r.timepoint) + ")\n";
   text += "orientation: " + orientationOf(v) + "\n";
+  text += "voxel to RAS: " + rasText(v) + "\n";
   if (!v.info.note.empty()) text += "note: " + v.info.note + "\n";
   text += windowText(v);
   text += "range: " + number(s.min) + " to " + number(s.max) + " over " + std::to_string(s.finite) +
@@ -112,6 +132,7 @@ nlohmann::json reportJson(const VolumeReport& r) {
           {"timepoint", r.timepoint},
           {"orientation", v.info.orientation.empty() ? nlohmann::json("voxel axes")
                                                      : nlohmann::json(v.info.orientation)},
+          {"ras_from_voxel", rasJson(v)},
           {"note", v.info.note},
           {"window", windowJson(v)},
           {"range", {s.min, s.max}},

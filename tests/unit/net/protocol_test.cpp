@@ -147,7 +147,19 @@ TEST(Protocol, VolumeBeginChecksSizes) {
   EXPECT_EQ(back.spacing, begin.spacing);
   EXPECT_EQ(back.type, begin.type);
   EXPECT_EQ(back.info.format, "nrrd");
+  EXPECT_TRUE(back.order.identity());
   expectTruncationsRefused(bytes, decodeVolumeBegin);
+  // --orientation header's axis order travels as sent; a repeated axis is refused.
+  VolumeBegin ordered = begin;
+  ordered.order.fileAxis = {2, 0, 1};
+  ordered.order.flip = {false, true, false};
+  const VolumeBegin orderedBack = decodeVolumeBegin(encodeVolumeBegin(ordered));
+  EXPECT_EQ(orderedBack.order.fileAxis, ordered.order.fileAxis);
+  EXPECT_EQ(orderedBack.order.flip, ordered.order.flip);
+  VolumeBegin repeated = begin;
+  repeated.order.fileAxis = {0, 0, 1};
+  EXPECT_NE(messageOf([&] { decodeVolumeBegin(encodeVolumeBegin(repeated)); }).find("twice"),
+            std::string::npos);
   VolumeBegin wrongSize = begin;
   wrongSize.byteSize += 1;
   EXPECT_NE(messageOf([&] { decodeVolumeBegin(encodeVolumeBegin(wrongSize)); }).find("byte size"),

@@ -92,6 +92,17 @@ class DisplayConfigTest : public ::testing::Test {
   test::ScratchDir mDir;
 };
 
+// [volume] axes names the volume's orientation (docs/orientation.md): voxel by default.
+TEST_F(DisplayConfigTest, VolumeAxesAreVoxelOrHeader) {
+  EXPECT_FALSE(parseDisplayConfig(kBase, "base.toml").volumeAxesFromHeader);
+  EXPECT_TRUE(parseDisplayConfig(edit("size = 1.0", "size = 1.0\naxes = \"header\""), "h.toml")
+                  .volumeAxesFromHeader);
+  EXPECT_FALSE(parseDisplayConfig(edit("size = 1.0", "size = 1.0\naxes = \"voxel\""), "v.toml")
+                   .volumeAxesFromHeader);
+  expectError(edit("size = 1.0", "size = 1.0\naxes = \"ras\""), "axes = \"ras\"", "volume.axes",
+              "expected \"voxel\" or \"header\", got \"ras\"");
+}
+
 TEST_F(DisplayConfigTest, BaseLoads) {
   const std::string path = mDir.file("good.toml");
   test::writeText(path, kBase);
