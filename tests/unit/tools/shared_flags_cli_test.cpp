@@ -36,8 +36,8 @@ struct Tool {
 };
 
 const std::set<std::string> kVolumeFlags = {
-    "--volume",     "--memory-budget", "--raw-dims",  "--raw-type", "--raw-spacing",
-    "--raw-endian", "--raw-offset",    "--timepoint", "--tf",       "--tf-file"};
+    "--volume",     "--memory-budget", "--raw-dims", "--raw-type", "--raw-spacing", "--raw-endian",
+    "--raw-offset", "--timepoint",     "--tf",       "--tf-file",  "--orientation"};
 
 std::set<std::string> with(std::set<std::string> flags, std::initializer_list<const char*> more) {
   flags.insert(more.begin(), more.end());
@@ -62,7 +62,7 @@ std::vector<Tool> tools() {
       {"sw-volume",
        "info synthetic:fog:8x8x8",
        {"--memory-budget", "--raw-dims", "--raw-type", "--raw-spacing", "--raw-endian",
-        "--raw-offset", "--timepoint", "--tf", "--tf-file"}},
+        "--raw-offset", "--timepoint", "--tf", "--tf-file", "--orientation"}},
   };
 }
 
@@ -99,6 +99,7 @@ const std::vector<BadValue> kBadValues = {
      "--raw-dims: expected NXxNYxNZ with each size in [1, 2147483648], got '0x1x1'"},
     {"--raw-endian", "--raw-endian middle", "--raw-endian: expected little or big, got 'middle'"},
     {"--timepoint", "--timepoint -1", "--timepoint: expected a timepoint index >= 0, got '-1'"},
+    {"--orientation", "--orientation ras", "--orientation: expected voxel or header, got 'ras'"},
 };
 
 TEST(SharedFlagsCli, EveryToolRefusesABadValueWithTheSameLine) {

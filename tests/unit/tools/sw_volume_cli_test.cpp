@@ -94,9 +94,29 @@ TEST(SwVolumeCli, InfoTextNamesEveryPart) {
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* part :
        {"dimensions: 8x8x8 (512 samples)", "spacing: 1 1 1", "timepoints: 1",
-        "orientation: voxel axes", "range: ", "percentiles: 1% ", "histogram (16 bins",
-        "memory: ", "classified for the TF '0:0:0:0:0,1:1:1:1:1'"})
+        "orientation: voxel axes", "voxel to RAS: none", "range: ", "percentiles: 1% ",
+        "histogram (16 bins", "memory: ", "classified for the TF '0:0:0:0:0,1:1:1:1:1'"})
     EXPECT_THAT(r.output, HasSubstr(part));
+}
+
+// The MNI template ch2 (mricron-data): its sform (code 4, MNI 152) is the identity with origin
+// -90, -125, -71 mm, as the template defines it. Oracle: those numbers; with --orientation
+// header the volume is reordered to world x = left (file x flipped), y = superior (file z),
+// z = anterior (file y), so its dims become 181x181x217 and its map's codes LSA.
+TEST(SwVolumeCli, InfoShowsCh2sVoxelToRasMapAndItsReordering) {
+  const std::string path = SW_CH2_NII;
+  ASSERT_TRUE(std::filesystem::is_regular_file(path)) << "install mricron-data";
+  const nlohmann::json voxel = infoJson("'" + path + "'");
+  EXPECT_EQ(voxel["ras_from_voxel"]["axis_codes"], "RAS");
+  EXPECT_EQ(voxel["ras_from_voxel"]["origin_mm"], nlohmann::json({-90.0, -125.0, -71.0}));
+  EXPECT_EQ(voxel["ras_from_voxel"]["mirrored"], false);
+  const nlohmann::json header = infoJson("'" + path + "' --orientation header");
+  EXPECT_EQ(header["dims"], nlohmann::json({181, 181, 217}));
+  EXPECT_EQ(header["ras_from_voxel"]["axis_codes"], "LSA");
+  // Reordered voxel (0, 0, 0) is file voxel (180, 0, 0): RAS x 180 - 90 = 90.
+  EXPECT_EQ(header["ras_from_voxel"]["origin_mm"], nlohmann::json({90.0, -125.0, -71.0}));
+  EXPECT_THAT(header["orientation"].get<std::string>(), HasSubstr("applied: --orientation header"));
+  EXPECT_EQ(infoJson("synthetic:sphere:8x8x8")["ras_from_voxel"], nullptr);
 }
 
 // A NIfTI-1 series of three 2x2x2 uint8 volumes, sample i of volume t being 10 t + i.
