@@ -66,7 +66,8 @@ const std::vector<std::pair<MessageType, std::vector<uint8_t>>> kUpload = {
                                                    {16, 16, 16},
                                                    glm::dvec3(1.0),
                                                    {},
-                                                   0})},
+                                                   0,
+                                                   {}})},
     {MessageType::kVolumeEnd, encodeVolumeEnd({0, 0})}};
 
 TEST(ServerRobustness, BadMagicVersionTypeAndLength) {
@@ -101,8 +102,8 @@ TEST(ServerRobustness, OutOfOrderMessages) {
 }
 
 TEST(ServerRobustness, BadVolumeUploads) {
-  VolumeBegin begin{false, "test.raw", volume::SampleType::kUint8, {4, 4, 4}, glm::dvec3(1.0),
-                    {},    64};
+  VolumeBegin begin{false, "test.raw", volume::SampleType::kUint8, {4, 4, 4}, glm::dvec3(1.0), {},
+                    64,    {}};
   const std::vector<std::pair<MessageType, std::vector<uint8_t>>> started = {
       {MessageType::kVolumeBegin, encodeVolumeBegin(begin)}};
   std::vector<uint8_t> skip = encodeVolumeChunkHeader(8);  // offset must be 0
@@ -118,7 +119,7 @@ TEST(ServerRobustness, BadVolumeUploads) {
   huge.byteSize = uint64_t{1} << 50;
   expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(huge)), "memory");
   VolumeBegin notSynthetic{
-      true, "/etc/passwd", volume::SampleType::kUint8, {1, 1, 1}, glm::dvec3(1.0), {}, 0};
+      true, "/etc/passwd", volume::SampleType::kUint8, {1, 1, 1}, glm::dvec3(1.0), {}, 0, {}};
   expectRefused(2, framed(MessageType::kVolumeBegin, encodeVolumeBegin(notSynthetic)),
                 "not a synthetic");
 }
@@ -235,8 +236,8 @@ TEST(ServerRobustness, AnAnnouncedVolumeIsNotZeroFilledBeforeItsBytesArrive) {
           peakBefore = before.ru_maxrss;
           const uint64_t bytes = uint64_t{1024} * 1024 * 512;
           const VolumeBegin begin{
-              false, "big.raw", volume::SampleType::kUint8, {1024, 1024, 512}, glm::dvec3(1.0),
-              {},    bytes};
+              false, "big.raw", volume::SampleType::kUint8, {1024, 1024, 512}, glm::dvec3(1.0), {},
+              bytes, {}};
           sendMessage(session.raw(), MessageType::kVolumeBegin, encodeVolumeBegin(begin), 5000);
           sendMessage(session.raw(), MessageType::kVolumeEnd, encodeVolumeEnd({bytes, 0}), 5000);
           Message reply;
