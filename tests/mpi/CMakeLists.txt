@@ -16,10 +16,13 @@ foreach(source ${sources})
     SW_COMPOSITOR_PATH="$<TARGET_FILE:sw-compositor>"
     SW_BRAINSMALL_DEN="${SW_BRAINSMALL_DEN}")
   add_dependencies(${name} sw-compositor sw-render)
-  # display_private_files_test starts sw-display.
-  if(TARGET sw-display)
-    add_dependencies(${name} sw-display)
-  endif()
+  # display_private_files_test starts sw-display; sw_bench_paper_mpi_test sw-bench, which
+  # starts sw-compositor-bench.
+  foreach(tool sw-display sw-bench sw-compositor-bench)
+    if(TARGET ${tool})
+      add_dependencies(${name} ${tool})
+    endif()
+  endforeach()
   sw_set_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS mpi RUN_SERIAL TRUE TIMEOUT 300
                        DISCOVERY_TIMEOUT 60)

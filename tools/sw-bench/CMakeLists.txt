@@ -33,9 +33,14 @@ configure_file(vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer.py COPYONLY)
 
 add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cpp vtk_peer.cpp
                         trade_command.cpp trade_knobs.cpp trade_peers.cpp trade_report.cpp
-                        trade_run.cpp trade_shear_warp.cpp trade_views.cpp)
+                        trade_run.cpp trade_shear_warp.cpp trade_views.cpp
+                        # sw-bench paper (paper_command.h)
+                        paper_command.cpp paper_context.cpp paper_report.cpp paper_tools.cpp
+                        paper_compositing.cpp paper_codecs.cpp paper_output_size.cpp
+                        paper_stereo.cpp)
 target_compile_definitions(sw-bench
-                           PRIVATE SW_BENCH_VTK_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py")
+                           PRIVATE SW_BENCH_VTK_SCRIPT_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer.py"
+                                   SW_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sw-bench PRIVATE sw_process sw_tool_flags sw_trade_score sw_volpack_peer sw_net sw_compositor sw_reference sw_volume sw_core
                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
 sw_set_warnings(sw-bench)

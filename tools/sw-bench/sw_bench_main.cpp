@@ -40,6 +40,7 @@
 #include "reference/image_metrics.h"
 #include "reference/ray_caster.h"
 #include "sw-bench/bench_summary.h"
+#include "sw-bench/paper_command.h"
 #include "sw-bench/shear_warp_series.h"
 #include "sw-bench/trade_command.h"
 #include "sw-bench/volpack_peer.h"
@@ -453,8 +454,11 @@ int main(int argc, char** argv) {
   app.add_option("--frames-dir", s.framesDir, "write the reference frames' images here");
   swb::TradeCommand trade;
   trade.add(app);
+  swb::PaperCommand paper;
+  paper.add(app);
   if (const auto status = sw::tools::parseOrExit(app, argc, argv, "sw-bench")) return *status;
   if (trade.chosen()) return trade.run();
+  if (paper.chosen()) return paper.run();
   try {
     s.volume = volumeFlags.resolve();
     s.render = renderFlags.resolve();

@@ -335,7 +335,11 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
                   const std::vector<double>& uploadMs, nlohmann::json& results) {
   const swc::PartitionMode mode = sw::tools::parsePartition(name, "--partition");
   for (Group& g : groups) setParameters(g, s, mode);
+  // The loop's wall time gives the frame rate with pipelining (sw-bench paper), where a
+  // frame's own stages overlap the next one's. Meaningful for one group: groups interleave.
+  const sw::Stopwatch rotationClock;
   runRotation(groups, s, serialVolume, name);
+  const double rotationWallMs = rotationClock.elapsedMs();
   std::optional<double> oneRank;
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
@@ -347,6 +351,8 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
     row["ranks"] = g.ranks;
     row["partition"] = name;
     row["upload_ms"] = uploadMs[gi];
+    row["rotation_wall_ms"] = rotationWallMs;
+    row["groups"] = groups.size();
     if (g.ranks == 1) oneRank = median(g.series.compositeMax);
     if (oneRank && median(g.series.compositeMax) > 0.0) {
       row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
