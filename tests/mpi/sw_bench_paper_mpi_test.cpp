@@ -5,11 +5,13 @@
 // double divided by itself); the slowest rank is never below the mean (max >= mean); a frame
 // rate is 1000 over its frame time (the same doubles: relative 1e-12); Fig. 6 ends with the
 // paper's SUN Fire row and Table 1 has the paper's three machines with its numbers. Every
-// row has every column and the paper's cell. The run is bounded by timeout(1).
+// row has every column and the paper's cell; the charts are drawn where matplotlib is
+// installed. Each run is bounded by timeout(1).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +27,10 @@ const std::string kBench = std::string(SW_TOOLS_DIR) + "/sw-bench/sw-bench";
 nlohmann::json figureAt(const std::string& path) {
   const std::vector<uint8_t> bytes = test::readBytes(path);
   return nlohmann::json::parse(std::string(bytes.begin(), bytes.end()));
+}
+
+bool matplotlibInstalled() {
+  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
 }
 
 void expectEveryColumn(const nlohmann::json& figure) {
@@ -81,8 +87,39 @@ TEST(SwBenchPaperMpi, CompositingFiguresKeepTheirIdentities) {
     EXPECT_EQ(row.at("ranks"), std::thread::hardware_concurrency() >= 2 ? 2 : 1);
     EXPECT_NEAR(row.at("fps").get<double>() * row.at("wall_frame_ms").get<double>(), 1000.0, 1e-9);
   }
-  for (const char* stem : {"fig6", "table1", "fig9", "pipelining"})
+  for (const char* stem : {"fig6", "table1", "fig9", "pipelining"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.file("out/" + std::string(stem) + ".md"))) << stem;
+    if (matplotlibInstalled()) {
+      EXPECT_TRUE(std::filesystem::exists(dir.file("out/" + std::string(stem) + ".png"))) << stem;
+    }
+  }
+}
+
+// Fig. 11 at two tiny sizes, one frame: every size has its row, the CPU warp's display-side
+// frame and the reference ray caster's time; the GL warp's columns are numbers where EGL
+// opens, else null with a note that says why (CI has Mesa, so there they are numbers).
+TEST(SwBenchPaperMpi, OutputSizeFigureHasARowPerSize) {
+  if (!std::filesystem::exists(kBench)) GTEST_SKIP() << "sw-bench not built (no VolPack)";
+  test::ScratchDir dir;
+  const auto r = test::runCommand("timeout 240 " + kBench +
+                                  " paper --figure 11 --sizes 32,48 --frames 1 --volume "
+                                  "synthetic:engine:32x32x14 --out " +
+                                  dir.file("out"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json fig11 = figureAt(dir.file("out/fig11.json"));
+  expectEveryColumn(fig11);
+  ASSERT_EQ(fig11.at("rows").size(), 2u);
+  EXPECT_EQ(fig11.at("rows")[0].at("size"), "32x32");
+  EXPECT_EQ(fig11.at("rows")[1].at("size"), "48x48");
+  for (const nlohmann::json& row : fig11.at("rows")) {
+    EXPECT_GT(row.at("sw_cpu_frame_ms").get<double>(), 0.0) << row;
+    EXPECT_GT(row.at("reference_ms").get<double>(), 0.0) << row;
+    if (row.at("sw_gl_frame_ms").is_null()) {
+      EXPECT_THAT(fig11.at("notes").dump(), ::testing::HasSubstr("gl warp")) << row;
+    } else {
+      EXPECT_GT(row.at("sw_gl_frame_ms").get<double>(), 0.0) << row;
+    }
+  }
 }
 
 }  // namespace
