@@ -75,6 +75,7 @@ def plot_balance(axes, rows):
                   label=f"{partition}: total (slowest rank)")
         axes.plot(ranks, [r["mean_ms"] for r in part], ":s", color=colour,
                   label=f"{partition}: mean rank")
+    axes.set_xticks(sorted({r["ranks"] for r in rows}))
     axes.set_xlabel("ranks")
     axes.set_ylabel("compositing ms per frame")
     axes.legend(fontsize=7)
@@ -102,6 +103,7 @@ def plot_sizes(axes, rows, columns):
             xs, ys = zip(*points)
             axes.plot(xs, ys, "-o", label=label)
     axes.set_yscale("log")
+    axes.set_xticks(sizes)
     axes.set_xlabel("output size (pixels per side)")
     axes.set_ylabel("ms per frame (log)")
     axes.legend(fontsize=7)

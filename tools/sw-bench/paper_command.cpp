@@ -117,7 +117,13 @@ int PaperCommand::run() const {
   }
   const Stopwatch wall;
   const std::string scratch = mSettings.outDir + "/paper-tools";
-  std::filesystem::create_directories(scratch);
+  std::error_code madeScratch;
+  std::filesystem::create_directories(scratch, madeScratch);
+  if (madeScratch) {
+    std::fprintf(stderr, "sw-bench paper: %s: %s\n", scratch.c_str(),
+                 madeScratch.message().c_str());
+    return 1;
+  }
   PaperContext context(mSettings, scratch);
   std::string index = "# The paper's experiments\n\n";
   int failed = 0;
