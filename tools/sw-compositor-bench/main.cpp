@@ -335,11 +335,12 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
                   const std::vector<double>& uploadMs, nlohmann::json& results) {
   const swc::PartitionMode mode = sw::tools::parsePartition(name, "--partition");
   for (Group& g : groups) setParameters(g, s, mode);
+  // The loop's wall time: with one group (--listen, sw-bench paper) its throughput, which is
+  // what pipelining changes, where a frame's own stages overlap the next one's (frame_ms is
+  // one frame's latency). With several groups their frames interleave.
   const sw::Stopwatch rotationClock;
   runRotation(groups, s, serialVolume, name);
-  // Every group's frames interleaved: with one group (--listen) its throughput, which is what
-  // pipelining changes (frame_ms is one frame's latency).
-  const double rotationMs = rotationClock.elapsedMs();
+  const double rotationWallMs = rotationClock.elapsedMs();
   std::optional<double> oneRank;
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
@@ -351,8 +352,9 @@ void runPartition(std::vector<Group>& groups, const Settings& s,
     row["ranks"] = g.ranks;
     row["partition"] = name;
     row["upload_ms"] = uploadMs[gi];
-    row["rotation_ms"] = rotationMs;
-    row["rotation_fps"] = 1000.0 * (s.frames + 1) / rotationMs;
+    row["rotation_wall_ms"] = rotationWallMs;
+    row["rotation_fps"] = 1000.0 * (s.frames + 1) / rotationWallMs;
+    row["groups"] = groups.size();
     if (g.ranks == 1) oneRank = median(g.series.compositeMax);
     if (oneRank && median(g.series.compositeMax) > 0.0) {
       row["composite_speedup"] = *oneRank / median(g.series.compositeMax);
