@@ -74,6 +74,9 @@ std::map<std::string, ino_t> rankNamespaces(const SessionChild& group) {
     std::string rank;
     for (std::string v; std::getline(environment, v, '\0');)
       if (v.rfind("OMPI_COMM_WORLD_RANK=", 0) == 0) rank = v.substr(21);
+    // A rank caught just after its exec may not show its environment yet: not counted, so
+    // the caller polls again rather than take it for a third, unnamed rank.
+    if (rank.empty()) continue;
     struct stat st {};
     if (::stat((proc + "/ns/net").c_str(), &st) == 0) found[rank] = st.st_ino;
   }
