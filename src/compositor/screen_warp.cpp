@@ -162,16 +162,11 @@ class LuminanceQuad {
 };
 
 // One anchor block's pixels as warpRun's first loop leaves them: pixel k samples cell
-// (x0 + cellX[k], y0 + cellY[k]) with weights (weightX[k], weightY[k]) if inside[k], and
-// interior[k] says that its four texels all lie in the image (0 <= cell < size - 1 on both
-// axes), so the filter reads them straight from the rows. The first loop decides interior
-// four pixels per register; decided per pixel in the filter, with branches, it took a
-// quarter of the filter's instructions (callgrind).
+// (x0 + cellX[k], y0 + cellY[k]) with weights (weightX[k], weightY[k]) if inside[k].
 struct AnchorCells {
   int x0 = 0, y0 = 0;
   alignas(16) float weightX[kAnchorPixels], weightY[kAnchorPixels];
-  alignas(16) int32_t cellX[kAnchorPixels], cellY[kAnchorPixels], inside[kAnchorPixels],
-      interior[kAnchorPixels];
+  alignas(16) int32_t cellX[kAnchorPixels], cellY[kAnchorPixels], inside[kAnchorPixels];
 };
 
 // The bilinear filter of the n pixels of one anchor block, given their cells (warpRun's first
@@ -180,19 +175,22 @@ template <int kChannels>
 void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n,
                  const glm::vec4& empty, glm::vec4* out) {
   const glm::vec3 tint = image.tint();
+  const unsigned lastCellX = static_cast<unsigned>(image.width() - 1);
+  const unsigned lastCellY = static_cast<unsigned>(image.height() - 1);
   const int x0 = cells.x0, y0 = cells.y0;
   const int32_t *cellX = cells.cellX, *cellY = cells.cellY, *inside = cells.inside;
-  const int32_t* interior = cells.interior;
   const float *weightX = cells.weightX, *weightY = cells.weightY;
-  const float* samples = image.samples().data();
-  const size_t stride = image.rowFloats();
   float edge[4 * kChannels];
   // Texels (cx, cy), (cx + 1, cy) at top[0], top[1] and (cx, cy + 1), (cx + 1, cy + 1)
-  // at bottom[0], bottom[1], for an interior cell.
+  // at bottom[0], bottom[1]: in the image when 0 <= cx < w - 1 and 0 <= cy < h - 1.
+  const auto interior = [&](int k) {
+    return inside[k] && static_cast<unsigned>(x0 + cellX[k]) < lastCellX &&
+           static_cast<unsigned>(y0 + cellY[k]) < lastCellY;
+  };
   const auto texelsAt = [&](int k) {
-    const float* top = samples + static_cast<size_t>(y0 + cellY[k]) * stride +
-                       static_cast<size_t>(x0 + cellX[k]) * kChannels;
-    return std::pair(top, top + stride);
+    const int cx = x0 + cellX[k], cy = y0 + cellY[k];
+    return std::pair(image.rowData(cy) + static_cast<size_t>(cx) * kChannels,
+                     image.rowData(cy + 1) + static_cast<size_t>(cx) * kChannels);
   };
   const auto onePixel = [&](int k) {
     if (!inside[k]) {
@@ -200,7 +198,7 @@ void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n
       return;
     }
     const float *top = edge, *bottom = edge + 2 * kChannels;
-    if (interior[k])
+    if (interior(k))
       std::tie(top, bottom) = texelsAt(k);
     else
       edgeTexels<kChannels>(image, x0 + cellX[k], y0 + cellY[k], edge);
@@ -210,10 +208,8 @@ void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n
   int k = 0;
   if constexpr (kChannels == 2) {
     const LuminanceQuad quad(tint, empty);
-    const __m128i zero = _mm_setzero_si128();
     for (; k + 4 <= n; k += 4) {
-      const __m128i flags = _mm_load_si128(reinterpret_cast<const __m128i*>(interior + k));
-      if (_mm_movemask_epi8(_mm_cmpeq_epi32(flags, zero)) != 0) {  // not all four interior
+      if (!(interior(k) && interior(k + 1) && interior(k + 2) && interior(k + 3))) {
         for (int q = k; q < k + 4; ++q) onePixel(q);
         continue;
       }
@@ -271,7 +267,6 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
   float* weightX = cells.weightX;
   float* weightY = cells.weightY;
   int32_t *cellX = cells.cellX, *cellY = cells.cellY, *inside = cells.inside;
-  int32_t* interior = cells.interior;
   int px = begin;
   while (px < end) {
     const glm::dvec3 h = rowOrigin + step * (px + 0.5);
@@ -295,9 +290,6 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
     // Sampled where -1 < gx < width in absolute cells: exact small integers in float.
     const float loX = static_cast<float>(-1 - x0), hiX = static_cast<float>(image.width() - x0);
     const float loY = static_cast<float>(-1 - y0), hiY = static_cast<float>(image.height() - y0);
-    // |x0|, |y0| < kFar + 1 and the sizes are below 2^31 - kFar: no overflow.
-    const int32_t firstX = -x0, lastX = image.width() - 1 - x0;
-    const int32_t firstY = -y0, lastY = image.height() - 1 - y0;
     for (int k = 0; k < n; ++k) {
       const float kf = static_cast<float>(k);
       const float r = 1.0f / (1.0f + kf * c);
@@ -312,10 +304,7 @@ void warpRun(const PartWarp& part, double y, int begin, int end, glm::vec4* row,
       cellY[k] = fy;
       weightX[k] = gx - static_cast<float>(fx);
       weightY[k] = gy - static_cast<float>(fy);
-      const int32_t in = (gx > loX) & (gx < hiX) & (gy > loY) & (gy < hiY);
-      inside[k] = in;
-      // Cells x0 + fx in [0, width - 1) and y0 + fy in [0, height - 1): fx in [-x0, lastX).
-      interior[k] = in & (fx >= firstX) & (fx < lastX) & (fy >= firstY) & (fy < lastY);
+      inside[k] = (gx > loX) & (gx < hiX) & (gy > loY) & (gy < hiY);
     }
     filterBlock<kChannels>(image, cells, n, empty, row + px);
     px += n;
