@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "display_test_support.h"
+#include "hand_started_groups.h"
 #include "session_child.h"
 #include "test_support.h"
 
@@ -38,38 +39,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kFrames = 400;
 constexpr int kKillAfterFrame = 4;
-
-int framesDone(const std::string& out) {
-  int f = 0;
-  char name[16];
-  for (;; ++f) {
-    std::snprintf(name, sizeof name, "/f%04d", f);
-    if (f >= kFrames || !fs::exists(out + name)) return f;
-  }
-}
-
-// Waits (at most `seconds`) until `done` holds, polling every 5 ms; whether it did.
-template <typename Done>
-bool waitFor(int seconds, Done done) {
-  const auto deadline = Clock::now() + std::chrono::seconds(seconds);
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
-
-// The lines of `text` that start with "  SW_SESSION_TOKEN_FILE=": sw-display's start lines.
-std::vector<std::string> startLines(const std::string& text) {
-  std::vector<std::string> lines;
-  for (size_t at = text.find("  SW_SESSION_TOKEN_FILE="); at != std::string::npos;
-       at = text.find("  SW_SESSION_TOKEN_FILE=", at + 1)) {
-    const size_t end = text.find('\n', at);
-    if (end == std::string::npos) break;  // still being written
-    lines.push_back(text.substr(at, end - at));
-  }
-  return lines;
-}
 
 // A compositor group started with sw-display's line through the shell, as a user would (with
 // sw-compositor on PATH, root allowed, and its own Open MPI session folder so that two mpiruns
@@ -119,11 +88,12 @@ TEST(DisplayHandRejoin, GroupStartedAgainWithThePrintedLineBringsItsPipeBackFres
       << readText(stdoutPath) << readText(stderrPath);
   std::unique_ptr<SessionChild> group0 = startGroup(scratch, lines[0], "group0");
   std::unique_ptr<SessionChild> group1 = startGroup(scratch, lines[1], "group1");
-  ASSERT_TRUE(waitFor(60, [&] { return framesDone(out) > kKillAfterFrame || !run.running(); }));
+  ASSERT_TRUE(
+      waitFor(60, [&] { return framesDone(out, kFrames) > kKillAfterFrame || !run.running(); }));
   ASSERT_TRUE(run.running()) << readText(stdoutPath) << readText(stderrPath);
 
   group1->killSession();
-  const int doneAtKill = framesDone(out);
+  const int doneAtKill = framesDone(out, kFrames);
   const std::string announcement =
       "sw-display: compositor group 1 is gone; waiting for it to be started again with:\n" +
       lines[1] + "\n";
@@ -138,7 +108,7 @@ TEST(DisplayHandRejoin, GroupStartedAgainWithThePrintedLineBringsItsPipeBackFres
   struct stat token {};
   EXPECT_EQ(::lstat(tokenFileOf(lines[1]).c_str(), &token), 0)
       << "the printed line's token file is gone: " << tokenFileOf(lines[1]);
-  const int doneAtRestart = framesDone(out);
+  const int doneAtRestart = framesDone(out, kFrames);
   group1 = startGroup(scratch, lines[1], "group1-again");
 
   const std::optional<int> status = run.waitUntil(Clock::now() + std::chrono::seconds(240));

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "display_test_support.h"
+#include "hand_started_groups.h"
 #include "netns_lab.h"
 #include "session_child.h"
 #include "test_support.h"
@@ -31,38 +32,11 @@ namespace sw::test::netns {
 namespace {
 
 namespace fs = std::filesystem;
+using display::framesDone;
 using display::readText;
+using display::startLines;
+using display::waitFor;
 using Clock = std::chrono::steady_clock;
-
-int framesDone(const std::string& out, int frames) {
-  char name[16];
-  for (int f = 0;; ++f) {
-    std::snprintf(name, sizeof name, "/f%04d", f);
-    if (f >= frames || !fs::exists(out + name)) return f;
-  }
-}
-
-template <typename Done>
-bool waitFor(int seconds, Done done) {
-  const auto deadline = Clock::now() + std::chrono::seconds(seconds);
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
-
-// sw-display's start lines ("  SW_SESSION_TOKEN_FILE=... mpirun ..."), complete ones only.
-std::vector<std::string> startLines(const std::string& text) {
-  std::vector<std::string> lines;
-  for (size_t at = text.find("  SW_SESSION_TOKEN_FILE="); at != std::string::npos;
-       at = text.find("  SW_SESSION_TOKEN_FILE=", at + 1)) {
-    const size_t end = text.find('\n', at);
-    if (end == std::string::npos) break;
-    lines.push_back(text.substr(at, end - at));
-  }
-  return lines;
-}
 
 // World rank -> network namespace inode of the sw-compositor processes of a session.
 std::map<std::string, ino_t> rankNamespaces(const SessionChild& group) {
