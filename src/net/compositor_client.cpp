@@ -71,11 +71,23 @@ CompositorConnection CompositorConnection::accept(TcpListener& listener, const S
   GateOptions gate;
   gate.helloTimeoutMs = options.helloTimeoutMs;
   HandshakeGate door(listener, token, Role::kCompositor, Role::kDisplay, gate);
-  std::optional<GreetedPeer> peer = door.next(options.handshakeTimeoutMs);
+  const std::string where = "listen " + listener.address() + ":" + std::to_string(listener.port());
+  // The wait in slices when there is a giveUp to ask; the gate keeps a handshake in progress
+  // across its calls (handshake_gate.h), so slicing loses no peer.
+  const Stopwatch waited;
+  std::optional<GreetedPeer> peer;
+  for (;;) {
+    const int left = std::max(0, options.handshakeTimeoutMs - static_cast<int>(waited.elapsedMs()));
+    const int slice = options.giveUp ? std::min(left, ConnectionOptions::kGiveUpPollMs) : left;
+    peer = door.next(slice);
+    if (peer || slice >= left) break;
+    if (const std::string why = options.giveUp(); !why.empty())
+      fail(where, "stopped waiting for the compositor group: " + why);
+  }
   if (!peer)
-    fail("listen " + listener.address() + ":" + std::to_string(listener.port()),
-         "no compositor group connected within " + std::to_string(options.handshakeTimeoutMs) +
-             " ms (is `mpirun ... sw-compositor --connect` running with this run's token?)");
+    fail(where, "no compositor group connected within " +
+                    std::to_string(options.handshakeTimeoutMs) +
+                    " ms (is `mpirun ... sw-compositor --connect` running with this run's token?)");
   return CompositorConnection(std::move(peer->socket), std::move(peer->hello), options);
 }
 

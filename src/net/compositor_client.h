@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ namespace sw::net {
 
 struct ConnectionOptions {
   int handshakeTimeoutMs = 10000;  // accept: for the group to dial in; connect: the whole handshake
+  // accept: asked every kGiveUpPollMs while no group has dialled in; a non-empty answer ends
+  // the wait at once with that reason (sw-display: the group's mpirun has exited, so waiting
+  // out the timeout would only delay the error).
+  std::function<std::string()> giveUp;
+  static constexpr int kGiveUpPollMs = 250;
   // accept: each connection's own deadline for its hello (handshake_gate.h).
   int helloTimeoutMs = kHelloTimeoutMs;
   int sendTimeoutMs = 30000;

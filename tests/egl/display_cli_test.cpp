@@ -304,19 +304,22 @@ TEST(DisplayCli, PngsAreOpaqueUnlessPngAlpha) {
 
 // A launched group that dies before dialling in is named in the error with its exit status
 // and the end of its log, so a failure on a loaded machine says why (the log file itself
-// sits in the run's folder, which a test removes). Oracle: /bin/false as the compositor
-// exits 1 at once, so mpirun exits non-zero well inside the 5 s connect timeout.
+// sits in the run's folder, which a test removes), and the display says so as soon as the
+// group's mpirun has ended rather than after its connect timeout. Oracle: /bin/false as the
+// compositor exits 1 at once, so mpirun exits non-zero; the connect timeout is 10 minutes
+// and the run is killed after 60 s, so only a display that stopped waiting passes.
 TEST(DisplayCli, AGroupThatDiesBeforeDiallingInIsNamedWithItsLog) {
   const ScratchDir scratch;
   const std::string config = shippedConfig("desktop-mono.toml");
   const ToolRun run = runTool(scratch, "dead", "env SW_COMPOSITOR=/bin/false " + tool("sw-display"),
                               "--config '" + config + "' --volume " + kEngineVolume +
                                   " --launch local --warp cpu --frames 1 --connect-timeout-ms "
-                                  "5000 --out '" +
+                                  "600000 --out '" +
                                   scratch.file("out") + "'",
                               60);
   EXPECT_EQ(run.status, 1) << describe(run);
-  EXPECT_NE(run.err.find("no compositor group connected within 5000 ms"), std::string::npos)
+  EXPECT_NE(run.err.find("stopped waiting for the compositor group: its mpirun exited with status"),
+            std::string::npos)
       << describe(run);
   EXPECT_NE(run.err.find("compositor group 0 (mpirun) exited with status"), std::string::npos)
       << describe(run);

@@ -52,8 +52,8 @@
 #include "stereo/tracker_receiver.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
-#include "sw-display/display_session.h"
 #include "sw-display/display_quality.h"
+#include "sw-display/display_session.h"
 #include "sw-display/display_windows.h"
 #include "sw-display/group_rejoin.h"
 #include "volume/volume_description.h"
@@ -344,6 +344,12 @@ std::vector<std::unique_ptr<swp::DisplayPipe>> connectPipes(const sws::DisplayCo
   for (size_t p = 0; p < config.pipes.size(); ++p) {
     const sws::Pipe& spec = config.pipes[p];
     std::optional<swn::CompositorConnection> link;
+    // A group launched here whose mpirun has ended will never dial in: say so at once.
+    if (!c.jobs.empty())
+      connection.giveUp = [&job = *c.jobs[spec.group]]() -> std::string {
+        const std::optional<int> status = job.wait(0);
+        return status ? "its mpirun exited with status " + std::to_string(*status) : "";
+      };
     try {
       link.emplace(swn::CompositorConnection::accept(*c.listeners[p], c.token, connection));
     } catch (const sw::Error& e) {
