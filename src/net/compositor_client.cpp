@@ -92,11 +92,12 @@ CompositorConnection CompositorConnection::connect(const Endpoint& endpoint,
 }
 
 VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
-                                               const volume::LoadOptions& options) {
+                                               const volume::LoadOptions& options, int slot) {
   const std::string where = "uploading " + spec;
   if (!mSocket.valid()) fail(where, "not connected");
   const volume::VolumeDescription d = volume::describeVolume(spec, options);
-  VolumeBegin begin{d.synthetic, d.spec, d.type, d.dims, d.spacing, d.info, d.byteSize(), d.order};
+  VolumeBegin begin{d.synthetic, d.spec,       d.type,  d.dims, d.spacing,
+                    d.info,      d.byteSize(), d.order, slot};
   std::string error;
   const auto send = [&](MessageType type, const std::vector<uint8_t>& payload) {
     const IoStatus s = sendMessage(mSocket, type, payload, mOptions.sendTimeoutMs, &error);

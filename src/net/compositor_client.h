@@ -78,8 +78,10 @@ class CompositorConnection {
   const Hello& group() const { return mGroup; }
 
   // Streams the volume from disk in chunks (never holding it in memory) or, for
-  // synthetic:NAME, sends only the name. Returns when every rank has it.
-  VolumeReady uploadVolume(const std::string& spec, const volume::LoadOptions& options);
+  // synthetic:NAME, sends only the name. Returns when every rank has it. `slot`: which of the
+  // group's volumes it replaces (VolumeBegin::slot; a 4-D series puts each timepoint in its own).
+  VolumeReady uploadVolume(const std::string& spec, const volume::LoadOptions& options,
+                           int slot = 0);
   void setParameters(const RenderParameters& parameters);
   const RenderParameters& parameters() const { return mParameters; }
 

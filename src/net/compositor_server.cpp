@@ -146,6 +146,9 @@ class GroupSession {
   // State changes every rank applies identically. Throws sw::Error for a command that cannot
   // be carried out.
   void apply(Command command, const uint8_t* payload, size_t size);
+  void beginUpload(VolumeBegin begin);
+  // What the slots other than `except` hold: their volumes and classified copies.
+  std::vector<volume::MemoryItem> otherSlotItems(size_t except) const;
   void frame(const FrameRequest& request, const Stopwatch& arrived);
   // Throws sw::Error (on every rank alike: planning is deterministic, and every rank has
   // classified the same axes) for a view whose intermediate image the display could not
@@ -165,9 +168,16 @@ class GroupSession {
   RenderParameters mParameters;
   std::optional<VolumeBegin> mUpload;
   uint64_t mReceived = 0;
-  std::unique_ptr<volume::Volume> mVolume;
-  std::unique_ptr<swc::ShearWarpRenderer> mRenderer;
-  std::unique_ptr<swc::ParallelCompositor> mParallel;
+  // One per volume slot (protocol.h VolumeBegin::slot): with sw-display --timepoint-step, a
+  // 4-D series' timepoints, each classified once by its own renderer and kept across frames.
+  struct Slot {
+    std::unique_ptr<volume::Volume> volume;
+    std::unique_ptr<swc::ShearWarpRenderer> renderer;
+    std::unique_ptr<swc::ParallelCompositor> parallel;
+  };
+  std::vector<Slot> mSlots;
+  size_t mUploadSlot = 0;  // the slot mUpload fills
+  size_t mFrameSlot = 0;   // the slot of the frame in progress
   std::unique_ptr<ReplySender> mSender;
   size_t mSenderDepth = 0;
   std::unique_ptr<Progress> mProgress;
@@ -181,13 +191,18 @@ class GroupSession {
 };
 
 // The received volume, and with --orientation header its reordered copy (world_axes.h).
-void checkUploadBudget(const VolumeBegin& begin, uint64_t budgetBytes) {
+// With the volumes of the other slots (`others`), which stay.
+void checkUploadBudget(const VolumeBegin& begin, uint64_t budgetBytes,
+                       std::vector<volume::MemoryItem> others) {
   const std::string where = "volume " + begin.spec;
   const uint64_t bytes = volume::checkMemoryBudget(begin.dims, begin.type, budgetBytes, where);
-  if (begin.order.identity()) return;
-  volume::checkMemoryTotal({{"the volume as its file stores it", bytes},
-                            {"its copy on the header's axes (--orientation header)", bytes}},
-                           budgetBytes, where, "or use --orientation voxel, which needs no copy");
+  if (begin.order.identity() && others.empty()) return;
+  others.push_back({"the volume as its file stores it", bytes});
+  if (!begin.order.identity())
+    others.push_back({"its copy on the header's axes (--orientation header)", bytes});
+  volume::checkMemoryTotal(others, budgetBytes, where,
+                           begin.order.identity() ? "load fewer timepoints"
+                                                  : "use --orientation voxel, which needs no copy");
 }
 
 // A file volume's samples are all in: finished, then with --orientation header put on the
@@ -199,38 +214,64 @@ void finishReceived(std::unique_ptr<volume::Volume>& received, const VolumeBegin
     received = std::make_unique<volume::Volume>(volume::reorderAxes(*received, upload.order));
 }
 
+std::vector<volume::MemoryItem> GroupSession::otherSlotItems(size_t except) const {
+  std::vector<volume::MemoryItem> items;
+  for (size_t s = 0; s < mSlots.size(); ++s) {
+    if (s == except || !mSlots[s].volume) continue;
+    const std::string what = "the volume of slot " + std::to_string(s);
+    items.push_back({what, mSlots[s].volume->byteSize()});
+    if (mSlots[s].renderer)
+      items.push_back({what + "'s classified copies", mSlots[s].renderer->classifiedMemoryBytes()});
+  }
+  return items;
+}
+
+void GroupSession::beginUpload(VolumeBegin begin) {
+  mUploadSlot = static_cast<size_t>(begin.slot);
+  if (mSlots.size() <= mUploadSlot) mSlots.resize(mUploadSlot + 1);
+  Slot& slot = mSlots[mUploadSlot];
+  slot.parallel.reset();
+  slot.renderer.reset();
+  slot.volume.reset();
+  mLoadClock.restart();
+  volume::LoadOptions load;
+  load.progress = false;
+  if (mOptions.memoryBudgetBytes > 0) load.memoryBudgetBytes = mOptions.memoryBudgetBytes;
+  if (begin.synthetic) {
+    if (begin.spec.rfind("synthetic:", 0) != 0)
+      fail("volume begin", "'" + begin.spec + "' is not a synthetic:NAME volume");
+    slot.volume = std::make_unique<volume::Volume>(volume::loadVolume(begin.spec, load));
+    // A synthetic volume's size is known once it is made (its loader checked it alone); with
+    // other slots held, the session is refused here if they do not all fit.
+    const std::vector<volume::MemoryItem> others = otherSlotItems(mUploadSlot);
+    if (!others.empty()) {
+      std::vector<volume::MemoryItem> items = others;
+      items.push_back({"the volume", slot.volume->byteSize()});
+      volume::checkMemoryTotal(items, load.memoryBudgetBytes, "volume " + begin.spec,
+                               "load fewer timepoints");
+    }
+  } else {
+    checkUploadBudget(begin, load.memoryBudgetBytes, otherSlotItems(mUploadSlot));
+    // Not zero-filled: the chunks must cover every byte (consecutive offsets, and volume
+    // end checks the count) before a renderer is made, so nothing reads an unwritten one;
+    // an upload that stops short costs only what it sent.
+    slot.volume = std::make_unique<volume::Volume>(begin.type, begin.dims, begin.spacing,
+                                                   volume::Volume::ForOverwrite{});
+    slot.volume->info = begin.info;
+    if (mGroup.rank() == 0)
+      mProgress =
+          std::make_unique<Progress>("receiving " + volume::baseName(begin.spec), begin.byteSize);
+  }
+  mReceived = 0;
+  mUpload = std::move(begin);
+}
+
 void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
   const std::vector<uint8_t> bytes(payload, payload + size);
   switch (command) {
-    case Command::kVolumeBegin: {
-      VolumeBegin begin = decodeVolumeBegin(bytes);
-      mRenderer.reset();
-      mParallel.reset();
-      mVolume.reset();
-      mLoadClock.restart();
-      volume::LoadOptions load;
-      load.progress = false;
-      if (mOptions.memoryBudgetBytes > 0) load.memoryBudgetBytes = mOptions.memoryBudgetBytes;
-      if (begin.synthetic) {
-        if (begin.spec.rfind("synthetic:", 0) != 0)
-          fail("volume begin", "'" + begin.spec + "' is not a synthetic:NAME volume");
-        mVolume = std::make_unique<volume::Volume>(volume::loadVolume(begin.spec, load));
-      } else {
-        checkUploadBudget(begin, load.memoryBudgetBytes);
-        // Not zero-filled: the chunks must cover every byte (consecutive offsets, and volume
-        // end checks the count) before a renderer is made, so nothing reads an unwritten one;
-        // an upload that stops short costs only what it sent.
-        mVolume = std::make_unique<volume::Volume>(begin.type, begin.dims, begin.spacing,
-                                                   volume::Volume::ForOverwrite{});
-        mVolume->info = begin.info;
-        if (mGroup.rank() == 0)
-          mProgress = std::make_unique<Progress>("receiving " + volume::baseName(begin.spec),
-                                                 begin.byteSize);
-      }
-      mReceived = 0;
-      mUpload = std::move(begin);
+    case Command::kVolumeBegin:
+      beginUpload(decodeVolumeBegin(bytes));
       return;
-    }
     case Command::kVolumeChunk: {
       const uint64_t offset = decodeVolumeChunkOffset(bytes);
       const size_t count = size - kChunkHeaderBytes;
@@ -241,8 +282,8 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
       if (count > mUpload->byteSize - mReceived)
         fail("volume chunk",
              "samples beyond the volume's " + std::to_string(mUpload->byteSize) + " bytes");
-      std::memcpy(static_cast<uint8_t*>(mVolume->data()) + offset, payload + kChunkHeaderBytes,
-                  count);
+      std::memcpy(static_cast<uint8_t*>(mSlots[mUploadSlot].volume->data()) + offset,
+                  payload + kChunkHeaderBytes, count);
       mReceived += count;
       if (mProgress) mProgress->update(mReceived);
       return;
@@ -254,19 +295,22 @@ void GroupSession::apply(Command command, const uint8_t* payload, size_t size) {
           (end.byteSize != mUpload->byteSize || mReceived != mUpload->byteSize))
         fail("volume end", "received " + std::to_string(mReceived) + " of " +
                                std::to_string(mUpload->byteSize) + " bytes");
-      if (!mUpload->synthetic) finishReceived(mVolume, *mUpload, end.overflowed);
+      Slot& slot = mSlots[mUploadSlot];
+      if (!mUpload->synthetic) finishReceived(slot.volume, *mUpload, end.overflowed);
       mProgress.reset();
       mUpload.reset();
-      mRenderer = std::make_unique<swc::ShearWarpRenderer>(*mVolume, mTf);
-      mParallel = std::make_unique<swc::ParallelCompositor>(mGroup, *mRenderer);
+      slot.renderer = std::make_unique<swc::ShearWarpRenderer>(*slot.volume, mTf);
+      slot.parallel = std::make_unique<swc::ParallelCompositor>(mGroup, *slot.renderer);
       return;
     }
     case Command::kParameters: {
       RenderParameters p = decodeParameters(bytes);
       if (p.transferFunction != mParameters.transferFunction) {
         mTf = volume::TransferFunction::parse(p.transferFunction, "parameters: transfer function");
-        if (mRenderer) mRenderer->setTransferFunction(mTf);
-        if (mParallel) mParallel->resetCosts();
+        for (Slot& slot : mSlots) {
+          if (slot.renderer) slot.renderer->setTransferFunction(mTf);
+          if (slot.parallel) slot.parallel->resetCosts();
+        }
       }
       mParameters = std::move(p);
       return;
@@ -293,7 +337,8 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
   // layout and tint the ranks' sections were encoded with. The reply states them once for
   // all parts; the parts agree by construction (one renderer, one table), checked here (a
   // tint only matters to luminance-alpha; RGBA sends white).
-  const std::vector<swc::IntermediateImage>& images = mParallel->images();
+  const swc::ParallelCompositor& parallel = *mSlots[mFrameSlot].parallel;
+  const std::vector<swc::IntermediateImage>& images = parallel.images();
   SW_CHECK(!parts.empty());
   SW_CHECK_GE(images.size(), parts.size());
   const bool luminance = images[0].layout() == swc::PixelLayout::kLuminanceAlpha;
@@ -318,7 +363,7 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
         if (run.run.part == static_cast<int>(p)) w.raw(run.bytes.data(), run.bytes.size());
     } else {
       writePartHead(w, part, 1);
-      encodeRegion(mParallel->images()[p], frame.regions[p], mParameters.codec,
+      encodeRegion(parallel.images()[p], frame.regions[p], mParameters.codec,
                    mParameters.pixelFormat, mSegment, mScratch);
       writeSegment(w, mSegment);
     }
@@ -338,20 +383,27 @@ std::vector<uint8_t> GroupSession::replyPayload(const FrameRequest& request,
 
 void GroupSession::checkFrameMemory(const FrameRequest& request,
                                     const swc::ParallelSettings& settings) const {
+  const Slot& slot = mSlots[mFrameSlot];
   const swc::FramePlan plan =
-      swc::planFrame(request.view, mVolume->dims(), mVolume->spacing(), settings.quality);
+      swc::planFrame(request.view, slot.volume->dims(), slot.volume->spacing(), settings.quality);
   const std::string where = "frame " + std::to_string(request.frameId);
   swc::checkIntermediateLimits(plan.plan, settings.quality, where);
   const uint64_t budget =
       mOptions.memoryBudgetBytes > 0 ? mOptions.memoryBudgetBytes : volume::defaultMemoryBudget();
   // No screen image here: the pipe warps.
-  volume::checkMemoryTotal(
-      swc::frameMemoryItems(*mRenderer, plan.plan, mRenderer->intermediateLayout(settings.options),
-                            0, 0),
-      budget, where, "lower the quality (sw-compositor --memory-budget is per rank)");
+  // The other slots' volumes stay while this one renders.
+  std::vector<volume::MemoryItem> items = otherSlotItems(mFrameSlot);
+  for (volume::MemoryItem& item : swc::frameMemoryItems(
+           *slot.renderer, plan.plan, slot.renderer->intermediateLayout(settings.options), 0, 0))
+    items.push_back(std::move(item));
+  volume::checkMemoryTotal(items, budget, where,
+                           "lower the quality (sw-compositor --memory-budget is per rank)");
 }
 
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
+  // The root checked that the slot holds a volume before broadcasting the request.
+  mFrameSlot = static_cast<size_t>(request.slot);
+  SW_CHECK(mFrameSlot < mSlots.size() && mSlots[mFrameSlot].parallel);
   swc::ParallelSettings settings;
   settings.quality = request.quality.value_or(mParameters.quality);
   settings.options.interpolation = mParameters.interpolation;
@@ -374,8 +426,8 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   try {
     checkFrameMemory(request, settings);
     const swc::ParallelFrame& f =
-        mParallel->compositeFrame(request.view, request.screenWindow, settings,
-                                  mParameters.encodeOnRanks ? &encoder : nullptr);
+        mSlots[mFrameSlot].parallel->compositeFrame(request.view, request.screenWindow, settings,
+                                                    mParameters.encodeOnRanks ? &encoder : nullptr);
     if (mGroup.rank() != 0) return;
     payload = replyPayload(request, f, arrived);
   } catch (const Error& e) {
@@ -444,8 +496,12 @@ int GroupSession::runRoot() {
     if (command == Command::kFrame) {
       FrameRequest request;
       try {
-        if (!mParallel) fail("frame request", "no volume has been loaded yet");
         request = decodeFrameRequest(message.payload);
+        const auto slot = static_cast<size_t>(request.slot);
+        if (slot >= mSlots.size() || !mSlots[slot].parallel)
+          fail("frame request", slot == 0 ? std::string("no volume has been loaded yet")
+                                          : "volume slot " + std::to_string(slot) +
+                                                " holds no volume (none was uploaded into it)");
       } catch (const Error& e) {
         return refuse(e.what());
       }
@@ -473,10 +529,11 @@ int GroupSession::runRoot() {
 }
 
 void GroupSession::sendVolumeReady() {
+  const Slot& slot = mSlots[mUploadSlot];
   VolumeReady ready{
-      mVolume->dims(),        mVolume->spacing(),
-      mVolume->type(),        mVolume->byteSize() + mRenderer->classifiedMemoryBytes(),
-      mLoadClock.elapsedMs(), mVolume->info.note};
+      slot.volume->dims(),    slot.volume->spacing(),
+      slot.volume->type(),    slot.volume->byteSize() + slot.renderer->classifiedMemoryBytes(),
+      mLoadClock.elapsedMs(), slot.volume->info.note};
   std::string error;
   const IoStatus s = sendMessage(*mSocket, MessageType::kVolumeReady, encodeVolumeReady(ready),
                                  mOptions.sendTimeoutMs, &error);

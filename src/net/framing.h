@@ -17,7 +17,8 @@ namespace sw::net {
 constexpr uint32_t kMagic = 0x504e5753;  // "SWNP" as little-endian bytes
 // 2: frame replies carry the pixel layout and tint (luminance-alpha images).
 // 3: frame requests may carry their own quality (adaptive quality), and volume begin carries
-//    the axis order of --orientation header.
+//    the axis order of --orientation header; both carry a volume slot (the timepoints of
+//    sw-display --timepoint-step, one volume per slot).
 constexpr uint16_t kProtocolVersion = 3;
 constexpr size_t kHeaderBytes = 12;
 

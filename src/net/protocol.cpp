@@ -225,6 +225,7 @@ std::vector<uint8_t> encodeVolumeBegin(const VolumeBegin& m) {
     w.u8(static_cast<uint8_t>(m.order.fileAxis[n]));
     w.boolean(m.order.flip[n]);
   }
+  w.i64(m.slot);
   return w.take();
 }
 
@@ -258,6 +259,7 @@ VolumeBegin decodeVolumeBegin(const std::vector<uint8_t>& payload) {
     m.order.fileAxis[n] = axis;
     m.order.flip[n] = r.boolean("axis flip");
   }
+  m.slot = static_cast<int32_t>(r.ranged("slot", 0, kMaxVolumeSlots - 1));
   r.finish();
   uint64_t bytes = 0;
   const bool overflow =
@@ -387,6 +389,7 @@ std::vector<uint8_t> encodeFrameRequest(const FrameRequest& m) {
   writeWindow(w, m.screenWindow.value_or(compositor::PixelWindow{}));
   w.boolean(m.quality.has_value());
   w.f64(m.quality.value_or(0.0));
+  w.i64(m.slot);
   return w.take();
 }
 
@@ -412,6 +415,7 @@ FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload) {
   if (!hasQuality && quality != 0.0)
     fail("frame request", "quality " + std::to_string(quality) + " without its flag (expected 0)");
   if (hasQuality) m.quality = quality;
+  m.slot = static_cast<int32_t>(r.ranged("slot", 0, kMaxVolumeSlots - 1));
   r.finish();
   return m;
 }

@@ -43,6 +43,9 @@ constexpr int kMaxGroupSize = 65536;
 constexpr size_t kMaxTextBytes = 4096;  // names, paths, notes, reasons
 constexpr size_t kMaxTransferFunctionBytes = 1 << 20;
 constexpr uint32_t kMaxChunkBytes = 16u << 20;
+// Volumes a group holds at once, one per slot (the timepoints of a 4-D series that
+// sw-display --timepoint-step steps through); each is counted against the memory budget.
+constexpr int kMaxVolumeSlots = 256;
 
 enum class Role : uint8_t { kCompositor = 1, kDisplay = 2 };
 
@@ -68,6 +71,9 @@ struct VolumeBegin {
   // --orientation header (volume/world_axes.h): the receivers reorder the file's samples,
   // which arrive in file order, once they are all in; the identity for voxel orientation.
   volume::AxisOrder order;
+  // Which of the group's volumes this upload replaces (0 .. kMaxVolumeSlots - 1); the others
+  // stay, and a frame request names the one it shows.
+  int32_t slot = 0;
 };
 
 struct VolumeReady {
@@ -102,6 +108,9 @@ struct FrameRequest {
   // This frame's quality in (0, 16], in place of the parameters' (adaptive quality picks one a
   // frame: docs/speed-vs-accuracy.md); absent: the parameters' quality.
   std::optional<double> quality = std::nullopt;
+  // The volume slot to render (VolumeBegin::slot); one the group has not loaded is a protocol
+  // error.
+  int32_t slot = 0;
 };
 
 // One part's encoded image as it travels.

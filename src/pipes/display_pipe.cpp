@@ -66,7 +66,7 @@ void DisplayPipe::startWarp() {
 }
 
 PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool culled,
-                               int timeoutMs, std::optional<double> quality) {
+                               int timeoutMs, std::optional<double> quality, int slot) {
   const Stopwatch total;
   mTimings = PipeTimings{};
   mError.clear();
@@ -80,6 +80,7 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
   net::FrameRequest request;
   request.frameId = frameId;
   request.quality = quality;
+  request.slot = slot;
   try {
     request.view = compositor::viewSpecOf(camera, mWidth, mHeight);
   } catch (const Error& e) {

@@ -63,8 +63,9 @@ class DisplayPipe {
   // `culled`: the screen does not see the volume for this eye: no request, the image is
   // the background. `quality`: this frame's, in place of the link's parameters' (adaptive
   // quality); the caller keeps it in (0, 16].
+  // `slot`: the group's volume to show (net::FrameRequest::slot; a timepoint of a 4-D series).
   PipeResult render(uint64_t frameId, const CameraSpec& camera, bool culled, int timeoutMs,
-                    std::optional<double> quality = std::nullopt);
+                    std::optional<double> quality = std::nullopt, int slot = 0);
 
   const std::string& name() const { return mName; }
   int width() const { return mWidth; }

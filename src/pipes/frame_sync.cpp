@@ -103,7 +103,8 @@ void FrameSync::work(size_t p) {
     w.job.reset();
     w.busy = true;
     lock.unlock();
-    const PipeResult result = pipe.render(frameId, job.camera, job.culled, replyMs, job.quality);
+    const PipeResult result =
+        pipe.render(frameId, job.camera, job.culled, replyMs, job.quality, job.slot);
     lock.lock();
     w.busy = false;
     w.finished = true;

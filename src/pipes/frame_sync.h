@@ -32,6 +32,7 @@ struct PipeJob {
   CameraSpec camera;
   bool culled = false;
   std::optional<double> quality = std::nullopt;  // this frame's (adaptive quality); else the link's
+  int slot = 0;  // the compositors' volume to show (sw-display --timepoint-step: its timepoint)
 };
 
 enum class PipeStatus {

@@ -180,6 +180,7 @@ std::vector<std::pair<std::string, Bytes>> sampleMessages() {
   begin.dims = {10, 20, 30};
   begin.info.format = "nrrd";
   begin.byteSize = 10 * 20 * 30 * 2;
+  begin.slot = 2;
   swn::VolumeReady ready;
   ready.dims = {10, 20, 30};
   ready.bytesPerRank = 12000;
@@ -190,7 +191,7 @@ std::vector<std::pair<std::string, Bytes>> sampleMessages() {
   sw::CameraSpec camera;
   camera.near = 0.5;
   const swn::FrameRequest request{7, swc::viewSpecOf(camera, 64, 48),
-                                  swc::PixelWindow{1, 2, 30, 40}, 0.75};
+                                  swc::PixelWindow{1, 2, 30, 40}, 0.75, 2};
   return {{"hello", swn::encodeHello(hello)},
           {"welcome", swn::encodeWelcome({swn::Role::kDisplay})},
           {"error", swn::encodeError("no volume yet")},

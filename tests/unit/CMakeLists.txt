@@ -19,6 +19,7 @@ set(SW_THREADED_UNIT_TESTS
     codec_test               # encoders run concurrently (they must be reentrant)
     compositor_session_test  # LocalGroup ranks serving a client, pipelined replies
     server_robustness_test   # the same, against misbehaving peers
+    volume_slots_test        # the same, a group holding several volumes
     session_token_file_test  # a reader refusing a FIFO on another thread
     framing_memory_test      # a sender thread feeding a large message
     frame_sync_test          # pipes::FrameSync's workers, each pipe with a LocalGroup

@@ -52,10 +52,11 @@
 #include "stereo/tracker_receiver.h"
 #include "stereo/tracker_recording.h"
 #include "stereo/volume_visibility.h"
-#include "sw-display/display_session.h"
 #include "sw-display/display_quality.h"
+#include "sw-display/display_session.h"
 #include "sw-display/display_windows.h"
 #include "sw-display/group_rejoin.h"
+#include "sw-display/timepoint_series.h"
 #include "volume/volume_description.h"
 
 namespace {
@@ -91,6 +92,8 @@ struct Options {
   std::string session;          // --session: sw-display/display_session.h
   glm::dmat3 viewFromWorld{1.0};
   std::optional<sw::tools::AdaptiveChoices> adaptive;  // --target-fps (display_quality.h)
+  int timepointStep = 0;  // --timepoint-step (sw-display/timepoint_series.h)
+  bool timepointStepGiven = false;
 };
 
 std::string frameFolder(int frame) {
@@ -217,6 +220,7 @@ struct Plan {
   sw::volume::VolumeDescription volume;
   glm::dvec3 halfDomain{0.5};
   glm::dmat3 viewFromWorld{1.0};  // a session's view orientation (sw-display/display_session.h)
+  sw::display::TimepointSeries series;  // --timepoint-step: the slot of each frame
 };
 
 // Everything that can be wrong with the flags is checked here, before any process starts.
@@ -241,6 +245,8 @@ Plan planRun(sws::DisplayConfig& config, const Options& o) {
   plan.frames =
       o.frames > 0 ? o.frames : static_cast<int>(std::max<int64_t>(1, plan.path.frameCount()));
   plan.volume = sw::volume::describeVolume(o.volume.spec, o.volume.load);
+  plan.series = sw::display::planTimepointSeries(o.timepointStepGiven, o.timepointStep,
+                                                 o.volume.spec, plan.volume, o.volume.load);
   plan.halfDomain = halfDomainOf(o.volume);
   plan.viewFromWorld = o.viewFromWorld;
   return plan;
@@ -371,7 +377,7 @@ double uploadVolume(std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes, const
     for (size_t p = 0; p < pipes.size(); ++p)
       uploads.emplace_back([&, p] {
         try {
-          pipes[p]->link().uploadVolume(o.volume.spec, o.volume.load);
+          sw::display::uploadSeries(pipes[p]->link(), o.volume.spec, o.volume.load, plan.series);
           pipes[p]->link().setParameters(plan.parameters);
         } catch (const sw::Error& e) {
           uploadErrors[p] = e.what();
@@ -453,6 +459,7 @@ std::vector<swp::PipeJob> jobsOfFrame(const sws::DisplayConfig& config, const Pl
     swp::PipeJob job;
     job.culled = !sws::screenSeesVolume(screen, eye, state.volume, plan.halfDomain);
     if (!job.culled) job.camera = sws::offAxisCamera(screen, eye, state.volume);
+    job.slot = plan.series.slotOfFrame(f);
     jobs.push_back(job);
   }
   return jobs;
@@ -661,20 +668,24 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
 // Setup before the first frame is due: every pipe renders frame 0's view once, with the
 // upload's generous deadline, so that its compositors classify the volume for the transfer
 // function (and the warp starts) outside the barrier; frame 0 then runs like any other and a
-// pipe is stale only for a frame it really missed. A pipe that fails here says why on stderr;
-// its frames report it. Returns the milliseconds it took.
+// pipe is stale only for a frame it really missed. With --timepoint-step every timepoint's slot
+// is rendered once, so each is classified here and not in a frame. A pipe that fails here says
+// why on stderr; its frames report it. Returns the milliseconds it took.
 double warmUpPipes(swp::FrameSync& sync,
                    const std::vector<std::unique_ptr<swp::DisplayPipe>>& pipes,
                    const sws::DisplayConfig& config, const Plan& plan) {
   const sw::Stopwatch clock;
-  const swp::FrameReport setup =
-      sync.warmUp(0, jobsOfFrame(config, plan, 0, plan.path.frame(0).head),
-                  swn::ConnectionOptions{}.volumeReadyTimeoutMs);
-  for (size_t p = 0; p < pipes.size(); ++p) {
-    const swp::PipeReport& r = setup.pipes[p];
-    if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost)
-      std::fprintf(stderr, "%s: setup: pipe %s %s: %s\n", kProgram, pipes[p]->name().c_str(),
-                   swp::pipeStatusName(r.status), r.note.c_str());
+  std::vector<swp::PipeJob> jobs = jobsOfFrame(config, plan, 0, plan.path.frame(0).head);
+  for (int64_t t = 0; t < plan.series.timepoints; ++t) {
+    for (swp::PipeJob& job : jobs) job.slot = static_cast<int>(t);
+    const swp::FrameReport setup =
+        sync.warmUp(0, jobs, swn::ConnectionOptions{}.volumeReadyTimeoutMs);
+    for (size_t p = 0; p < pipes.size(); ++p) {
+      const swp::PipeReport& r = setup.pipes[p];
+      if (r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost)
+        std::fprintf(stderr, "%s: setup: pipe %s %s: %s\n", kProgram, pipes[p]->name().c_str(),
+                     swp::pipeStatusName(r.status), r.note.c_str());
+    }
   }
   const double ms = clock.elapsedMs();
   std::printf("%s: setup (classification, first warp) in %.0f ms\n", kProgram, ms);
@@ -716,7 +727,7 @@ std::unique_ptr<sw::display::GroupRejoin> makeRejoin(const sws::DisplayConfig& c
       listeners, groupOfPipe, c.token, c.jobs,
       [&config, &o, &c](int g, int restart) { return startGroupJob(config, o, c, g, restart); },
       [&o, &plan](swn::CompositorConnection& link) {
-        link.uploadVolume(o.volume.spec, o.volume.load);
+        sw::display::uploadSeries(link, o.volume.spec, o.volume.load, plan.series);
         link.setParameters(plan.parameters);
       },
       settings, c.handStartLines);
@@ -747,9 +758,9 @@ int runDisplay(sws::DisplayConfig config, const Options& o) {
       if (link) pipes[p]->replaceLink(std::move(*link));
       return link.has_value();
     });
-  std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s, uploaded in %.0f ms\n",
+  std::printf("%s: %zu pipes, %d groups x %d ranks per pipe, volume %s %s%s, uploaded in %.0f ms\n",
               kProgram, pipes.size(), config.groupCount, o.ranksPerPipe, o.volume.spec.c_str(),
-              sw::volume::dimsText(plan.volume.dims).c_str(), uploadMs);
+              sw::volume::dimsText(plan.volume.dims).c_str(), plan.series.text().c_str(), uploadMs);
   for (size_t p = 0; p < pipes.size(); ++p)
     std::printf("  %-22s %dx%d, warp on %s\n", pipes[p]->name().c_str(), pipes[p]->width(),
                 pipes[p]->height(), pipes[p]->warpDescription().c_str());
@@ -826,6 +837,9 @@ void addDisplayFlags(CLI::App& app, Options& o) {
   app.add_option("--stats", o.stats, "per-frame, per-pipe timings as JSON");
   app.add_option("--session", o.session,
                  "a session file (docs/sessions.md): its volume, TF and settings on every pipe");
+  app.add_option("--timepoint-step", o.timepointStep,
+                 "a 4-D series: upload every timepoint once and show each for N frames in turn "
+                 "(frame f shows timepoint (f / N) mod T; default: the --timepoint volume alone)");
   app.add_flag("--capture-windows", o.captureWindows,
                "with --out: what each window shows, as f0000/window-<name>.png (X screenshot)");
 }
@@ -849,6 +863,7 @@ int main(int argc, char** argv) {
   adaptiveFlags.add(app);
   if (const std::optional<int> exit = sw::tools::parseOrExit(app, argc, argv, kProgram))
     return *exit;
+  o.timepointStepGiven = app.count("--timepoint-step") > 0;
   try {
     sws::DisplayConfig config = sws::loadDisplayConfig(o.config);
     o.volume = volumeFlags.resolve();

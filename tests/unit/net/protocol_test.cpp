@@ -150,8 +150,35 @@ TEST(Protocol, FrameRequestQualityRoundTripAndRange) {
   // The flag byte cleared under a value: the value must then be 0 (nothing hides in it).
   request.quality = 2.0;
   std::vector<uint8_t> flagless = encodeFrameRequest(request);
-  flagless[flagless.size() - 9] = 0;
+  flagless[flagless.size() - 17] = 0;  // the flag, then the value (8 bytes) and the slot (8)
   EXPECT_NE(messageOf([&] { decodeFrameRequest(flagless); }).find("quality"), std::string::npos);
+}
+
+// The volume slot of an upload and of a frame (sw-display --timepoint-step): 0 .. 255 round
+// trip; -1 and kMaxVolumeSlots are refused naming the slot. Oracle: the protocol's stated limit.
+TEST(Protocol, VolumeSlotRoundTripAndRange) {
+  FrameRequest request{3, swc::viewSpecOf(CameraSpec{}, 64, 48), std::nullopt};
+  VolumeBegin begin;
+  begin.dims = {2, 2, 2};
+  begin.byteSize = 8;
+  for (const int slot : {0, 1, kMaxVolumeSlots - 1}) {
+    request.slot = slot;
+    begin.slot = slot;
+    EXPECT_EQ(decodeFrameRequest(encodeFrameRequest(request)).slot, slot);
+    EXPECT_EQ(decodeVolumeBegin(encodeVolumeBegin(begin)).slot, slot);
+  }
+  expectTruncationsRefused(encodeFrameRequest(request), decodeFrameRequest);
+  expectTruncationsRefused(encodeVolumeBegin(begin), decodeVolumeBegin);
+  for (const int bad : {-1, kMaxVolumeSlots}) {
+    request.slot = bad;
+    begin.slot = bad;
+    EXPECT_NE(messageOf([&] { decodeFrameRequest(encodeFrameRequest(request)); }).find("slot"),
+              std::string::npos)
+        << bad;
+    EXPECT_NE(messageOf([&] { decodeVolumeBegin(encodeVolumeBegin(begin)); }).find("slot"),
+              std::string::npos)
+        << bad;
+  }
 }
 
 TEST(Protocol, VolumeBeginChecksSizes) {
