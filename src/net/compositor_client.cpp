@@ -111,9 +111,20 @@ VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
   VolumeBegin begin{d.synthetic, d.spec,       d.type,  d.dims, d.spacing,
                     d.info,      d.byteSize(), d.order, slot};
   std::string error;
+  // A group that refuses the volume (over its memory budget) says why and closes while the
+  // upload may still be on its way; a send that fails then looks for that answer, so the
+  // error names the reason rather than the broken pipe.
+  const auto refusal = [&]() -> std::string {
+    Message reply;
+    const ReceiveResult r = receiveMessage(mSocket, reply, 1000, 1000);
+    return r.ok() && reply.type == MessageType::kError ? decodeError(reply.payload) : std::string();
+  };
   const auto send = [&](MessageType type, const std::vector<uint8_t>& payload) {
     const IoStatus s = sendMessage(mSocket, type, payload, mOptions.sendTimeoutMs, &error);
-    if (s != IoStatus::kOk) fail(where, std::string(ioStatusName(s)) + " " + error);
+    if (s == IoStatus::kOk) return;
+    if (const std::string why = refusal(); !why.empty())
+      fail(where, "compositors refused it: " + why);
+    fail(where, std::string(ioStatusName(s)) + " " + error);
   };
   send(MessageType::kVolumeBegin, encodeVolumeBegin(begin));
   volume::SampleReport report;

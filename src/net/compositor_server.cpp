@@ -140,7 +140,9 @@ class GroupSession {
     if (sendMessage(*mSocket, MessageType::kError, encodeError(reason), 1000, &error) !=
         IoStatus::kOk)
       log("could not tell the pipe: " + error);
-    mSocket->close();
+    // The pipe may still be sending (a volume's last messages): drained for a while, so it
+    // reads the reason instead of a reset.
+    mSocket->closeAfterDraining(2000);
     return quit(1);
   }
   // State changes every rank applies identically. Throws sw::Error for a command that cannot

@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <vector>
 
 #include "core/error.h"
 #include "core/parse.h"
@@ -216,6 +217,22 @@ IoStatus TcpSocket::waitReadable(int timeoutMs) {
 
 void TcpSocket::shutdown() {
   if (mFd >= 0) ::shutdown(mFd, SHUT_RDWR);
+}
+
+void TcpSocket::closeAfterDraining(int timeoutMs) {
+  if (mFd < 0) return;
+  ::shutdown(mFd, SHUT_WR);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
+  std::vector<uint8_t> sink(size_t{1} << 16);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          end - std::chrono::steady_clock::now())
+                          .count();
+    if (left <= 0 || pollFor(mFd, POLLIN, static_cast<int>(left)) != IoStatus::kOk) break;
+    size_t received = 0;
+    if (receiveAvailable(sink.data(), sink.size(), received) != IoStatus::kOk) break;
+  }
+  close();
 }
 
 void TcpSocket::close() {

@@ -41,6 +41,11 @@ class TcpSocket {
   IoStatus waitReadable(int timeoutMs);
   // Stops both directions, so a thread blocked on this socket wakes up.
   void shutdown();
+  // Ends the connection so that what was sent last is read: stops sending (the peer sees the
+  // end after our last message), then reads and drops what the peer still sends until it
+  // closes or timeoutMs pass, then closes. A plain close() with the peer's data unread sends
+  // a reset, and a peer still sending then gets a broken pipe instead of our last message.
+  void closeAfterDraining(int timeoutMs);
   void close();
   std::string peerName() const;  // "127.0.0.1:40312"
   std::string peerHost() const;  // "127.0.0.1"
