@@ -20,6 +20,9 @@ find_package(PNG REQUIRED)
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Highway 1.0 (Debian 12): SIMD kernels compiled for every x86 target and chosen at run time
+# (docs/performance.md).
+find_package(hwy 1.0 REQUIRED)
 # DICOM series (src/volume/dicom_*.cpp, docs/dicom.md); its VTK classes are not used.
 set(GDCM_SKIP_USE_VTK ON)
 find_package(GDCM 3 REQUIRED)

@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev                  # GoogleTest
   libopenmpi-dev openmpi-bin                 # the parallel compositor
   liblz4-dev libzstd-dev                     # intermediate-image codecs
+  libhwy-dev                                 # Google Highway: the SIMD kernels, dispatched at run time
   libtomlplusplus-dev                        # display configurations (config/)
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # headless EGL + GLES 3 (Mesa llvmpipe)
   libglfw3-dev libx11-dev libglx-mesa0       # windowed pipes (src/pipes/window_output.*): GLFW

@@ -3,7 +3,7 @@
 file(GLOB SW_COMPOSITOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SW_COMPOSITOR_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpi_communicator.cpp)
 add_library(sw_compositor ${SW_COMPOSITOR_SOURCES})
-target_link_libraries(sw_compositor PUBLIC sw_volume sw_core glm::glm PRIVATE Threads::Threads)
+target_link_libraries(sw_compositor PUBLIC sw_volume sw_core glm::glm PRIVATE Threads::Threads hwy::hwy)
 sw_set_warnings(sw_compositor)
 
 add_library(sw_compositor_mpi mpi_communicator.cpp)
