@@ -29,7 +29,9 @@
 namespace sw::net {
 
 struct ConnectionOptions {
-  int handshakeTimeoutMs = 10000;  // accept: for the group to dial in; connect: the whole handshake
+  // accept: how long the group may take to dial in; connect: the whole handshake. In ms, >= 0:
+  // there is no "wait for ever" (a negative value waits no longer than 0).
+  int handshakeTimeoutMs = 10000;
   // accept: asked every kGiveUpPollMs while no group has dialled in; a non-empty answer ends
   // the wait at once with that reason (sw-display: the group's mpirun has exited, so waiting
   // out the timeout would only delay the error).
