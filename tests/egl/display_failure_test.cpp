@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "display_test_support.h"
+#include "pipe_outage.h"
 #include "test_support.h"
 
 extern char** environ;
@@ -432,19 +433,11 @@ TEST_P(DisplayFailure, KilledGroupIsStartedAgainAndItsPipeComesBackFresh) {
 
   const nlohmann::json perFrame = nlohmann::json::parse(readText(stats)).at("per_frame");
   ASSERT_EQ(perFrame.size(), static_cast<size_t>(kRejoinFrames));
-  std::string statuses;  // the killed pipe's, one letter a frame
-  for (size_t f = 0; f < perFrame.size(); ++f) {
-    const nlohmann::json& pipes = perFrame[f].at("pipes");
-    EXPECT_EQ(pipes.at(0).at("status"), "fresh") << "frame " << f;
-    statuses += pipes.at(1).at("status").get<std::string>()[0];
-  }
-  const size_t down = statuses.find_first_not_of('f');
-  ASSERT_NE(down, std::string::npos) << "the killed pipe was never stale or lost";
-  EXPECT_GE(down, static_cast<size_t>(kKillAfterFrame)) << statuses;
-  const size_t back = statuses.find('f', down);
-  ASSERT_NE(back, std::string::npos) << "the pipe never came back: " << statuses;
-  EXPECT_EQ(statuses.find_first_not_of('f', back), std::string::npos)
-      << "the pipe failed again after it came back: " << statuses;
+  const std::string statuses = pipeStatusLetters(perFrame, 1, 0);
+  const std::optional<PipeOutage> outage =
+      theOneOutage(statuses, static_cast<size_t>(kKillAfterFrame));
+  ASSERT_TRUE(outage);
+  const size_t down = outage->down, back = outage->back;
   std::printf(
       "  %d ranks per pipe, killed after %d frames: not fresh for frames %zu-%zu, fresh "
       "from %zu of %d; %.1f s in all\n",

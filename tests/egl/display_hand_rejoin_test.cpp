@@ -28,6 +28,7 @@
 
 #include "display_test_support.h"
 #include "hand_started_groups.h"
+#include "pipe_outage.h"
 #include "session_child.h"
 #include "test_support.h"
 
@@ -123,22 +124,14 @@ TEST(DisplayHandRejoin, GroupStartedAgainWithThePrintedLineBringsItsPipeBackFres
 
   const nlohmann::json perFrame = nlohmann::json::parse(readText(stats)).at("per_frame");
   ASSERT_EQ(perFrame.size(), static_cast<size_t>(kFrames));
-  std::string statuses;  // the killed pipe's, one letter a frame
-  for (size_t f = 0; f < perFrame.size(); ++f) {
-    const nlohmann::json& pipes = perFrame[f].at("pipes");
-    EXPECT_EQ(pipes.at(0).at("status"), "fresh") << "frame " << f;
-    statuses += pipes.at(1).at("status").get<std::string>()[0];
-  }
-  const size_t down = statuses.find_first_not_of('f');
-  ASSERT_NE(down, std::string::npos) << "the killed pipe was never stale or lost";
-  EXPECT_GE(down, static_cast<size_t>(kKillAfterFrame)) << statuses;
+  const std::string statuses = pipeStatusLetters(perFrame, 1, 0);
+  const std::optional<PipeOutage> outage =
+      theOneOutage(statuses, static_cast<size_t>(kKillAfterFrame));
+  ASSERT_TRUE(outage);
+  const size_t down = outage->down, back = outage->back;
   // Frames that began after the kill and ended before the restart had no group to serve them.
   for (int f = doneAtKill + 1; f < doneAtRestart; ++f)
     EXPECT_NE(statuses[static_cast<size_t>(f)], 'f') << "frame " << f << ": " << statuses;
-  const size_t back = statuses.find('f', down);
-  ASSERT_NE(back, std::string::npos) << "the pipe never came back: " << statuses;
-  EXPECT_EQ(statuses.find_first_not_of('f', back), std::string::npos)
-      << "the pipe failed again after it came back: " << statuses;
   std::printf(
       "  killed group 1 after %d frames, started it again after %d: not fresh for frames "
       "%zu-%zu, fresh from %zu of %d (%zd frames after the restart)\n",
