@@ -149,7 +149,20 @@ VolumeReady CompositorConnection::uploadVolume(const std::string& spec,
     fail(where, "compositors refused it: " + decodeError(reply.payload));
   if (reply.type != MessageType::kVolumeReady)
     fail(where, std::string("expected volume ready, got ") + messageTypeName(reply.type));
-  return decodeVolumeReady(reply.payload);
+  const VolumeReady ready = decodeVolumeReady(reply.payload);
+  if (slot >= 0) {
+    if (mVolumes.size() <= static_cast<size_t>(slot))
+      mVolumes.resize(static_cast<size_t>(slot) + 1);
+    mVolumes[static_cast<size_t>(slot)] = ready;
+  }
+  ++mClassificationEpoch;
+  return ready;
+}
+
+const VolumeReady* CompositorConnection::volume(int slot) const {
+  if (slot < 0 || static_cast<size_t>(slot) >= mVolumes.size()) return nullptr;
+  const std::optional<VolumeReady>& v = mVolumes[static_cast<size_t>(slot)];
+  return v ? &*v : nullptr;
 }
 
 void CompositorConnection::setParameters(const RenderParameters& parameters) {
@@ -165,6 +178,7 @@ void CompositorConnection::setParameters(const RenderParameters& parameters) {
   const IoStatus s = sendMessage(mSocket, MessageType::kParameters, encodeParameters(parameters),
                                  mOptions.sendTimeoutMs, &error);
   if (s != IoStatus::kOk) fail("parameters", std::string(ioStatusName(s)) + " " + error);
+  if (parameters.transferFunction != mParameters.transferFunction) ++mClassificationEpoch;
   mParameters = parameters;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,13 @@ class CompositorConnection {
                            int slot = 0);
   void setParameters(const RenderParameters& parameters);
   const RenderParameters& parameters() const { return mParameters; }
+  // What the group said it holds in `slot` (dims and spacing as its ranks loaded them), or
+  // null before that slot's upload: the display plans a view as the group will
+  // (pipes/axis_ledger.h).
+  const VolumeReady* volume(int slot) const;
+  // Counts what makes the group classify afresh: each volume upload and each new transfer
+  // function (compositor_server.cpp rebuilds classified axes lazily after either).
+  uint64_t classificationEpoch() const { return mClassificationEpoch; }
 
   // False when the connection is lost, or when pipelineDepth requests are already
   // outstanding (a caller error: receive first).
@@ -110,6 +118,8 @@ class CompositorConnection {
   Hello mGroup;
   ConnectionOptions mOptions;
   RenderParameters mParameters;
+  std::vector<std::optional<VolumeReady>> mVolumes;  // by slot
+  uint64_t mClassificationEpoch = 0;
   struct Pending {
     uint64_t frameId;
     std::chrono::steady_clock::time_point sent;

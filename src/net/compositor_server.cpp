@@ -1,5 +1,6 @@
 #include "net/compositor_server.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -158,6 +159,9 @@ class GroupSession {
   // classified copies and the images (compositor/frame_memory.h), before anything is
   // allocated for it. The session goes on: the reply carries the error.
   void checkFrameMemory(const FrameRequest& request, const swc::ParallelSettings& settings) const;
+  // The principal axes the frame classifies (ServerOptions::beforeFrame).
+  std::vector<int> newAxes(const FrameRequest& request,
+                           const swc::ParallelSettings& settings) const;
   // Root: the reply to a finished upload (a failure to send is kept in mSendError).
   void sendVolumeReady();
   std::vector<uint8_t> replyPayload(const FrameRequest& request, const swc::ParallelFrame& frame,
@@ -402,6 +406,19 @@ void GroupSession::checkFrameMemory(const FrameRequest& request,
                            "lower the quality (sw-compositor --memory-budget is per rank)");
 }
 
+std::vector<int> GroupSession::newAxes(const FrameRequest& request,
+                                       const swc::ParallelSettings& settings) const {
+  const Slot& slot = mSlots[mFrameSlot];
+  const swc::FramePlan plan =
+      swc::planFrame(request.view, slot.volume->dims(), slot.volume->spacing(), settings.quality);
+  std::vector<int> axes;
+  for (const swc::Factorization& f : plan.plan.parts)
+    if (!slot.renderer->classifiedAxis(f.principalAxis) &&
+        std::find(axes.begin(), axes.end(), f.principalAxis) == axes.end())
+      axes.push_back(f.principalAxis);
+  return axes;
+}
+
 void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) {
   // The root checked that the slot holds a volume before broadcasting the request.
   mFrameSlot = static_cast<size_t>(request.slot);
@@ -427,6 +444,8 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   std::vector<uint8_t> payload;
   try {
     checkFrameMemory(request, settings);
+    if (mOptions.beforeFrame && mGroup.rank() == 0)
+      mOptions.beforeFrame(newAxes(request, settings));
     const swc::ParallelFrame& f =
         mSlots[mFrameSlot].parallel->compositeFrame(request.view, request.screenWindow, settings,
                                                     mParameters.encodeOnRanks ? &encoder : nullptr);

@@ -13,7 +13,9 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "compositor/group_communicator.h"
 #include "net/socket.h"
@@ -26,6 +28,10 @@ struct ServerOptions {
   int sendTimeoutMs = 60000;       // a reply must be taken by the pipe within this
   std::FILE* log = stderr;
   std::string name = "sw-compositor";  // prefix of log lines ("sw-compositor group 1")
+  // Test seam: called on the root before each frame it composites, with the principal axes
+  // (0 = x, 1 = y, 2 = z) that the frame classifies because no earlier view built them; the
+  // tests make classification slow with it (tests/unit/pipes/frame_sync_test.cpp).
+  std::function<void(const std::vector<int>& newAxes)> beforeFrame;
 };
 
 // Collective over `group`. The root passes its connection (after the handshake), the other

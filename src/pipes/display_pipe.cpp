@@ -65,6 +65,38 @@ void DisplayPipe::startWarp() {
   mWarpDescription = "CPU: no GL warp (" + reason + ")";
 }
 
+std::vector<int> DisplayPipe::setupAxes(const CameraSpec& camera, bool culled,
+                                        std::optional<double> quality, int slot) {
+  const net::VolumeReady* volume = mLink.volume(slot);
+  if (culled || !volume) return {};
+  mAxes.follow(mLink.classificationEpoch());
+  try {
+    const compositor::FramePlan plan =
+        compositor::planFrame(compositor::viewSpecOf(camera, mWidth, mHeight), volume->dims,
+                              volume->spacing, quality.value_or(mLink.parameters().quality));
+    return mAxes.unbuilt(slot, plan.plan);
+  } catch (const Error&) {
+    return {};  // the group refuses it too: a failed frame, not setup
+  }
+}
+
+void DisplayPipe::recordReply(std::optional<double> quality) {
+  mTimings.roundTripMs = mFrame.roundTripMs;
+  mTimings.groupMs = mFrame.groupMs;
+  mTimings.decodeMs = mFrame.decodeMs;
+  mTimings.replyBytes = static_cast<int64_t>(mFrame.bytes);
+  mTimings.encodeMs = mFrame.rootEncodeMs;
+  for (const compositor::RankReport& r : mFrame.reports) {
+    mTimings.setupMs = std::max(mTimings.setupMs, r.setupMs);
+    mTimings.compositeMs = std::max(mTimings.compositeMs, r.compositeMs);
+    mTimings.encodeMs = std::max(mTimings.encodeMs, r.encodeMs);
+    mTimings.compositedRows += r.rows;
+  }
+  for (const compositor::Factorization& f : mFrame.plan.parts) mTimings.planRows += f.imageHeight;
+  mTimings.quality = quality.value_or(mLink.parameters().quality);
+  if (!mFrame.plan.parts.empty()) mTimings.planQuality = mFrame.plan.parts.front().quality;
+}
+
 PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool culled,
                                int timeoutMs, std::optional<double> quality, int slot) {
   const Stopwatch total;
@@ -114,19 +146,9 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
     mError = mFrame.error;
     return PipeResult::kFailed;
   }
-  mTimings.roundTripMs = mFrame.roundTripMs;
-  mTimings.groupMs = mFrame.groupMs;
-  mTimings.decodeMs = mFrame.decodeMs;
-  mTimings.replyBytes = static_cast<int64_t>(mFrame.bytes);
-  mTimings.encodeMs = mFrame.rootEncodeMs;
-  for (const compositor::RankReport& r : mFrame.reports) {
-    mTimings.compositeMs = std::max(mTimings.compositeMs, r.compositeMs);
-    mTimings.encodeMs = std::max(mTimings.encodeMs, r.encodeMs);
-    mTimings.compositedRows += r.rows;
-  }
-  for (const compositor::Factorization& f : mFrame.plan.parts) mTimings.planRows += f.imageHeight;
-  mTimings.quality = quality.value_or(mLink.parameters().quality);
-  if (!mFrame.plan.parts.empty()) mTimings.planQuality = mFrame.plan.parts.front().quality;
+  mAxes.follow(mLink.classificationEpoch());
+  mAxes.built(slot, mFrame.plan);
+  recordReply(quality);
   const Stopwatch warpClock;
   bool warped = false;
   if (mGl) {

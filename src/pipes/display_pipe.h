@@ -18,6 +18,7 @@
 #include "core/camera_spec.h"
 #include "core/image.h"
 #include "net/compositor_client.h"
+#include "pipes/axis_ledger.h"
 
 namespace sw::pipes {
 
@@ -31,6 +32,7 @@ enum class WarpBackend { kAuto, kGl, kCpu };
 struct PipeTimings {
   double roundTripMs = 0.0;  // request sent .. reply received
   double groupMs = 0.0;      // the compositors' own time (request arrival .. reply)
+  double setupMs = 0.0;      // slowest rank's classification of a new axis (RankReport)
   double compositeMs = 0.0;  // slowest rank
   double encodeMs = 0.0;     // slowest rank, or the root's serial encode
   double decodeMs = 0.0;
@@ -67,6 +69,12 @@ class DisplayPipe {
   PipeResult render(uint64_t frameId, const CameraSpec& camera, bool culled, int timeoutMs,
                     std::optional<double> quality = std::nullopt, int slot = 0);
 
+  // The principal axes this request would make the group classify (axis_ledger.h), planned
+  // as the group will plan it; empty for a culled job, a slot whose upload this link has not
+  // seen, or a view the group would refuse. On the pipe's thread, or while it is idle.
+  std::vector<int> setupAxes(const CameraSpec& camera, bool culled,
+                             std::optional<double> quality = std::nullopt, int slot = 0);
+
   const std::string& name() const { return mName; }
   int width() const { return mWidth; }
   int height() const { return mHeight; }
@@ -82,12 +90,20 @@ class DisplayPipe {
   net::CompositorConnection& link() { return mLink; }
   // A new connection for a pipe whose group was lost and has been started again (ready:
   // volume uploaded, parameters set); the old one is closed. On the pipe's own thread only.
-  void replaceLink(net::CompositorConnection link) { mLink = std::move(link); }
+  // Its ledger is cleared: the new group has classified nothing.
+  void replaceLink(net::CompositorConnection link) {
+    mLink = std::move(link);
+    mAxes.clear();
+  }
 
  private:
+  // The timings of the reply in mFrame (asked for at `quality`, else the link's).
+  void recordReply(std::optional<double> quality);
+
   std::string mName;
   int mWidth, mHeight;
   net::CompositorConnection mLink;
+  AxisLedger mAxes;  // what mLink's group has classified
   WarpBackend mBackend;
   glm::dvec3 mBackground;
   std::unique_ptr<EglContext> mContext;

@@ -5,6 +5,8 @@
 #include <optional>
 
 #include "core/stopwatch.h"
+#include "net/compositor_client.h"
+#include "pipes/axis_ledger.h"
 
 namespace sw::pipes {
 
@@ -50,7 +52,8 @@ struct FrameSync::Worker {
 FrameSync::FrameSync(std::vector<DisplayPipe*> pipes, int barrierTimeoutMs, int replyTimeoutMs)
     : mPipes(std::move(pipes)),
       mBarrierTimeoutMs(barrierTimeoutMs),
-      mReplyTimeoutMs(replyTimeoutMs) {
+      mReplyTimeoutMs(replyTimeoutMs),
+      mSetupTimeoutMs(net::ConnectionOptions{}.volumeReadyTimeoutMs) {
   for (DisplayPipe* pipe : mPipes) {
     auto worker = std::make_unique<Worker>();
     worker->published = pipe->image();
@@ -123,88 +126,111 @@ void FrameSync::work(size_t p) {
 }
 
 FrameReport FrameSync::runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs) {
-  return runWithin(frameId, jobs, mBarrierTimeoutMs, mReplyTimeoutMs);
+  return runWithin(frameId, jobs, mBarrierTimeoutMs, mReplyTimeoutMs, mSetupTimeoutMs);
 }
 
 FrameReport FrameSync::warmUp(uint64_t frameId, const std::vector<PipeJob>& jobs,
                               int setupTimeoutMs) {
-  return runWithin(frameId, jobs, setupTimeoutMs, setupTimeoutMs);
+  return runWithin(frameId, jobs, setupTimeoutMs, setupTimeoutMs, setupTimeoutMs);
 }
 
-FrameReport FrameSync::runWithin(uint64_t frameId, const std::vector<PipeJob>& jobs, int barrierMs,
-                                 int replyMs) {
-  SW_CHECK_EQ(jobs.size(), mPipes.size());
-  FrameReport report;
-  report.frameId = frameId;
-  report.pipes.resize(mPipes.size());
-  const Stopwatch clock;
-  std::unique_lock<std::mutex> lock(mMutex);
-  std::vector<bool> posted(mPipes.size(), false);
+void FrameSync::postJobs(uint64_t frameId, const std::vector<PipeJob>& jobs, int replyMs,
+                         int setupMs, std::vector<bool>& posted, std::vector<std::string>& setup) {
   for (size_t p = 0; p < mPipes.size(); ++p) {
     Worker& w = *mWorkers[p];
     w.finished = false;  // a late finish of an older frame was reported stale already
     if (w.lost && mRejoin && !w.rejoining) w.rejoinPosted = true;
     if (w.lost || w.busy || w.rejoining) continue;
+    // The worker is idle (not busy, no job), so its pipe may be asked here.
+    const PipeJob& job = jobs[p];
+    const std::vector<int> axes =
+        mPipes[p]->setupAxes(job.camera, job.culled, job.quality, job.slot);
+    if (!axes.empty()) setup[p] = axesText(axes, job.slot);
     w.frameClock.restart();
-    w.job = jobs[p];
+    w.job = job;
     w.jobFrame = frameId;
-    w.jobReplyMs = replyMs;
+    w.jobReplyMs = axes.empty() ? replyMs : std::max(replyMs, setupMs);
     posted[p] = true;
   }
+}
+
+PipeReport FrameSync::judge(size_t p, bool posted, const std::string& setup, int barrierMs,
+                            int setupMs) {
+  Worker& w = *mWorkers[p];
+  PipeReport r;
+  if (w.hasLatest) {
+    std::swap(w.published, w.latest);
+    w.publishedFrame = w.latestFrame;
+    w.hasLatest = false;
+  }
+  r.imageFrame = w.publishedFrame;
+  r.setup = setup;
+  const bool done = posted && w.finished && !w.busy && !w.job;
+  if (w.lost) {
+    r.status = PipeStatus::kLost;
+    r.note = w.error;
+  } else if (done && w.result == PipeResult::kCulled) {
+    r.status = PipeStatus::kCulled;
+  } else if (done && w.result == PipeResult::kDone) {
+    r.status = PipeStatus::kFresh;
+    r.note = w.error;  // e.g. a GL warp redone on the CPU
+    r.timings = w.timings;
+    r.doneMs = w.doneMs;
+  } else {
+    r.status = PipeStatus::kStale;
+    const std::string missed =
+        setup.empty()
+            ? "missed the barrier (" + std::to_string(barrierMs) + " ms)"
+            : "missed the setup deadline (" + std::to_string(setupMs) + " ms) classifying " + setup;
+    r.note = done ? w.error : (posted ? missed : "still on an earlier frame");
+  }
+  if (!posted && w.job) w.job.reset();
+  return r;
+}
+
+FrameReport FrameSync::runWithin(uint64_t frameId, const std::vector<PipeJob>& jobs, int barrierMs,
+                                 int replyMs, int setupMs) {
+  SW_CHECK_EQ(jobs.size(), mPipes.size());
+  FrameReport report;
+  report.frameId = frameId;
+  const Stopwatch clock;
+  std::unique_lock<std::mutex> lock(mMutex);
+  std::vector<bool> posted(mPipes.size(), false);
+  std::vector<std::string> setup(mPipes.size());
+  postJobs(frameId, jobs, replyMs, setupMs, posted, setup);
   mChanged.notify_all();
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(barrierMs);
-  mChanged.wait_until(lock, deadline, [&] {
-    for (size_t p = 0; p < mPipes.size(); ++p)
-      if (posted[p] && !(mWorkers[p]->finished && !mWorkers[p]->busy && !mWorkers[p]->job))
+  const auto start = std::chrono::steady_clock::now();
+  const auto doneAll = [&](bool setupOnly) {
+    for (size_t p = 0; p < mPipes.size(); ++p) {
+      const Worker& w = *mWorkers[p];
+      if (posted[p] && (!setupOnly || !setup[p].empty()) && !(w.finished && !w.busy && !w.job))
         return false;
+    }
     return true;
-  });
+  };
+  mChanged.wait_until(lock, start + std::chrono::milliseconds(barrierMs),
+                      [&] { return doneAll(false); });
+  // Setup holds the frame: the others' images wait for the classifying pipe's, so every
+  // screen still swaps the same frame, and every pipe is judged at this later release.
+  const bool anySetup = std::any_of(setup.begin(), setup.end(), [](auto& s) { return !s.empty(); });
+  if (anySetup && !doneAll(false))
+    mChanged.wait_until(lock, start + std::chrono::milliseconds(std::max(barrierMs, setupMs)),
+                        [&] { return doneAll(true); });
   double first = 0.0, last = 0.0;
   bool any = false;
   for (size_t p = 0; p < mPipes.size(); ++p) {
-    Worker& w = *mWorkers[p];
-    PipeReport& r = report.pipes[p];
-    if (w.hasLatest) {
-      std::swap(w.published, w.latest);
-      w.publishedFrame = w.latestFrame;
-      w.hasLatest = false;
-    }
-    r.imageFrame = w.publishedFrame;
-    const bool done = posted[p] && w.finished && !w.busy && !w.job;
-    if (w.lost) {
-      r.status = PipeStatus::kLost;
-      r.note = w.error;
-    } else if (done && w.result == PipeResult::kCulled) {
-      r.status = PipeStatus::kCulled;
-    } else if (done && w.result == PipeResult::kDone) {
-      r.status = PipeStatus::kFresh;
-      r.note = w.error;  // e.g. a GL warp redone on the CPU
-      r.timings = w.timings;
-      r.doneMs = w.doneMs;
-      first = any ? std::min(first, w.doneMs) : w.doneMs;
-      last = any ? std::max(last, w.doneMs) : w.doneMs;
+    PipeReport r = judge(p, posted[p], setup[p], barrierMs, setupMs);
+    if (r.status == PipeStatus::kFresh) {
+      first = any ? std::min(first, r.doneMs) : r.doneMs;
+      last = any ? std::max(last, r.doneMs) : r.doneMs;
       any = true;
-    } else {
-      r.status = PipeStatus::kStale;
-      r.note = done ? w.error
-                    : (posted[p] ? "missed the barrier (" + std::to_string(barrierMs) + " ms)"
-                                 : "still on an earlier frame");
     }
-    if (!posted[p] && w.job) w.job.reset();
-    switch (r.status) {
-      case PipeStatus::kFresh:
-        ++report.fresh;
-        break;
-      case PipeStatus::kCulled:
-        ++report.culled;
-        break;
-      case PipeStatus::kStale:
-        ++report.stale;
-        break;
-      case PipeStatus::kLost:
-        ++report.lost;
-        break;
-    }
+    report.fresh += r.status == PipeStatus::kFresh ? 1 : 0;
+    report.culled += r.status == PipeStatus::kCulled ? 1 : 0;
+    report.stale += r.status == PipeStatus::kStale ? 1 : 0;
+    report.lost += r.status == PipeStatus::kLost ? 1 : 0;
+    report.setup += r.setup.empty() ? 0 : 1;
+    report.pipes.push_back(std::move(r));
   }
   report.skewMs = any ? last - first : 0.0;
   report.frameMs = clock.elapsedMs();

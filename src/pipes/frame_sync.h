@@ -49,6 +49,10 @@ struct PipeReport {
   PipeTimings timings;      // of the frame it finished now (fresh only)
   double doneMs = 0.0;      // since the frame started (fresh only)
   std::string note;         // why it is stale or lost; for a fresh pipe, what it worked around
+  // Non-empty when this frame's request made its group classify ("axis x of slot 0"): the job
+  // had the setup deadline (FrameSync::setSetupTimeoutMs), and a fresh pipe's doneMs includes
+  // the classification. Setup is not a missed frame.
+  std::string setup;
 };
 
 struct FrameReport {
@@ -56,6 +60,7 @@ struct FrameReport {
   double frameMs = 0.0;  // start .. barrier released
   double skewMs = 0.0;   // latest minus earliest completion among fresh pipes
   int fresh = 0, culled = 0, stale = 0, lost = 0;
+  int setup = 0;                  // pipes whose job included setup (any status)
   std::vector<PipeReport> pipes;  // in pipe order
 };
 
@@ -76,7 +81,17 @@ class FrameSync {
   using Rejoin = std::function<bool(size_t pipe, std::string& note)>;
   void setRejoin(Rejoin rejoin) { mRejoin = std::move(rejoin); }
 
-  // jobs: one per pipe. Returns when the barrier is released.
+  // The deadline of a job that makes its group classify a principal axis it has not built
+  // (DisplayPipe::setupAxes: the view turned past a diagonal, or a restarted group): for its
+  // reply, and for the barrier, which then waits for it. Default: the volume upload's
+  // (net::ConnectionOptions::volumeReadyTimeoutMs). Set before the first frame.
+  void setSetupTimeoutMs(int ms) { mSetupTimeoutMs = ms; }
+
+  // jobs: one per pipe. Returns when the barrier is released: when every pipe that got a job
+  // has finished, or at the barrier's timeout; a frame with setup jobs is held until those
+  // have finished too (or their setup deadline has passed), and every pipe is judged then, so
+  // the others swap in sync with the one that classified, one late frame instead of one stale
+  // pipe (docs/architecture.md, "Setup").
   FrameReport runFrame(uint64_t frameId, const std::vector<PipeJob>& jobs);
   // Setup, before the first frame is due: every pipe renders `jobs` (the first frame's
   // views) as frame `frameId`, with setupTimeoutMs for the barrier and for its reply. What
@@ -92,11 +107,20 @@ class FrameSync {
  private:
   struct Worker;
   void work(size_t p);
+  // A job whose DisplayPipe::setupAxes is not empty gets setupMs for its reply, and the
+  // barrier waits up to setupMs for it.
   FrameReport runWithin(uint64_t frameId, const std::vector<PipeJob>& jobs, int barrierMs,
-                        int replyMs);
+                        int replyMs, int setupMs);
+  // With the lock held: posts the jobs to the idle workers, and says which pipes got one and,
+  // for each, the setup it does ("" for none).
+  void postJobs(uint64_t frameId, const std::vector<PipeJob>& jobs, int replyMs, int setupMs,
+                std::vector<bool>& posted, std::vector<std::string>& setup);
+  // Publishes pipe p's latest image and judges it at the barrier's release.
+  PipeReport judge(size_t p, bool posted, const std::string& setup, int barrierMs, int setupMs);
 
   std::vector<DisplayPipe*> mPipes;
   int mBarrierTimeoutMs, mReplyTimeoutMs;
+  int mSetupTimeoutMs;
   Rejoin mRejoin;
   std::vector<std::unique_ptr<Worker>> mWorkers;
   std::mutex mMutex;

@@ -23,6 +23,7 @@ set(SW_THREADED_UNIT_TESTS
     session_token_file_test  # a reader refusing a FIFO on another thread
     framing_memory_test      # a sender thread feeding a large message
     frame_sync_test          # pipes::FrameSync's workers, each pipe with a LocalGroup
+    frame_sync_setup_test    # the same, a new principal axis mid-run
     shade_table_test)        # a fresh renderer on its own thread as the oracle
 
 add_library(sw_test_support STATIC test_support.cpp)

@@ -4,6 +4,7 @@
 // with the session token, and the test holds the display side: a CompositorConnection, or
 // (for malformed-message tests) the bare socket after the handshake.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -21,9 +22,11 @@ namespace sw::test {
 class LocalSession {
  public:
   enum class Client { kConnection, kRawSocket };
-  // memoryBudgetBytes: each rank's (ServerOptions), 0 for the default.
+  // memoryBudgetBytes: each rank's (ServerOptions), 0 for the default; beforeFrame: the
+  // root's test seam (ServerOptions::beforeFrame).
   explicit LocalSession(int ranks, Client client = Client::kConnection, std::FILE* log = stderr,
-                        uint64_t memoryBudgetBytes = 0)
+                        uint64_t memoryBudgetBytes = 0,
+                        std::function<void(const std::vector<int>&)> beforeFrame = {})
       : mToken(net::SessionToken::generate()), mGroup(ranks) {
     net::TcpListener listener(0);
     const int port = listener.port();
@@ -32,6 +35,7 @@ class LocalSession {
     options.memoryBudgetBytes = memoryBudgetBytes;
     options.messageTimeoutMs = 2000;
     options.sendTimeoutMs = 10000;
+    options.beforeFrame = std::move(beforeFrame);
     mStatus.assign(static_cast<size_t>(ranks), -1);
     for (int r = 0; r < ranks; ++r) {
       mThreads.emplace_back([this, r, port, ranks, options] {
