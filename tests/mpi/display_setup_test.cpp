@@ -1,20 +1,24 @@
 // Setup is not a missed frame (issue 13): sw-display gives every pipe a setup step before the
 // first frame is due (the first request of a volume and transfer function, which its
 // compositors answer only after classifying the volume), with a deadline of its own, so a
-// healthy run whose setup is slow exits 0 with no stale pipe; a frame that really misses the
-// barrier is still reported stale (exit 3).
+// healthy run whose setup is slow exits 0 with no stale pipe; so does one whose view turns to
+// a new principal axis mid-run (that request gets the setup deadline); a frame that really
+// misses the barrier is still reported stale (exit 3).
 //
 // The slowness is made, not hoped for: the compositor group runs in this process
 // (serveGroup on a LocalGroup, no mpirun) and reaches the display through a relay that holds
 // chosen frame requests for 1.5 s before passing them on, against a barrier of 0.5 s. A
 // 64x48 pipe of a 32^3 sphere answers in milliseconds otherwise, a hundred times inside the
-// barrier. Oracle: the exit status and the stale lines on stderr. Every wait is bounded.
+// barrier. Mid-run (a new principal axis), the group's own test seam
+// (net::ServerOptions::beforeFrame) holds the frame that classifies for 1.5 s instead.
+// Oracle: the exit status and the stale and setup lines. Every wait is bounded.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <set>
 #include <string>
 #include <thread>
@@ -94,12 +98,17 @@ struct DisplayRun {
   std::string output;   // stdout and stderr
 };
 
-// sw-display on the mono desktop, 4 frames; its group in this process behind the relay.
-DisplayRun runDisplayWithHeldRequests(const std::set<int>& held) {
-  DisplayProcess display({"--config", std::string(SW_SOURCE_DIR) + "/config/desktop-mono.toml",
-                          "--volume", "synthetic:sphere:32x32x32", "--warp", "cpu", "--frames", "4",
-                          "--pipe-size", "64x48", "--sync-timeout-ms", std::to_string(kBarrierMs)},
-                         false, true);
+// sw-display on the mono desktop, 4 frames of the fixed view (or `frames` of `path`); its
+// group in this process behind the relay, with `beforeFrame` as its test seam
+// (net::ServerOptions::beforeFrame).
+DisplayRun runDisplayWithHeldRequests(
+    const std::set<int>& held, int frames = 4, const std::string& path = "fixed",
+    std::function<void(const std::vector<int>& newAxes)> beforeFrame = {}) {
+  DisplayProcess display(
+      {"--config", std::string(SW_SOURCE_DIR) + "/config/desktop-mono.toml", "--volume",
+       "synthetic:sphere:32x32x32", "--warp", "cpu", "--frames", std::to_string(frames), "--path",
+       path, "--pipe-size", "64x48", "--sync-timeout-ms", std::to_string(kBarrierMs)},
+      false, true);
   DisplayRun run;
   if (!display.readUntil("sw-compositor --connect", 30000)) {
     run.output = display.output();
@@ -120,6 +129,7 @@ DisplayRun runDisplayWithHeldRequests(const std::set<int>& held) {
         std::FILE* log = std::tmpfile();
         net::ServerOptions options;
         options.log = log;
+        options.beforeFrame = beforeFrame;
         served = net::serveGroup(group.rank(0), &socket, options);
         std::fclose(log);
       } catch (const Error& e) {
@@ -149,6 +159,32 @@ TEST(DisplaySetup, AFrameThatMissesTheBarrierIsStillStale) {
   const DisplayRun run = runDisplayWithHeldRequests({3});
   EXPECT_EQ(run.exitStatus, 3) << run.output;
   EXPECT_NE(run.output.find("stale: missed the barrier (" + std::to_string(kBarrierMs) + " ms)"),
+            std::string::npos)
+      << run.output;
+}
+
+TEST(DisplaySetup, ANewPrincipalAxisMidRunIsSetupNotAStaleFrame) {
+  // The rotation path turns the volume 2 degrees a frame: partway through (frame 16 with the
+  // mono desktop's eye) the principal axis changes from z to x, and that frame's request
+  // makes the group classify x; no other request after the warm-up classifies anything.
+  // The group's seam holds every classification after the first request's (warm-up) for
+  // kHoldMs, three barriers: with the old display the crossing frame is stale and the run
+  // exits 3. Now the display knows beforehand that the request is on a new axis (it plans
+  // the view as the group will), gives it the setup deadline and holds the frame for it.
+  std::atomic<int> requests{0}, classifications{0};
+  const DisplayRun run =
+      runDisplayWithHeldRequests({}, 30, "rotation", [&](const std::vector<int>& newAxes) {
+        if (++requests == 1 || newAxes.empty()) return;
+        ++classifications;
+        std::this_thread::sleep_for(std::chrono::milliseconds(kHoldMs));
+      });
+  EXPECT_EQ(run.exitStatus, 0) << run.output;
+  EXPECT_EQ(classifications.load(), 1) << run.output;
+  EXPECT_EQ(run.output.find(" stale: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(" 0 pipe-frames stale or lost"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("setup: classified axis x of slot 0 in "), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("setup: 1 pipe-frames classified a new principal axis"),
             std::string::npos)
       << run.output;
 }

@@ -479,6 +479,7 @@ struct RunTotals {
   size_t windows = 0;
   std::string hardwareSwapGroup = "absent";
   int64_t planRows = 0, compositedRows = 0, culledPipes = 0, requestedPipes = 0, stalePipes = 0;
+  int64_t setupPipes = 0;   // pipe-frames whose request classified a new axis (not stale)
   nlohmann::json tracker;   // a live tracker's datagram and held-frame counts; null without
   nlohmann::json adaptive;  // --target-fps: target, achieved rate, median quality per pipe
 };
@@ -542,6 +543,8 @@ nlohmann::json pipeJson(const std::string& name, const swp::PipeReport& r) {
           {"composited_rows", t.compositedRows},
           {"quality", r.status == swp::PipeStatus::kFresh ? nlohmann::json(t.quality) : nullptr},
           {"plan_quality", t.planQuality},
+          {"setup", r.setup},
+          {"setup_ms", t.setupMs},
           {"note", r.note}};
 }
 
@@ -570,6 +573,10 @@ void recordFrame(const swp::FrameReport& report,
         r.status == swp::PipeStatus::kStale || r.status == swp::PipeStatus::kLost;
     totals.culledPipes += r.status == swp::PipeStatus::kCulled ? 1 : 0;
     totals.stalePipes += staleOrLost ? 1 : 0;
+    totals.setupPipes += r.setup.empty() ? 0 : 1;
+    if (!r.setup.empty() && r.status == swp::PipeStatus::kFresh)
+      std::printf("%s: frame %d: pipe %s setup: classified %s in %.0f ms (the frame waited)\n",
+                  kProgram, f, pipes[p]->name().c_str(), r.setup.c_str(), t.setupMs);
     if (staleOrLost || !r.note.empty())
       std::fprintf(stderr, "%s: frame %d: pipe %s %s: %s\n", kProgram, f, pipes[p]->name().c_str(),
                    swp::pipeStatusName(r.status), r.note.c_str());
@@ -586,6 +593,7 @@ void recordFrame(const swp::FrameReport& report,
                                {"culled", report.culled},
                                {"stale", report.stale},
                                {"lost", report.lost},
+                               {"setup", report.setup},
                                {"pipes", pipeStats}});
 }
 
@@ -636,6 +644,10 @@ void printRunSummary(const RunTotals& t, int frames, size_t pipes, double runMs,
       static_cast<long long>(t.compositedRows), static_cast<long long>(t.planRows),
       100.0 * savedRows, static_cast<long long>(t.stalePipes),
       o.out.empty() ? "" : " (PNG writing included in frame times)");
+  if (t.setupPipes > 0)
+    std::printf(
+        "setup: %lld pipe-frames classified a new principal axis (frames held, not stale)\n",
+        static_cast<long long>(t.setupPipes));
   if (t.windows > 0)
     std::printf(
         "windows: %zu, swapped together after the barrier: median swap skew %.2f ms; "
@@ -659,6 +671,7 @@ void writeRunStats(const sws::DisplayConfig& config, const RunTotals& t, int fra
       {"plan_rows", t.planRows},
       {"composited_rows", t.compositedRows},
       {"stale_pipe_frames", t.stalePipes},
+      {"setup_pipe_frames", t.setupPipes},
       {"upload_ms", uploadMs},
       {"setup_ms", setupMs},
       {"windows", t.windows},
