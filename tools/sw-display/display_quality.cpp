@@ -69,7 +69,9 @@ void DisplayQuality::record(const pipes::FrameReport& report, nlohmann::json& fr
     const pipes::PipeReport& r = report.pipes[p];
     tools::QualityController& c = mControllers[p];
     refining |= c.refining();
-    if (r.status == pipes::PipeStatus::kFresh) {
+    // A pipe whose group classified a new axis this frame (setup) measured the
+    // classification, not what its quality costs: its controller learns nothing from it.
+    if (r.status == pipes::PipeStatus::kFresh && r.setup.empty()) {
       const double q = r.timings.quality;
       c.measured(q, r.doneMs);
       mQualities[p].push_back(q);
@@ -83,7 +85,9 @@ void DisplayQuality::record(const pipes::FrameReport& report, nlohmann::json& fr
       c.missed(*mAssigned[p], mBudgetMs);
     }
   }
-  mPipeMs = regulating > 0 ? pipeMs / regulating : slowestMs;
+  // A frame the barrier held for setup is long for that reason alone: its period sets no
+  // overhead and no rate correction (assign skips a frame with no pipe time).
+  mPipeMs = report.setup > 0 ? 0.0 : regulating > 0 ? pipeMs / regulating : slowestMs;
   mRefining = refining;
   mRegulating = regulating > 0;
   frameStats["adaptive"] = {{"start_ms", mStartsMs.empty() ? 0.0 : mStartsMs.back()},

@@ -95,7 +95,7 @@ void ViewApp::renderIfDue() {
     const FrameCost cost = mRanks ? mRanks->render(cameras, mSession, *quality, width, height)
                                   : mRenderer->render(cameras, mSession, *quality, width, height);
     mStats.rendered(now, cost);
-    if (rateFrame) mRate.rendered(*quality, cost.totalMs());
+    if (rateFrame) mRate.rendered(*quality, cost.totalMs(), cost.setupMs);
     mRenderError.clear();
   } catch (const Error& e) {
     if (mOptions.frames > 0) throw;  // a scripted run must not write a stale screenshot

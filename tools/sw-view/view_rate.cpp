@@ -45,9 +45,9 @@ double ViewRate::movingQuality(double nowS) {
   return mController.next(budget, true);
 }
 
-void ViewRate::rendered(double quality, double costMs) {
-  mLastRenderMs = costMs;
-  mController.measured(quality, costMs);
+void ViewRate::rendered(double quality, double costMs, double setupMs) {
+  mLastRenderMs = costMs;  // the whole render: the period's overhead is what is left of it
+  mController.measured(quality, std::max(costMs - setupMs, 0.0));
 }
 
 bool ViewRate::drawControls() {

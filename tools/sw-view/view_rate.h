@@ -22,8 +22,10 @@ class ViewRate {
   bool on() const { return mOn; }
   // The quality of a moving frame at nowS (seconds, steady clock); call only when on().
   double movingQuality(double nowS);
-  // The moving frame drawn at `quality` cost costMs to render.
-  void rendered(double quality, double costMs);
+  // The moving frame drawn at `quality` cost costMs to render, setupMs of it classifying (a
+  // new principal axis or transfer function: FrameCost::setupMs). The controller learns the
+  // cost without the setup, which the next frames at that quality do not pay again.
+  void rendered(double quality, double costMs, double setupMs);
   // Motion stopped: the next moving frame starts a new period measurement.
   void stopped() { mLastFrameS.reset(); }
   // The "Frame rate" panel: on/off, target, range. True when something changed.
