@@ -69,6 +69,12 @@ sw_add_unit_tests(reference sw_reference sw_volume sw_core)
 sw_add_unit_tests(compositor sw_compositor sw_reference sw_volume sw_core)
 sw_add_unit_tests(net sw_net sw_compositor sw_volume sw_core)
 sw_add_unit_tests(tools sw_quality_control sw_view_state sw_tool_flags sw_trade_score sw_reference sw_volume sw_core)
+# sw-display's adaptive quality is compiled into its test from the tool's own source.
+target_sources(display_quality_setup_test PRIVATE
+               ${PROJECT_SOURCE_DIR}/tools/sw-display/display_quality.cpp)
+target_include_directories(display_quality_setup_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(display_quality_setup_test PRIVATE sw_pipes sw_stereo
+                      nlohmann_json::nlohmann_json)
 sw_add_unit_tests(stereo sw_stereo sw_core)
 sw_add_unit_tests(core sw_core)
 # pipes/ uses the CPU warp only: it links sw_pipes (and so EGL) but opens no GL context.
