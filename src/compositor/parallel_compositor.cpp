@@ -100,7 +100,8 @@ void ParallelCompositor::planParts(const ViewSpec& view,
   frame.plan = planFrame(view, volume.dims(), volume.spacing(), settings.quality);
   frame.planMs = clock.elapsedMs();
   clock.restart();
-  for (const Factorization& f : frame.plan.plan.parts) mRenderer.prepare(f);
+  // The options pick the classified copy (slab runs for pre-integration and slice samples).
+  for (const Factorization& f : frame.plan.plan.parts) mRenderer.prepare(f, settings.options);
   report.setupMs = clock.elapsedMs();
   for (const Factorization& f : frame.plan.plan.parts)
     frame.regions.push_back(screenWindow ? intermediateRegionFor(f, *screenWindow)

@@ -392,11 +392,14 @@ void GroupSession::checkFrameMemory(const FrameRequest& request,
   swc::checkIntermediateLimits(plan.plan, settings.quality, where);
   const uint64_t budget =
       mOptions.memoryBudgetBytes > 0 ? mOptions.memoryBudgetBytes : volume::defaultMemoryBudget();
-  // No screen image here: the pipe warps.
-  // The other slots' volumes stay while this one renders.
+  // No screen image here: the pipe warps. The other slots' volumes stay while this one
+  // renders. The options say which classified copies the frame builds: pre-integration and
+  // slice samples composite from the slab-run copies, beside the cell-run ones an earlier
+  // frame built, and pre-integration adds its table.
   std::vector<volume::MemoryItem> items = otherSlotItems(mFrameSlot);
   for (volume::MemoryItem& item : swc::frameMemoryItems(
-           *slot.renderer, plan.plan, slot.renderer->intermediateLayout(settings.options), 0, 0))
+           *slot.renderer, plan.plan, slot.renderer->intermediateLayout(settings.options), 0, 0,
+           settings.options))
     items.push_back(std::move(item));
   volume::checkMemoryTotal(items, budget, where,
                            "lower the quality (sw-compositor --memory-budget is per rank)");
@@ -408,11 +411,7 @@ void GroupSession::frame(const FrameRequest& request, const Stopwatch& arrived) 
   SW_CHECK(mFrameSlot < mSlots.size() && mSlots[mFrameSlot].parallel);
   swc::ParallelSettings settings;
   settings.quality = request.quality.value_or(mParameters.quality);
-  settings.options.interpolation = mParameters.interpolation;
-  settings.options.earlyTermination = static_cast<float>(mParameters.earlyTermination);
-  settings.options.opacityCorrection = mParameters.opacityCorrection
-                                           ? swc::OpacityCorrection::kPerRay
-                                           : swc::OpacityCorrection::kOff;
+  settings.options = compositeOptionsOf(mParameters);
   settings.partition = mParameters.partition;
   const Codec codec = mParameters.codec;
   const PixelFormat format = mParameters.pixelFormat;

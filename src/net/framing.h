@@ -19,7 +19,9 @@ constexpr uint32_t kMagic = 0x504e5753;  // "SWNP" as little-endian bytes
 // 3: frame requests may carry their own quality (adaptive quality), and volume begin carries
 //    the axis order of --orientation header; both carry a volume slot (the timepoints of
 //    sw-display --timepoint-step, one volume per slot).
-constexpr uint16_t kProtocolVersion = 3;
+// 4: parameters carry opacity correction per frame (an enumeration in place of a boolean),
+//    the classification, the slice samples and the luminance choice.
+constexpr uint16_t kProtocolVersion = 4;
 constexpr size_t kHeaderBytes = 12;
 
 enum class MessageType : uint16_t {

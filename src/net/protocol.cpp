@@ -337,13 +337,27 @@ std::vector<uint8_t> encodeParameters(const RenderParameters& m) {
   w.u8(m.interpolation == compositor::Interpolation::kBilinear ? 1 : 0);
   w.f64(m.quality);
   w.f64(m.earlyTermination);
-  w.boolean(m.opacityCorrection);
+  w.u8(static_cast<uint8_t>(m.opacityCorrection));
+  w.u8(static_cast<uint8_t>(m.classification));
+  w.i64(m.sliceSamples);
+  w.boolean(m.luminance);
   w.u8(static_cast<uint8_t>(m.codec));
   w.u8(static_cast<uint8_t>(m.pixelFormat));
   w.u8(m.partition == compositor::PartitionMode::kCost ? 1 : 0);
   w.boolean(m.encodeOnRanks);
   w.i64(m.pipelineDepth);
   return w.take();
+}
+
+compositor::CompositeOptions compositeOptionsOf(const RenderParameters& m) {
+  compositor::CompositeOptions options;
+  options.interpolation = m.interpolation;
+  options.earlyTermination = static_cast<float>(m.earlyTermination);
+  options.opacityCorrection = m.opacityCorrection;
+  options.classification = m.classification;
+  options.sliceSamples = m.sliceSamples;
+  options.luminance = m.luminance;
+  return options;
 }
 
 RenderParameters decodeParameters(const std::vector<uint8_t>& payload) {
@@ -359,7 +373,20 @@ RenderParameters decodeParameters(const std::vector<uint8_t>& payload) {
   if (!(m.earlyTermination > 0.0 && m.earlyTermination <= 1.0))
     fail("parameters",
          "early termination " + std::to_string(m.earlyTermination) + " is not in (0, 1]");
-  m.opacityCorrection = r.boolean("opacity correction");
+  // Enumerations as their values in the renderer's order (off, per frame, per ray; post,
+  // pre-integrated): a value past the last is a peer this build does not understand.
+  const auto correction = r.u8("opacity correction");
+  if (correction > static_cast<uint8_t>(compositor::OpacityCorrection::kPerRay))
+    fail("parameters", "opacity correction: " + std::to_string(correction) +
+                           " is unknown (0 off, 1 per frame, 2 per ray)");
+  m.opacityCorrection = static_cast<compositor::OpacityCorrection>(correction);
+  const auto classification = r.u8("classification");
+  if (classification > static_cast<uint8_t>(compositor::Classification::kPreIntegrated))
+    fail("parameters", "classification: " + std::to_string(classification) +
+                           " is unknown (0 post, 1 pre-integrated)");
+  m.classification = static_cast<compositor::Classification>(classification);
+  m.sliceSamples = static_cast<int32_t>(r.ranged("slice samples", 0, compositor::kMaxSliceSamples));
+  m.luminance = r.boolean("luminance");
   const auto codec = r.u8("codec");
   if (codec > static_cast<uint8_t>(Codec::kZstdWindow))
     fail("parameters", "codec: " + std::to_string(codec) + " is unknown");

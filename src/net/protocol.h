@@ -91,7 +91,15 @@ struct RenderParameters {
   compositor::Interpolation interpolation = compositor::Interpolation::kBilinear;
   double quality = 1.0;            // 0 < q <= 16
   double earlyTermination = 0.99;  // (0, 1]
-  bool opacityCorrection = true;
+  compositor::OpacityCorrection opacityCorrection = compositor::OpacityCorrection::kPerRay;
+  // Pre-integrated classification and samples between slices (docs/shear-warp.md,
+  // "Pre-integration and samples between slices"): sliceSamples is 0 (automatic) or
+  // 1..compositor::kMaxSliceSamples, as CompositeOptions::sliceSamples.
+  compositor::Classification classification = compositor::Classification::kPost;
+  int32_t sliceSamples = 0;
+  // false: RGBA images always; true: luminance-alpha where the TF has one hue
+  // (CompositeOptions::luminance). The reply states the layout the ranks composited.
+  bool luminance = true;
   Codec codec = Codec::kRleWindow;
   PixelFormat pixelFormat = PixelFormat::kFloat32;
   compositor::PartitionMode partition = compositor::PartitionMode::kEqual;
@@ -161,6 +169,8 @@ VolumeEnd decodeVolumeEnd(const std::vector<uint8_t>& payload);
 std::vector<uint8_t> encodeVolumeReady(const VolumeReady& m);
 VolumeReady decodeVolumeReady(const std::vector<uint8_t>& payload);
 std::vector<uint8_t> encodeParameters(const RenderParameters& m);
+// The ranks' compositing options from the parameters (a frame's half-space is the plan's).
+compositor::CompositeOptions compositeOptionsOf(const RenderParameters& m);
 RenderParameters decodeParameters(const std::vector<uint8_t>& payload);
 std::vector<uint8_t> encodeFrameRequest(const FrameRequest& m);
 FrameRequest decodeFrameRequest(const std::vector<uint8_t>& payload);

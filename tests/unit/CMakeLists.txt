@@ -18,6 +18,7 @@ set(SW_THREADED_UNIT_TESTS
     screen_warp_test         # the CPU warp on a ThreadPool
     codec_test               # encoders run concurrently (they must be reentrant)
     compositor_session_test  # LocalGroup ranks serving a client, pipelined replies
+    compositor_knobs_test    # the same, with every compositing knob
     server_robustness_test   # the same, against misbehaving peers
     volume_slots_test        # the same, a group holding several volumes
     session_token_file_test  # a reader refusing a FIFO on another thread

@@ -10,9 +10,8 @@
 // that did not travel, a stale or coarse frame -- is a bug. The same through --connect to a
 // group of 3 ranks that listens (an odd count, which catches partition bugs), with a setting
 // changed from the default (nearest interpolation) that must travel. A bad --connect address
-// is one line and exit status 1, before any window opens. What the protocol cannot carry is
-// named by rankSettingNotes (the lines of the "View" panel), and rankParameters sends the
-// nearest it has.
+// is one line and exit status 1, before any window opens. Pre-integration, slice samples and
+// per-frame opacity correction travel too (protocol 4), and must give sw-render's image.
 //
 // Quad-buffer: Xvfb's Mesa offers no GL_STEREO visual, so asking for quad-buffer (flag or
 // session) must be the one line that says so and names the fix, with no screenshot written.
@@ -122,25 +121,46 @@ TEST(SwViewRanks, ConnectedGroupScreenshotEqualsSwRenderOfTheSameSession) {
   EXPECT_EQ(mpirun.stop(30.0), std::optional<int>(0));
 }
 
-TEST(SwViewRanks, SettingsTheProtocolCannotCarryAreNamed) {
+// Pre-integration with three sub-slabs and per-frame opacity correction, the settings that
+// did not travel before protocol 4: the ranks must composite them as sw-render does, every
+// rgb byte (the oracle above). Not vacuous: sw-render's image of the same session with post
+// classification differs (checked here), so ranks that ignored either would fail.
+TEST(SwViewRanks, LaunchedRanksCompositePreIntegrationAsSwRenderDoes) {
+  PrivateX x(1024, 768);
+  ScratchDir scratch;
+  nlohmann::json session = engineSession();
+  session["render"]["classification"] = "preintegrated";
+  session["render"]["slice_samples"] = 3;
+  session["render"]["opacity_correction"] = "frame";
+  expectScreenshotEqualsSwRender(scratch, session, "--launch local 2");
+  nlohmann::json post = session;
+  post["render"]["classification"] = "post";
+  post["render"]["slice_samples"] = 0;
+  const std::string postPath = scratch.file("post.json");
+  writeText(postPath, post.dump(2));
+  const std::string postPng = scratch.file("post.png");
+  const ToolRun render = runTool(scratch, "render-post", tool("sw-render"),
+                                 "--session '" + postPath + "' --out '" + postPng + "'", 60);
+  ASSERT_EQ(render.status, 0) << describe(render);
+  EXPECT_GT(differingRgbPixels(readPng8(postPng), readPng8(scratch.file("render.png"))), 100)
+      << "pre-integration must change this view for the test to see it travel";
+}
+
+// Everything the View panel sets travels: quality is the frame's, and a stereo frame keeps
+// both eyes' requests in flight. Oracle: the choices themselves.
+TEST(SwViewRanks, EverySettingTravels) {
   tools::RenderChoices render;
-  EXPECT_TRUE(tools::rankSettingNotes(render).empty());
   render.classification = compositor::Classification::kPreIntegrated;
   render.sliceSamples = 4;
   render.opacityCorrection = compositor::OpacityCorrection::kPerFrame;
   render.luminance = false;
-  const std::vector<std::string> notes = tools::rankSettingNotes(render);
-  ASSERT_EQ(notes.size(), 4u);
-  EXPECT_EQ(notes[0].rfind("classification pre-integrated: in process only", 0), 0u);
-  EXPECT_EQ(notes[1].rfind("slice samples 4: in process only", 0), 0u);
-  EXPECT_EQ(notes[2].rfind("opacity correction per frame", 0), 0u);
-  EXPECT_EQ(notes[3].rfind("luminance off", 0), 0u);
-  // What travels, travels: quality is the frame's, per frame correction goes as per ray, and
-  // a stereo frame keeps both eyes' requests in flight.
   render.interpolation = compositor::Interpolation::kNearest;
   const net::RenderParameters p = tools::rankParameters(render, 0.5, 2);
   EXPECT_EQ(p.quality, 0.5);
-  EXPECT_TRUE(p.opacityCorrection);
+  EXPECT_EQ(p.classification, compositor::Classification::kPreIntegrated);
+  EXPECT_EQ(p.sliceSamples, 4);
+  EXPECT_EQ(p.opacityCorrection, compositor::OpacityCorrection::kPerFrame);
+  EXPECT_FALSE(p.luminance);
   EXPECT_EQ(p.interpolation, compositor::Interpolation::kNearest);
   EXPECT_EQ(p.transferFunction, render.transferFunction.text());
   EXPECT_EQ(p.pipelineDepth, 2);

@@ -40,10 +40,10 @@ net::RenderParameters RenderChoices::renderParameters() const {
   parameters.interpolation = interpolation;
   parameters.quality = quality;
   parameters.earlyTermination = earlyTermination;
-  if (opacityCorrection == compositor::OpacityCorrection::kPerFrame)
-    fail("--opacity-correction",
-         "frame is for sw-render and sw-bench; the compositors take ray (on) or off");
-  parameters.opacityCorrection = opacityCorrection == compositor::OpacityCorrection::kPerRay;
+  parameters.opacityCorrection = opacityCorrection;
+  parameters.classification = classification;
+  parameters.sliceSamples = sliceSamples;
+  parameters.luminance = luminance;
   parameters.codec = codec;
   parameters.pixelFormat = pixelFormat;
   parameters.partition = partition;

@@ -53,9 +53,8 @@ struct RenderChoices {
 
   compositor::CompositeOptions compositeOptions() const;
   compositor::FrameSettings frameSettings(int width, int height) const;
-  // For the compositors: everything above that travels (luminance and threads do not: the
-  // compositors pick the layout themselves and use one thread per rank). The protocol carries
-  // opacity correction as on (ray) or off: throws sw::Error for frame.
+  // For the compositors: everything above but the threads (one per rank) and the background
+  // (the pipe's warp composites over it). Never throws: every choice travels (protocol 4).
   net::RenderParameters renderParameters() const;
 };
 
@@ -86,8 +85,7 @@ class RenderFlags {
   // --interp, --early-termination, --opacity-correction
   void addShading(CLI::App& app);
   void addLuminance(CLI::App& app);  // --luminance
-  // --classification post | preintegrated and --slice-samples K: only for tools that
-  // composite in process (the compositor protocol does not carry them yet).
+  // --classification post | preintegrated and --slice-samples K.
   void addClassification(CLI::App& app);
   void addThreads(CLI::App& app);     // --threads
   void addBackground(CLI::App& app);  // --background

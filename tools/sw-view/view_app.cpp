@@ -12,7 +12,6 @@
 #include "core/image_io.h"
 #include "sw-view/framebuffer_capture.h"
 #include "sw-view/pointer_navigation.h"
-#include "sw-view/rank_settings.h"
 #include "volume/volume_loader.h"
 
 namespace sw::tools {
@@ -179,7 +178,6 @@ void ViewApp::drawPanels() {
       mReopen = Reopen{before, eyeWidth, eyeHeight};
     else if (mStereo != before)
       showStereo(eyeWidth, eyeHeight);
-    drawRankNotes();
   }
   if (ImGui::CollapsingHeader("Frame rate") && mRate.drawControls()) mPolicy.changed();
   if (!mRenderError.empty()) ImGui::TextWrapped("renderer: %s", mRenderError.c_str());
@@ -189,12 +187,6 @@ void ViewApp::drawPanels() {
 
 std::vector<const Image*> ViewApp::shownImages() const {
   return mRanks ? mRanks->images() : mRenderer->images();
-}
-
-void ViewApp::drawRankNotes() const {
-  if (!mRanks) return;
-  for (const std::string& note : rankSettingNotes(mSession.render))
-    ImGui::TextWrapped("on the compositor ranks: %s", note.c_str());
 }
 
 void ViewApp::reopenWindow() {

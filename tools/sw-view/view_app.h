@@ -47,7 +47,6 @@ class ViewApp {
   void renderIfDue();
   void eyeSize(int& width, int& height) const;
   void reopenWindow();
-  void drawRankNotes() const;
   std::vector<const Image*> shownImages() const;
   std::vector<CameraSpec> eyeCameras(int eyeWidth, int eyeHeight) const;
 

@@ -31,6 +31,13 @@ void expectTruncationsRefused(const std::vector<uint8_t>& payload, Decode decode
   EXPECT_THROW(decode(longer), Error);
 }
 
+// Where a parameters payload holds its codec byte: after the TF (u32 length and its bytes),
+// interpolation (u8), quality and early termination (f64 each), opacity correction and
+// classification (u8 each), slice samples (i64) and luminance (u8).
+size_t codecByteOf(const RenderParameters& p) {
+  return 4 + p.transferFunction.size() + 1 + 8 + 8 + 1 + 1 + 8 + 1;
+}
+
 std::string messageOf(const std::function<void()>& f) {
   try {
     f();
@@ -63,7 +70,10 @@ TEST(Protocol, ParametersRoundTripAndRanges) {
   p.interpolation = swc::Interpolation::kNearest;
   p.quality = 1.75;
   p.earlyTermination = 0.95;
-  p.opacityCorrection = false;
+  p.opacityCorrection = swc::OpacityCorrection::kPerFrame;
+  p.classification = swc::Classification::kPreIntegrated;
+  p.sliceSamples = 3;
+  p.luminance = false;
   p.codec = Codec::kZstdWindow;
   p.pixelFormat = PixelFormat::kFloat16;
   p.partition = swc::PartitionMode::kCost;
@@ -76,6 +86,9 @@ TEST(Protocol, ParametersRoundTripAndRanges) {
   EXPECT_EQ(back.quality, p.quality);
   EXPECT_EQ(back.earlyTermination, p.earlyTermination);
   EXPECT_EQ(back.opacityCorrection, p.opacityCorrection);
+  EXPECT_EQ(back.classification, p.classification);
+  EXPECT_EQ(back.sliceSamples, 3);
+  EXPECT_EQ(back.luminance, p.luminance);
   EXPECT_EQ(back.codec, p.codec);
   EXPECT_EQ(back.pixelFormat, p.pixelFormat);
   EXPECT_EQ(back.partition, p.partition);
@@ -94,8 +107,58 @@ TEST(Protocol, ParametersRoundTripAndRanges) {
   EXPECT_NE(messageOf([&] { decodeParameters(encodeParameters(badDepth)); }).find("pipeline depth"),
             std::string::npos);
   std::vector<uint8_t> badCodec = bytes;
-  badCodec[4 + p.transferFunction.size() + 1 + 8 + 8 + 1] = 9;  // the codec byte
+  badCodec[codecByteOf(p)] = 9;
   EXPECT_NE(messageOf([&] { decodeParameters(badCodec); }).find("codec"), std::string::npos);
+}
+
+// Protocol 4's fields, each at its bounds: every enumeration value and no value past the
+// last, slice samples 0 (automatic) to the renderer's kMaxSliceSamples and nothing outside,
+// luminance a strict boolean. Oracle: the decoder's contract (protocol.h); each bad byte
+// must be refused with the field's name.
+TEST(Protocol, ParametersCarryEveryCompositingKnobWithinItsBounds) {
+  RenderParameters p;
+  p.transferFunction = "ramp";
+  for (const auto correction : {swc::OpacityCorrection::kOff, swc::OpacityCorrection::kPerFrame,
+                                swc::OpacityCorrection::kPerRay})
+    for (const auto classification :
+         {swc::Classification::kPost, swc::Classification::kPreIntegrated})
+      for (const int samples : {0, 1, 7, swc::kMaxSliceSamples})
+        for (const bool luminance : {false, true}) {
+          p.opacityCorrection = correction;
+          p.classification = classification;
+          p.sliceSamples = samples;
+          p.luminance = luminance;
+          const RenderParameters back = decodeParameters(encodeParameters(p));
+          EXPECT_EQ(back.opacityCorrection, correction);
+          EXPECT_EQ(back.classification, classification);
+          EXPECT_EQ(back.sliceSamples, samples);
+          EXPECT_EQ(back.luminance, luminance);
+          const swc::CompositeOptions options = compositeOptionsOf(back);
+          EXPECT_EQ(options.opacityCorrection, correction);
+          EXPECT_EQ(options.classification, classification);
+          EXPECT_EQ(options.sliceSamples, samples);
+          EXPECT_EQ(options.luminance, luminance);
+        }
+  for (const int samples : {-1, swc::kMaxSliceSamples + 1, 1 << 30}) {
+    RenderParameters bad = p;
+    bad.sliceSamples = samples;
+    EXPECT_NE(messageOf([&] { decodeParameters(encodeParameters(bad)); }).find("slice samples"),
+              std::string::npos)
+        << samples;
+  }
+  const std::vector<uint8_t> bytes = encodeParameters(p);
+  const size_t correctionByte = codecByteOf(p) - 11, classificationByte = codecByteOf(p) - 10,
+               luminanceByte = codecByteOf(p) - 1;
+  const auto refusedWith = [&](size_t at, uint8_t value) {
+    std::vector<uint8_t> bad = bytes;
+    bad[at] = value;
+    return messageOf([&] { decodeParameters(bad); });
+  };
+  EXPECT_NE(refusedWith(correctionByte, 3).find("opacity correction: 3 is unknown"),
+            std::string::npos);
+  EXPECT_NE(refusedWith(classificationByte, 2).find("classification: 2 is unknown"),
+            std::string::npos);
+  EXPECT_NE(refusedWith(luminanceByte, 2).find("luminance"), std::string::npos);
 }
 
 TEST(Protocol, FrameRequestRoundTripAndBadViews) {

@@ -118,7 +118,8 @@ TEST(SharedFlags, ValuesReachTheLibraryStructs) {
   EXPECT_EQ(p.quality, 2.5);
   EXPECT_EQ(p.interpolation, compositor::Interpolation::kNearest);
   EXPECT_EQ(p.earlyTermination, 0.5);
-  EXPECT_FALSE(p.opacityCorrection);
+  EXPECT_EQ(p.opacityCorrection, compositor::OpacityCorrection::kOff);
+  EXPECT_FALSE(p.luminance);
   EXPECT_EQ(p.codec, net::Codec::kLz4Window);
   EXPECT_EQ(p.pixelFormat, net::PixelFormat::kFloat16);
   EXPECT_EQ(p.partition, compositor::PartitionMode::kEqual);
@@ -172,10 +173,11 @@ TEST(SharedFlags, BooleansTakeOnOrOffAndChoicesTheirWords) {
   EXPECT_EQ(renderOf("--opacity-correction ray").opacityCorrection, OpacityCorrection::kPerRay);
   EXPECT_EQ(renderOf("--opacity-correction frame").opacityCorrection, OpacityCorrection::kPerFrame);
   EXPECT_EQ(renderOf("--opacity-correction off").opacityCorrection, OpacityCorrection::kOff);
-  EXPECT_TRUE(renderOf("--opacity-correction on").renderParameters().opacityCorrection);
-  // The protocol carries on or off: per frame is refused before anything is sent.
-  EXPECT_THAT(test::errorOf([] { renderOf("--opacity-correction frame").renderParameters(); }),
-              HasSubstr("the compositors take ray (on) or off"));
+  // The protocol carries all three (protocol 4).
+  EXPECT_EQ(renderOf("--opacity-correction on").renderParameters().opacityCorrection,
+            OpacityCorrection::kPerRay);
+  EXPECT_EQ(renderOf("--opacity-correction frame").renderParameters().opacityCorrection,
+            OpacityCorrection::kPerFrame);
   // CLI11 would read these as booleans; the grammar has one pair of words.
   for (const char* word : {"true", "false", "1", "0", "yes", "ON"})
     EXPECT_THAT(errorOf(std::string("--opacity-correction ") + word),
@@ -199,6 +201,9 @@ TEST(SharedFlags, ClassificationAndSliceSamples) {
   const RenderChoices pre = renderOf("--classification preintegrated --slice-samples 64");
   EXPECT_EQ(pre.compositeOptions().classification, compositor::Classification::kPreIntegrated);
   EXPECT_EQ(pre.compositeOptions().sliceSamples, 64);
+  // ... and both travel to the compositors (protocol 4).
+  EXPECT_EQ(pre.renderParameters().classification, compositor::Classification::kPreIntegrated);
+  EXPECT_EQ(pre.renderParameters().sliceSamples, 64);
   EXPECT_EQ(renderOf("--slice-samples auto").sliceSamples, 0);
   EXPECT_EQ(renderOf("--slice-samples 1").sliceSamples, 1);
   EXPECT_EQ(errorOf("--classification pre"),
