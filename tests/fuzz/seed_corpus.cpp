@@ -188,6 +188,11 @@ std::vector<std::pair<std::string, Bytes>> sampleMessages() {
   swn::RenderParameters parameters;
   parameters.transferFunction = "0:0:0:0:0,1:1:0.5:0.25:0.75";
   parameters.pipelineDepth = 2;
+  // Protocol 4's fields away from their defaults, so the seed covers each one's byte.
+  parameters.opacityCorrection = swc::OpacityCorrection::kPerFrame;
+  parameters.classification = swc::Classification::kPreIntegrated;
+  parameters.sliceSamples = 3;
+  parameters.luminance = false;
   sw::CameraSpec camera;
   camera.near = 0.5;
   const swn::FrameRequest request{7, swc::viewSpecOf(camera, 64, 48),
