@@ -92,17 +92,13 @@ TEST(DisplaySession, ABadSessionFileIsOneClearError) {
   const std::string config = shippedConfig("desktop-mono.toml");
   const std::string typo = scratch.file("typo.json");
   writeText(typo, R"({"shearwall_session": 1, "render": {"qualty": 2}})");
-  const std::string preintegrated = scratch.file("pre.json");
-  writeText(preintegrated,
-            R"({"shearwall_session": 1, "render": {"classification": "preintegrated"}})");
+  // Pre-integration travels to the compositors (protocol 4): only an unknown word is wrong.
+  const std::string unknown = scratch.file("pre.json");
+  writeText(unknown, R"({"shearwall_session": 1, "render": {"classification": "pre"}})");
   const std::string missing = scratch.file("missing.json");
   for (const auto& [path, expected] :
        {std::pair{typo, typo + ": render"},
-        std::pair{preintegrated, preintegrated + ": render.classification: "
-                                                 "preintegrated is "
-                                                 "composited in process "
-                                                 "only"},
-        std::pair{missing, missing}}) {
+        std::pair{unknown, unknown + ": render.classification: "}, std::pair{missing, missing}}) {
     SCOPED_TRACE(path);
     const ToolRun run = runTool(
         scratch, "bad", tool("sw-display"),

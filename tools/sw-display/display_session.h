@@ -24,9 +24,8 @@ glm::dmat3 viewFromWorldRotation(const CameraSpec& camera);
 
 // Reads the session at `path`, refuses the flags it fixes (session_flags.h), puts its settings
 // into `render` and its volume into `volume` (when `volume` names none) and returns
-// viewFromWorldRotation of its camera. Throws sw::Error "PATH: FIELD: ..." for a bad file and
-// for settings the compositors cannot take (pre-integration and slice samples are composited
-// in process only; opacity correction per frame is sw-render's).
+// viewFromWorldRotation of its camera. Throws sw::Error "PATH: FIELD: ..." for a bad file;
+// every render setting a session holds travels to the compositors (protocol 4).
 glm::dmat3 applyDisplaySession(const CLI::App& app, const std::string& path, VolumeChoices& volume,
                                RenderChoices& render);
 

@@ -862,6 +862,8 @@ int main(int argc, char** argv) {
   renderFlags.addTransferFunction(app);
   renderFlags.addQuality(app);
   renderFlags.addShading(app);
+  renderFlags.addClassification(app);
+  renderFlags.addLuminance(app);
   renderFlags.addBackground(app);
   renderFlags.addCodec(app);
   renderFlags.addPartition(app);
