@@ -20,16 +20,4 @@ PreIntegration::PreIntegration(const TfTable& table)
   }
 }
 
-PreIntegration::Slab PreIntegration::slab(uint16_t a, uint16_t b) const {
-  if (a == b) {
-    const TfEntry& e = mEntries[a];
-    return {mTau[a], glm::vec3(e.red, e.green, e.blue)};
-  }
-  const size_t lo = std::min(a, b), hi = std::max(a, b);
-  const double depth = mExtinction[hi + 1] - mExtinction[lo];
-  if (!(depth > 0.0)) return {0.0f, glm::vec3(0.0f)};
-  const glm::dvec3 colour = (mColour[hi + 1] - mColour[lo]) / depth;
-  return {static_cast<float>(depth / static_cast<double>(hi - lo + 1)), glm::vec3(colour)};
-}
-
 }  // namespace sw::compositor

@@ -20,6 +20,7 @@
 // Fully opaque entries (tau = +inf) count as kMaxExtinction, whose opacity is 1 in float for
 // any slab of at least a hundredth of d0, so the sums stay finite.
 
+#include <algorithm>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <vector>
@@ -40,7 +41,19 @@ class PreIntegration {
   explicit PreIntegration(const TfTable& table);
 
   // The slab from entry a to entry b (either order), both real entries (not the NaN entry).
-  Slab slab(uint16_t a, uint16_t b) const;
+  // Inline: it runs once per sub-slab; out of line it took 1.1 % of a `sw-bench trade` run
+  // beside the 9.7 % of the stretch loop that calls it (perf).
+  Slab slab(uint16_t a, uint16_t b) const {
+    if (a == b) {
+      const TfEntry& e = mEntries[a];
+      return {mTau[a], glm::vec3(e.red, e.green, e.blue)};
+    }
+    const size_t lo = std::min(a, b), hi = std::max(a, b);
+    const double depth = mExtinction[hi + 1] - mExtinction[lo];
+    if (!(depth > 0.0)) return {0.0f, glm::vec3(0.0f)};
+    const glm::dvec3 colour = (mColour[hi + 1] - mColour[lo]) / depth;
+    return {static_cast<float>(depth / static_cast<double>(hi - lo + 1)), glm::vec3(colour)};
+  }
 
   uint64_t generation() const { return mGeneration; }  // the TfTable's
   size_t memoryBytes() const { return memoryBytesFor(mTau.size()); }

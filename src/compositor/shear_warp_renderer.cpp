@@ -10,6 +10,8 @@
 
 #include "compositor/opacity_math.h"
 #include "compositor/opacity_tables.h"
+#include "compositor/slab_kernel.h"
+#include "compositor/slab_row.h"
 #include "compositor/span_kernel.h"
 #include "core/check.h"
 
@@ -41,6 +43,9 @@ struct RowScratch {
   int32_t shadeOffset = -1;
   uint32_t shadeDeltaBits = 0;
   int shadeHue = -1;
+  // The slab kernel's back-end samples (slab_kernel.h), per pixel of the row range.
+  std::vector<float> slabIndex;
+  std::vector<int32_t> slabSlice;
   void reserve(size_t pixels, size_t links, size_t columns) {
     if (rayBin.size() < pixels) {
       rayBin.resize(pixels);
@@ -275,8 +280,12 @@ struct RowsSetup {
   const ShadeEntry* shades;   // or null: see opacity_tables.h
   const PreIntegration* pre;  // or null: post-classification
   bool slabs;                 // compositesSlabs(): slab by slab (compositeSlabSample)
-  int sliceSamples;           // CompositeOptions::sliceSamples
-  uint16_t nanIndex;          // TfTable::nanIndex
+  // Or null: pre-integrated slabs with the fast kernel instead (slab_kernel.h), whose cache
+  // spans the row range (row r at r * width; set only with slabKernel).
+  const SlabKernelSetup* slabKernel;
+  SlabSampleCache slabCache;
+  int sliceSamples;   // CompositeOptions::sliceSamples
+  uint16_t nanIndex;  // TfTable::nanIndex
   float threshold;
   bool bilinear, simd, grey, luminance;
   int channels, hue;
@@ -341,24 +350,6 @@ struct SliceGeometry {
   return true;
 }
 
-// Slab compositing's view of one intermediate row: where it meets the previous slice (front)
-// and this one (back). Along a ray the permuted position is linear in depth, so a point at
-// fraction t of the way is (1 - t) front + t back in i, j and the half-space value.
-struct SlabRow {
-  struct End {
-    int64_t kOriginal;
-    double jf, uOrigin, inverseScale;
-    double g0, gi;  // half-space value at i = 0 of this row, and per unit of i (0, 0: none)
-  };
-  bool hasFront = false;  // false for slice 0: its sample alone, over the lead-in
-  bool hasNext = false;   // false for the last slice
-  End front{}, back{}, next{};
-  const ClassifiedVolume* classified = nullptr;
-  int64_t ni = 0, nj = 0;
-  bool bilinear = true, halfSpace = false;
-  uint16_t nanIndex = 0;
-};
-
 // The scalar loop's per-row state: copies of the kernel's SpanRow fields it reads (kept in
 // locals: SpanRow's address escapes to the kernel) and the slice's weight.
 struct ScalarRow {
@@ -377,6 +368,7 @@ struct ScalarRow {
   // Slab compositing only (compositesSlabs): the slab from the previous slice to this one.
   float slabWeight = 0.0f;
   const SlabRow* slab = nullptr;
+  SlabKernelRow kernel;  // setup.slabKernel's view of the row (set only with it)
 };
 
 // Cell i0 of voxel rows row0, row1 at (fx, fy) in [0, 1]^2: the bilinear interpolation of
@@ -607,6 +599,10 @@ template <bool kSlabs>
   span.iEnd = run.end;
   const double iBegin = static_cast<double>(run.begin), iEnd = static_cast<double>(run.end);
   int* links = row.links;
+  if constexpr (kSlabs) {
+    if (setup.slabKernel)
+      return compositeSlabRun(row.kernel, *setup.slabKernel, x0, x1, iBegin, iEnd, local.samples);
+  }
   for (int x = firstOpenAtOrAfter(links, x0); x <= x1; x = firstOpenAtOrAfter(links, x + 1)) {
     if (useSpans) {
       int64_t taken = 0;
@@ -682,6 +678,41 @@ SlabRow slabRowFor(const Factorization& f, const CompositeOptions& options,
   return slab;
 }
 
+// The slab kernel's view of a slice row (slab_kernel.h): the scalar loop's, with the row's
+// part of the sample cache.
+SlabKernelRow slabKernelRowFor(const ScalarRow& row, const RowsSetup& setup,
+                               const SliceGeometry& slice, size_t rowAt) {
+  return {row.slab,
+          row.out,
+          row.links,
+          row.rayExponent,
+          {setup.slabCache.index + rowAt, setup.slabCache.slice + rowAt},
+          static_cast<int32_t>(slice.kd),
+          row.slabWeight,
+          row.row0,
+          row.row1,
+          row.fy,
+          row.uOrigin,
+          row.inverseScale,
+          row.iLast};
+}
+
+SlabKernelSetup slabKernelSetupOf(const RowsSetup& setup) {
+  return {setup.colours,   setup.pre,      setup.sliceSamples, setup.threshold,
+          setup.luminance, setup.channels, setup.hue};
+}
+
+// The slab kernel's sample cache over the row range's pixels, emptied.
+SlabSampleCache emptySlabCache(RowScratch& scratch, int rows, int width) {
+  const size_t pixels = static_cast<size_t>(rows) * static_cast<size_t>(width);
+  if (scratch.slabSlice.size() < pixels) {
+    scratch.slabIndex.resize(pixels);
+    scratch.slabSlice.resize(pixels);
+  }
+  std::fill_n(scratch.slabSlice.begin(), pixels, -1);
+  return {scratch.slabIndex.data(), scratch.slabSlice.data()};
+}
+
 // Composites intermediate row first + r of one slice: the slice row it meets (voxel rows j0
 // and j0 + 1 at height jf), bounded by the near plane, run by run. Returns the run records
 // read. `previous`: the slice before it, for pre-integration (null for the first).
@@ -721,6 +752,7 @@ template <bool kSlabs>
     row.slabWeight = slice.slabWeight;
     slab = slabRowFor(f, options, classified, setup, previous, slice, next, v);
     row.slab = &*slab;
+    if (setup.slabKernel) row.kernel = slabKernelRowFor(row, setup, slice, rowAt);
   }
   SpanRow span{row.out,
                row.links,
@@ -806,6 +838,10 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   setup.channels = image.channels();
   setup.hue = setup.luminance ? mTable->hueChannel : 0;
   setup.shades = nullptr;
+  // The fast slab kernel where the options allow the fast paths; its cache starts empty.
+  const SlabKernelSetup kernel = slabKernelSetupOf(setup);
+  setup.slabKernel = pre && options.simd ? &kernel : nullptr;
+  if (setup.slabKernel) setup.slabCache = emptySlabCache(scratch, rows, f.imageWidth);
   if (!slabs && rays.uniform && rows > 0 && f.imageWidth > 0 && rays.rayBin[0] >= 0 &&
       (setup.luminance || setup.grey))
     setup.shades =

@@ -66,7 +66,8 @@ struct CompositeOptions {
   // pre-integration, and the one sample per slice of the plain loop for post.
   int sliceSamples = 0;
   // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
-  // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
+  // (span_kernel.h), and pre-integrated slabs with the slab kernel (slab_kernel.h); false:
+  // the scalar loop alone, both kernels' oracle.
   bool simd = true;
   // Composite two channels (luminance, opacity) instead of four when the transfer function
   // has one hue (TfTable::oneHue; docs/performance.md, "the luminance path"); false: RGBA
