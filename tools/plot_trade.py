@@ -5,7 +5,10 @@ view (docs/speed-vs-accuracy.md, "reading the plot").
 Each panel has every setting of its group as a point (x: median frame time in ms, log scale;
 y: masked PSNR in dB against the reference ray caster, higher is better), shear-warp's default
 ringed, the peers (VolPack, VTK) as distinct markers, and the group's Pareto front (the JSON's
-"pareto" indices) joined by a step line. Uses Debian's python3-matplotlib without a display
+"pareto" indices) joined by a step line. Dashed beside it, the fronts of shear-warp's
+post-classified and pre-integrated settings each on its own (issue 11 asks whether
+pre-integration's front is the better one): where the orange line lies above the blue one at
+the same time, pre-integration buys more accuracy for that time. Uses Debian's python3-matplotlib without a display
 (the Agg backend).
 
     /usr/bin/python3 tools/plot_trade.py trade.json trade.png
@@ -59,6 +62,22 @@ def plottable(setting):
     return setting["psnr_masked"] is not None and setting["frame_ms"] > 0
 
 
+def own_front(points):
+    """The Pareto front of (ms, dB) points alone: lower time, higher PSNR; sorted by time."""
+    front = []
+    for ms, db in sorted(points, key=lambda p: (p[0], -p[1])):
+        if not front or db > front[-1][1]:
+            front.append((ms, db))
+    return front
+
+
+def classification_of(setting):
+    knobs = setting["knobs"]
+    if knobs.get("renderer", "shearwarp") != "shearwarp":
+        return None
+    return knobs.get("classification", "post")
+
+
 def draw_panel(axes, title, rows, front):
     for index, s in rows:
         if not plottable(s):
@@ -79,6 +98,13 @@ def draw_panel(axes, title, rows, front):
         xs, ys = zip(*on_front)
         axes.step(xs, ys, where="post", color="tab:green", linewidth=1, zorder=2,
                   label="Pareto front")
+    for kind, colour in (("post", "tab:blue"), ("preintegrated", "tab:orange")):
+        own = own_front([(s["frame_ms"], s["psnr_masked"]) for _, s in rows
+                         if plottable(s) and classification_of(s) == kind])
+        if own:
+            xs, ys = zip(*own)
+            axes.step(xs, ys, where="post", color=colour, linewidth=0.8, linestyle="--",
+                      zorder=1, label=f"{'post' if kind == 'post' else 'pre-integrated'} front")
     axes.set_xscale("log")
     # Narrow panels (a few peers) would otherwise label every minor tick on top of each other.
     axes.xaxis.set_minor_formatter(NULL_FORMATTER[0])
