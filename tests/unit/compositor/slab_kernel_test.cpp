@@ -11,8 +11,9 @@
 // below: 3.3e-3), the bound on the largest difference. Flips are rare, so the second bound is
 // on how many pixels differ by more than a few ulps (2e-6): at most 1 %. A stale or wrong
 // cached sample, a wrong clip or a missed exit stretch moves most pixels of the view by far
-// more (tried: reading the cache one slice off fails both bounds). The kernel must also have
-// taken fewer samples than the oracle (the cache really served the front ends), and the image
+// more (tried: reading the cache one slice off fails both bounds, dropping the exit stretch
+// the first). Measured: equal images on all five views, grey and coloured. The kernel must also
+// have taken fewer samples than the oracle (the cache really served the front ends), and the image
 // must not depend on the row partition with the kernel on (distributed equals serial).
 
 #include "compositor/slab_kernel.h"
