@@ -85,8 +85,8 @@ void permute(const volume::Volume& volume, const TfTable& table, int axis,
     for (size_t x = 0; x < values; ++x)
       map[x] = table.indexOf(static_cast<double>(x) / static_cast<double>(values - 1));
   }
-  // kRowReadPadding zeros after the last sample: the SIMD kernel loads 16 samples at a time
-  // from wherever a run starts (span_kernel.h).
+  // kRowReadPadding zeros after the last sample: the SIMD kernel loads up to 32 samples at a
+  // time from wherever a run starts (span_kernel.h).
   out.assign(static_cast<size_t>(ni * nj * nk) + kRowReadPadding, 0);
   size_t o = 0;
   for (int64_t k = 0; k < nk; ++k) {

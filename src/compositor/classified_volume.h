@@ -70,9 +70,9 @@ struct TfTable {
   size_t memoryBytes() const;
 };
 
-// Samples readable past the last one (zeros), so that a 16-sample vector load from any sample
-// stays inside the allocation.
-inline constexpr size_t kRowReadPadding = 16;
+// Samples readable past the last one (zeros), so that the span kernel's corner loads (2 x 16
+// samples from any sample, span_kernel.h's kSpanMaxLanes) stay inside the allocation.
+inline constexpr size_t kRowReadPadding = 32;
 
 struct CellRun {
   uint32_t begin, end;  // cells [begin, end) of the row are not transparent

@@ -1,276 +1,278 @@
+// The span kernel written once with Google Highway and compiled for each x86 target
+// (AVX-512, AVX2, SSE4) by foreach_target.h, which re-includes this file once per target;
+// HWY_DYNAMIC_DISPATCH picks the best one this CPU runs (span_kernel.h).
+
+// SSSE3 would add a fourth copy for CPUs older than 2008 (they take the scalar loop).
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS HWY_SSSE3
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "compositor/span_kernel.cpp"
+#include <hwy/foreach_target.h>  // before highway.h
+
+#include <hwy/highway.h>
+
 #include "compositor/span_kernel.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
+HWY_BEFORE_NAMESPACE();
 namespace sw::compositor {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
 
-#if defined(__x86_64__)
+#if HWY_TARGET == HWY_SCALAR
 
-bool spanKernelAvailable() {
-  static const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return available;
+// One lane is the scalar loop itself: the kernel does not run on this target.
+int CompositeSpans(const SpanRow&, int x, int, int, int64_t&) { return x; }
+int KernelLanes() { return 0; }
+
+#else
+
+static_assert(kRowReadPadding >= 2 * kSpanMaxLanes, "the corner loads read past a row");
+
+using DF = hn::CappedTag<float, kSpanMaxLanes>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<DF>;
+using MI = hn::Mask<DI>;
+constexpr int kLanes = static_cast<int>(hn::MaxLanes(DF()));
+
+int KernelLanes() { return kLanes; }
+
+// The samples at i0 and next (both below 2 kLanes) of the 2 kLanes from `samples`: left and
+// right. Each lane picks from the lower or the upper kLanes samples by a register permute.
+HWY_INLINE void pickCorners(const uint16_t* samples, VI i0, VI next, VF& left, VF& right) {
+  const DF df;
+  const DI di;
+  const hn::Rebind<uint16_t, DI> du16;
+  const VI lower = hn::PromoteTo(di, hn::LoadU(du16, samples));
+  const VI upper = hn::PromoteTo(di, hn::LoadU(du16, samples + kLanes));
+  const VI laneMask = hn::Set(di, kLanes - 1);
+  const VI top = hn::Set(di, kLanes - 1);
+  const auto at0 = hn::IndicesFromVec(di, hn::And(i0, laneMask));
+  const auto at1 = hn::IndicesFromVec(di, hn::And(next, laneMask));
+  left = hn::ConvertTo(df, hn::IfThenElse(hn::Gt(i0, top), hn::TableLookupLanes(upper, at0),
+                                          hn::TableLookupLanes(lower, at0)));
+  right = hn::ConvertTo(df, hn::IfThenElse(hn::Gt(next, top), hn::TableLookupLanes(upper, at1),
+                                           hn::TableLookupLanes(lower, at1)));
 }
 
-// The samples at i0 and next (both below 16) of the 16 from `samples`: left and right.
-__attribute__((target("avx2,fma"))) inline void pickCorners(const uint16_t* samples, __m256i i0,
-                                                            __m256i next, __m256i upper0,
-                                                            __m256i upper1, __m256& left,
-                                                            __m256& right) {
-  const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(samples));
-  const __m256i low8 = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(words));
-  const __m256i high8 = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(words, 1));
-  left = _mm256_cvtepi32_ps(_mm256_blendv_epi8(_mm256_permutevar8x32_epi32(low8, i0),
-                                               _mm256_permutevar8x32_epi32(high8, i0), upper0));
-  right = _mm256_cvtepi32_ps(_mm256_blendv_epi8(_mm256_permutevar8x32_epi32(low8, next),
-                                                _mm256_permutevar8x32_epi32(high8, next), upper1));
-}
-
-// Eight RGBA pixels at px to four 8-lane channels (lane order LaneOrder<false>), composited
-// with weight (1 - a) alpha on the active lanes, and back; the new alphas are left in `a`.
-__attribute__((target("avx2,fma"), always_inline)) inline void compositeRgba(
-    float* px, __m256 red, __m256 green, __m256 blue, __m256 alpha, __m256i active, __m256& a) {
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 p01 = _mm256_loadu_ps(px), p23 = _mm256_loadu_ps(px + 8);
-  const __m256 p45 = _mm256_loadu_ps(px + 16), p67 = _mm256_loadu_ps(px + 24);
-  const __m256 u0 = _mm256_unpacklo_ps(p01, p23), u1 = _mm256_unpackhi_ps(p01, p23);
-  const __m256 u2 = _mm256_unpacklo_ps(p45, p67), u3 = _mm256_unpackhi_ps(p45, p67);
-  __m256 r = _mm256_shuffle_ps(u0, u2, 0x44), g = _mm256_shuffle_ps(u0, u2, 0xEE);
-  __m256 b = _mm256_shuffle_ps(u1, u3, 0x44);
-  a = _mm256_shuffle_ps(u1, u3, 0xEE);
-  // Inactive lanes get weight 0, which leaves their pixel's four floats exactly as they are.
-  const __m256 weight =
-      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
-  r = _mm256_fmadd_ps(weight, red, r);
-  g = _mm256_fmadd_ps(weight, green, g);
-  b = _mm256_fmadd_ps(weight, blue, b);
-  a = _mm256_add_ps(a, weight);
-  const __m256 v0 = _mm256_unpacklo_ps(r, g), v1 = _mm256_unpackhi_ps(r, g);
-  const __m256 v2 = _mm256_unpacklo_ps(b, a), v3 = _mm256_unpackhi_ps(b, a);
-  _mm256_storeu_ps(px, _mm256_shuffle_ps(v0, v2, 0x44));
-  _mm256_storeu_ps(px + 8, _mm256_shuffle_ps(v0, v2, 0xEE));
-  _mm256_storeu_ps(px + 16, _mm256_shuffle_ps(v1, v3, 0x44));
-  _mm256_storeu_ps(px + 24, _mm256_shuffle_ps(v1, v3, 0xEE));
-}
-
-// Lane k of every vector holds pixel x + kLane[k]: the order in which de-interleaving eight
-// pixels leaves them (the 4x8 transpose of RGBA pixels, the even/odd split of luminance-alpha
-// pairs), so the pixels need no further shuffling. Every lane does the same arithmetic, so
-// the order changes nothing in the result.
-template <bool kLuminance>
-struct LaneOrder;
-template <>
-struct LaneOrder<false> {
-  static constexpr int kLane[8] = {0, 2, 4, 6, 1, 3, 5, 7};
-};
-template <>
-struct LaneOrder<true> {
-  static constexpr int kLane[8] = {0, 1, 4, 5, 2, 3, 6, 7};
-};
-
-// Eight (l, a) pairs at px to two 8-lane channels (lane order LaneOrder<true>), composited
-// with weight (1 - a) alpha on the active lanes, and back; the new alphas are left in `a`.
-// Inactive lanes get weight 0 and keep their two floats exactly.
-__attribute__((target("avx2,fma"), always_inline)) inline void compositeLuminance(
-    float* px, __m256 luminance, __m256 alpha, __m256i active, __m256& a) {
-  const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 p03 = _mm256_loadu_ps(px), p47 = _mm256_loadu_ps(px + 8);
-  __m256 l = _mm256_shuffle_ps(p03, p47, 0x88);
-  a = _mm256_shuffle_ps(p03, p47, 0xDD);
-  const __m256 weight =
-      _mm256_and_ps(_mm256_mul_ps(_mm256_sub_ps(one, a), alpha), _mm256_castsi256_ps(active));
-  l = _mm256_fmadd_ps(weight, luminance, l);
-  a = _mm256_add_ps(a, weight);
-  _mm256_storeu_ps(px, _mm256_unpacklo_ps(l, a));
-  _mm256_storeu_ps(px + 8, _mm256_unpackhi_ps(l, a));
+// Two floats per entry of `table` (a bin's (T0, L0), a shade's (intensity, opacity)) at each
+// lane's index `at`: one 64-bit gather per half of the lanes, then split into `first` and
+// `second` in lane order.
+HWY_INLINE void gatherPairs(const int64_t* table, VI at, VF& first, VF& second) {
+  const DF df;
+  const hn::Half<DI> dh;
+  const hn::Repartition<int64_t, DF> d64;
+  const auto lower = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::LowerHalf(dh, at))));
+  const auto upper = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::UpperHalf(dh, at))));
+  first = hn::ConcatEven(df, upper, lower);
+  second = hn::ConcatOdd(df, upper, lower);
 }
 
 // The lanes to composite: open (links[x + k] == x + k) and inside the run (x + k <= last).
-// Returns their bits (0: none), and -1 when an active ray has no bin table (it takes the
+// Returns how many (0: none), and -1 when an active ray has no bin table (it takes the
 // exponential: these pixels are the scalar loop's). Inactive lanes read bin 0, so that every
 // gather stays inside the tables.
-__attribute__((target("avx2,fma"), always_inline)) inline int activeLanes(
-    const SpanRow& row, int x, int last, __m256i laneOrder, __m256i& active, __m256i& binsInOrder) {
-  const __m256i pixel = _mm256_add_epi32(_mm256_set1_epi32(x), laneOrder);
-  const __m256i links = _mm256_permutevar8x32_epi32(
-      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.links + x)), laneOrder);
-  active = _mm256_and_si256(_mm256_cmpeq_epi32(links, pixel),
-                            _mm256_cmpgt_epi32(_mm256_set1_epi32(last + 1), pixel));
-  const int activeBits = _mm256_movemask_ps(_mm256_castsi256_ps(active));
-  if (activeBits == 0) return 0;
-  const __m256i rayBins = _mm256_permutevar8x32_epi32(
-      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.rayBin + x)), laneOrder);
-  const __m256i missing =
-      _mm256_and_si256(active, _mm256_cmpgt_epi32(_mm256_setzero_si256(), rayBins));
-  if (_mm256_movemask_ps(_mm256_castsi256_ps(missing)) != 0) return -1;
-  binsInOrder = _mm256_and_si256(rayBins, active);
-  return activeBits;
+HWY_INLINE int activeLanes(const SpanRow& row, int x, int last, MI& active, VI& bins) {
+  const DI di;
+  const VI pixel = hn::Iota(di, x);
+  active = hn::And(hn::Eq(hn::LoadU(di, row.links + x), pixel),
+                   hn::Lt(pixel, hn::Set(di, last + 1)));
+  if (hn::AllFalse(di, active)) return 0;
+  const VI rayBins = hn::LoadU(di, row.rayBin + x);
+  if (!hn::AllFalse(di, hn::And(active, hn::Lt(rayBins, hn::Zero(di))))) return -1;
+  bins = hn::IfThenElseZero(active, rayBins);
+  return static_cast<int>(hn::CountTrue(di, active));
 }
 
 // The 16-bit table index of every lane's sample. Positions: the first pixel's i in double,
 // split into a whole voxel ib and a fraction; the lanes step from the fraction in float, so no
-// large number meets float rounding. Corners: eight neighbouring pixels span at most 7 / q
-// voxels, so their samples usually lie among the 16 from ib on: one load per voxel row and
-// register permutes. Otherwise (strong minification) one 32-bit gather per row reads each
-// sample with its right neighbour.
-__attribute__((target("avx2,fma"), always_inline)) inline __m256i sampleIndices(const SpanRow& row,
-                                                                                int x,
-                                                                                __m256i laneOrder) {
+// large number meets float rounding. Corners: kLanes neighbouring pixels span at most
+// (kLanes - 1) / q voxels, so their samples usually lie among the 2 kLanes from ib on: two
+// loads per voxel row and register permutes. Otherwise (strong minification) one 32-bit
+// gather per row reads each sample with its right neighbour.
+HWY_INLINE VI sampleIndices(const SpanRow& row, int x) {
+  const DF df;
+  const DI di;
   const double first = std::clamp((x + 0.5 - row.uOrigin) * row.inverseScale, row.iBegin, row.iEnd);
   const double whole = std::floor(first);
   const int64_t ib = static_cast<int64_t>(whole);
-  const __m256 lane = _mm256_cvtepi32_ps(laneOrder);
-  __m256 local = _mm256_fmadd_ps(lane, _mm256_set1_ps(static_cast<float>(row.inverseScale)),
-                                 _mm256_set1_ps(static_cast<float>(first - whole)));
-  local = _mm256_max_ps(local, _mm256_set1_ps(static_cast<float>(row.iBegin - whole)));
-  local = _mm256_min_ps(local, _mm256_set1_ps(static_cast<float>(row.iEnd - whole)));
-  __m256i i0 = _mm256_cvttps_epi32(local);  // local >= 0: truncation floors
-  i0 = _mm256_min_epi32(i0, _mm256_set1_epi32(static_cast<int32_t>(row.iLast - ib)));
-  const __m256 fx = _mm256_sub_ps(local, _mm256_cvtepi32_ps(i0));
+  VF local = hn::MulAdd(hn::Iota(df, 0.0f), hn::Set(df, static_cast<float>(row.inverseScale)),
+                        hn::Set(df, static_cast<float>(first - whole)));
+  local = hn::Max(local, hn::Set(df, static_cast<float>(row.iBegin - whole)));
+  local = hn::Min(local, hn::Set(df, static_cast<float>(row.iEnd - whole)));
+  VI i0 = hn::ConvertTo(di, local);  // local >= 0: truncation floors
+  i0 = hn::Min(i0, hn::Set(di, static_cast<int32_t>(row.iLast - ib)));
+  const VF fx = hn::Sub(local, hn::ConvertTo(df, i0));
 
-  __m256 a0, b0, a1, b1;
-  const double lastLocal = std::min(first - whole + 7.0 * row.inverseScale, row.iEnd - whole);
-  if (lastLocal < 14.0) {
-    const __m256i next = _mm256_add_epi32(i0, _mm256_set1_epi32(1));
-    const __m256i upper0 = _mm256_cmpgt_epi32(i0, _mm256_set1_epi32(7));
-    const __m256i upper1 = _mm256_cmpgt_epi32(next, _mm256_set1_epi32(7));
-    pickCorners(row.row0 + ib, i0, next, upper0, upper1, a0, b0);
-    pickCorners(row.row1 + ib, i0, next, upper0, upper1, a1, b1);
+  VF a0, b0, a1, b1;
+  const double lastLocal =
+      std::min(first - whole + (kLanes - 1) * row.inverseScale, row.iEnd - whole);
+  if (lastLocal < 2.0 * kLanes - 2.0) {
+    const VI next = hn::Add(i0, hn::Set(di, 1));
+    pickCorners(row.row0 + ib, i0, next, a0, b0);
+    pickCorners(row.row1 + ib, i0, next, a1, b1);
   } else {
-    const int* base0 = reinterpret_cast<const int*>(row.row0 + ib);
-    const int* base1 = reinterpret_cast<const int*>(row.row1 + ib);
-    const __m256i pair0 = _mm256_i32gather_epi32(base0, i0, 2);
-    const __m256i pair1 = _mm256_i32gather_epi32(base1, i0, 2);
-    const __m256i low = _mm256_set1_epi32(0xFFFF);
-    a0 = _mm256_cvtepi32_ps(_mm256_and_si256(pair0, low));
-    b0 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair0, 16));
-    a1 = _mm256_cvtepi32_ps(_mm256_and_si256(pair1, low));
-    b1 = _mm256_cvtepi32_ps(_mm256_srli_epi32(pair1, 16));
+    // Byte offsets: the 32 bits at sample i0 hold it (low half) and its right neighbour.
+    const VI offsets = hn::ShiftLeft<1>(i0);
+    const VI pair0 =
+        hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row0 + ib), offsets);
+    const VI pair1 =
+        hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row1 + ib), offsets);
+    const hn::RebindToUnsigned<DI> du;
+    const VI low = hn::Set(di, 0xFFFF);
+    a0 = hn::ConvertTo(df, hn::And(pair0, low));
+    b0 = hn::ConvertTo(df, hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(du, pair0))));
+    a1 = hn::ConvertTo(df, hn::And(pair1, low));
+    b1 = hn::ConvertTo(df, hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(du, pair1))));
   }
-  const __m256 top = _mm256_fmadd_ps(fx, _mm256_sub_ps(b0, a0), a0);
-  const __m256 bottom = _mm256_fmadd_ps(fx, _mm256_sub_ps(b1, a1), a1);
-  const __m256 value = _mm256_fmadd_ps(_mm256_set1_ps(row.fy), _mm256_sub_ps(bottom, top), top);
-  return _mm256_cvttps_epi32(_mm256_add_ps(value, _mm256_set1_ps(0.5f)));
+  const VF top = hn::MulAdd(fx, hn::Sub(b0, a0), a0);
+  const VF bottom = hn::MulAdd(fx, hn::Sub(b1, a1), a1);
+  const VF value = hn::MulAdd(hn::Set(df, row.fy), hn::Sub(bottom, top), top);
+  return hn::ConvertTo(di, hn::Add(value, hn::Set(df, 0.5f)));
 }
 
-// Opacity correction: 1 - T0 P(d L0) per lane (opacity_tables.h), each bin entry (T0, L0) one
-// 64-bit gather; the two gathers take lanes (0, 1, 4, 5) and (2, 3, 6, 7) so that
-// de-interleaving leaves T0 and L0 in lane order.
-__attribute__((target("avx2,fma"), always_inline)) inline __m256 binnedAlpha(const SpanRow& row,
-                                                                             __m256i index,
-                                                                             __m256i binsInOrder,
-                                                                             __m256 delta) {
-  const long long* bins = reinterpret_cast<const long long*>(row.bins);
-  const __m256i binAt = _mm256_permutevar8x32_epi32(_mm256_add_epi32(binsInOrder, index),
-                                                    _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
-  const __m256 pairsA =
-      _mm256_castsi256_ps(_mm256_i32gather_epi64(bins, _mm256_castsi256_si128(binAt), 8));
-  const __m256 pairsB =
-      _mm256_castsi256_ps(_mm256_i32gather_epi64(bins, _mm256_extracti128_si256(binAt, 1), 8));
-  const __m256 t0 = _mm256_shuffle_ps(pairsA, pairsB, 0x88);
-  const __m256 l0 = _mm256_shuffle_ps(pairsA, pairsB, 0xDD);
-  const __m256 xs = _mm256_mul_ps(delta, l0);
-  __m256 p = _mm256_fmadd_ps(xs, _mm256_set1_ps(1.0f / 6.0f), _mm256_set1_ps(0.5f));
-  p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
-  p = _mm256_fmadd_ps(xs, p, _mm256_set1_ps(1.0f));
-  return _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(t0, p));
+// Opacity correction: 1 - T0 P(d L0) per lane (opacity_tables.h).
+HWY_INLINE VF binnedAlpha(const SpanRow& row, VI index, VI bins, VF delta) {
+  const DF df;
+  VF t0, l0;
+  gatherPairs(reinterpret_cast<const int64_t*>(row.bins), hn::Add(bins, index), t0, l0);
+  const VF one = hn::Set(df, 1.0f);
+  const VF xs = hn::Mul(delta, l0);
+  VF p = hn::MulAdd(xs, hn::Set(df, 1.0f / 6.0f), hn::Set(df, 0.5f));
+  p = hn::MulAdd(xs, p, one);
+  p = hn::MulAdd(xs, p, one);
+  return hn::Sub(one, hn::Mul(t0, p));
 }
 
-// Intensity and opacity per lane from the shade table: one 64-bit gather per four lanes,
-// taken in the order (0, 1, 4, 5), (2, 3, 6, 7) so that de-interleaving leaves lane order.
-__attribute__((target("avx2,fma"), always_inline)) inline void shadedSample(const SpanRow& row,
-                                                                            __m256i index,
-                                                                            __m256& intensity,
-                                                                            __m256& opacity) {
-  const long long* shades = reinterpret_cast<const long long*>(row.shades);
-  const __m256i at = _mm256_permutevar8x32_epi32(index, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
-  const __m256 pairsA =
-      _mm256_castsi256_ps(_mm256_i32gather_epi64(shades, _mm256_castsi256_si128(at), 8));
-  const __m256 pairsB =
-      _mm256_castsi256_ps(_mm256_i32gather_epi64(shades, _mm256_extracti128_si256(at, 1), 8));
-  intensity = _mm256_shuffle_ps(pairsA, pairsB, 0x88);
-  opacity = _mm256_shuffle_ps(pairsA, pairsB, 0xDD);
+// kLanes RGBA pixels at px composited with weight (1 - a) alpha on the active lanes; returns
+// the new alphas. Inactive lanes get weight 0, which leaves their pixel's four floats exactly
+// as they are.
+HWY_INLINE VF compositeRgba(float* px, VF red, VF green, VF blue, VF alpha, MF active) {
+  const DF df;
+  VF r, g, b, a;
+  hn::LoadInterleaved4(df, px, r, g, b, a);
+  const VF weight = hn::IfThenElseZero(active, hn::Mul(hn::Sub(hn::Set(df, 1.0f), a), alpha));
+  r = hn::MulAdd(weight, red, r);
+  g = hn::MulAdd(weight, green, g);
+  b = hn::MulAdd(weight, blue, b);
+  a = hn::Add(a, weight);
+  hn::StoreInterleaved4(r, g, b, a, df, px);
+  return a;
+}
+
+// kLanes (l, a) pairs at px, the same way.
+HWY_INLINE VF compositeLuminance(float* px, VF luminance, VF alpha, MF active) {
+  const DF df;
+  VF l, a;
+  hn::LoadInterleaved2(df, px, l, a);
+  const VF weight = hn::IfThenElseZero(active, hn::Mul(hn::Sub(hn::Set(df, 1.0f), a), alpha));
+  l = hn::MulAdd(weight, luminance, l);
+  a = hn::Add(a, weight);
+  hn::StoreInterleaved2(l, a, df, px);
+  return a;
 }
 
 // Early termination: active pixels whose alpha `a` reached the threshold link to their right
 // neighbour.
-template <bool kLuminance>
-__attribute__((target("avx2,fma"), always_inline)) inline void linkFinished(const SpanRow& row,
-                                                                            int x,
-                                                                            unsigned activeBits,
-                                                                            __m256 a) {
-  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
-  unsigned finished = activeBits & static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(
-                                       a, _mm256_set1_ps(row.threshold), _CMP_GE_OQ)));
-  while (finished != 0) {
-    const int k = __builtin_ctz(finished);
-    finished &= finished - 1;
-    row.links[x + kLane[k]] = x + kLane[k] + 1;
+HWY_INLINE void linkFinished(const SpanRow& row, int x, MF active, VF a) {
+  const DF df;
+  const MF finished = hn::And(active, hn::Ge(a, hn::Set(df, row.threshold)));
+  if (hn::AllFalse(df, finished)) return;
+  uint8_t bytes[8] = {};
+  hn::StoreMaskBits(df, finished, bytes);
+  uint64_t bits;
+  std::memcpy(&bits, bytes, sizeof(bits));
+  while (bits != 0) {
+    const int k = __builtin_ctzll(bits);
+    bits &= bits - 1;
+    row.links[x + k] = x + k + 1;
   }
 }
 
-// Eight pixels from x: lanes, sample indices, classification, opacity, compositing and
+// kLanes pixels from x: lanes, sample indices, classification, opacity, compositing and
 // early termination. Returns the pixels composited, or -1 to leave x to the scalar loop.
 template <bool kLuminance, bool kShaded>
-__attribute__((target("avx2,fma"), always_inline)) inline int compositeChunk(const SpanRow& row,
-                                                                             int x, int last) {
-  static constexpr const int* kLane = LaneOrder<kLuminance>::kLane;
-  const __m256i laneOrder = _mm256_setr_epi32(kLane[0], kLane[1], kLane[2], kLane[3], kLane[4],
-                                              kLane[5], kLane[6], kLane[7]);
-  __m256i active, binsInOrder;
-  const int lanes = activeLanes(row, x, last, laneOrder, active, binsInOrder);
-  if (lanes <= 0) return lanes;
-  const unsigned activeBits = static_cast<unsigned>(lanes);
-  const __m256i index = sampleIndices(row, x, laneOrder);
+HWY_INLINE int compositeChunk(const SpanRow& row, int x, int last) {
+  const DF df;
+  MI activeI;
+  VI bins;
+  const int count = activeLanes(row, x, last, activeI, bins);
+  if (count <= 0) return count;
+  const MF active = hn::RebindMask(df, activeI);
+  const VI index = sampleIndices(row, x);
 
   const float* colours = reinterpret_cast<const float*>(row.colours);
-  const __m256i colourAt = _mm256_slli_epi32(index, 2);
-  __m256 red, alpha;
+  const VI colourAt = hn::ShiftLeft<2>(index);
+  VF red, alpha;
   if constexpr (kShaded) {
-    shadedSample(row, index, red, alpha);
+    gatherPairs(reinterpret_cast<const int64_t*>(row.shades), index, red, alpha);
   } else {
-    const __m256 delta = _mm256_permutevar8x32_ps(_mm256_loadu_ps(row.rayDelta + x), laneOrder);
-    red = _mm256_i32gather_ps(colours + (kLuminance ? row.hue : 0), colourAt, 4);
-    alpha = binnedAlpha(row, index, binsInOrder, delta);
+    red = hn::GatherIndex(df, colours + (kLuminance ? row.hue : 0), colourAt);
+    alpha = binnedAlpha(row, index, bins, hn::LoadU(df, row.rayDelta + x));
   }
-  __m256 a;
+  VF a;
   if constexpr (kLuminance) {
-    compositeLuminance(row.pixels + 2 * static_cast<int64_t>(x), red, alpha, active, a);
+    a = compositeLuminance(row.pixels + 2 * static_cast<int64_t>(x), red, alpha, active);
   } else {
     // A shade table exists only for a grey RGBA picture: green and blue equal red.
     const bool grey = kShaded || row.grey;
-    const __m256 green = grey ? red : _mm256_i32gather_ps(colours + 1, colourAt, 4);
-    const __m256 blue = grey ? red : _mm256_i32gather_ps(colours + 2, colourAt, 4);
-    compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active, a);
+    const VF green = grey ? red : hn::GatherIndex(df, colours + 1, colourAt);
+    const VF blue = grey ? red : hn::GatherIndex(df, colours + 2, colourAt);
+    a = compositeRgba(row.pixels + 4 * static_cast<int64_t>(x), red, green, blue, alpha, active);
   }
-  linkFinished<kLuminance>(row, x, activeBits, a);
-  return __builtin_popcount(activeBits);
+  linkFinished(row, x, active, a);
+  return count;
 }
 
-__attribute__((target("avx2,fma"))) int compositeSpans(const SpanRow& row, int x, int last,
-                                                       int width, int64_t& taken) {
+int CompositeSpans(const SpanRow& row, int x, int last, int width, int64_t& taken) {
   const bool shaded = row.shades != nullptr;
-  while (x <= last && x + 7 < width) {
+  while (x <= last && x + kLanes <= width) {
     const int count = row.luminance ? (shaded ? compositeChunk<true, true>(row, x, last)
                                               : compositeChunk<true, false>(row, x, last))
                                     : (shaded ? compositeChunk<false, true>(row, x, last)
                                               : compositeChunk<false, false>(row, x, last));
     if (count < 0) return x;
     taken += count;
-    x = firstOpenAtOrAfter(row.links, x + 8);
+    x = firstOpenAtOrAfter(row.links, x + kLanes);
   }
   return x;
 }
 
-#else
-
-bool spanKernelAvailable() { return false; }
-int compositeSpans(const SpanRow&, int x, int, int, int64_t&) { return x; }
-
 #endif
 
+}  // namespace HWY_NAMESPACE
 }  // namespace sw::compositor
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sw::compositor {
+
+HWY_EXPORT(CompositeSpans);
+HWY_EXPORT(KernelLanes);
+
+int spanKernelLanes() { return HWY_DYNAMIC_DISPATCH(KernelLanes)(); }
+
+bool spanKernelAvailable() { return spanKernelLanes() > 0; }
+
+std::vector<SpanTarget> spanKernelTargets() {
+  std::vector<SpanTarget> out;
+  for (const int64_t bits : hwy::SupportedAndGeneratedTargets())
+    if (bits != HWY_SCALAR) out.push_back({bits, hwy::TargetName(bits)});
+  return out;
+}
+
+void forceSpanKernelTargetForTest(int64_t bits) { hwy::SetSupportedTargetsForTest(bits); }
+
+int compositeSpans(const SpanRow& row, int x, int last, int width, int64_t& taken) {
+  return HWY_DYNAMIC_DISPATCH(CompositeSpans)(row, x, last, width, taken);
+}
+
+}  // namespace sw::compositor
+#endif

@@ -1,7 +1,9 @@
-// The eight-pixel SIMD kernel (span_kernel.h) against its oracle, the scalar loop of
-// compositeRows (options.simd = false), on the same views: the intermediate images may differ
-// only by the kernel's rounding (float sample positions, fused products), a few float ulps
-// per sample, unless an interpolated index lands on the other side of a rounding threshold.
+// The SIMD kernel (span_kernel.h) against its oracle, the scalar loop of compositeRows
+// (options.simd = false), on the same views, once for every target the kernel is compiled for
+// that this CPU runs (AVX-512, AVX2, SSE4: Highway's SupportedAndGeneratedTargets, each forced
+// in turn): the intermediate images may differ only by the kernel's rounding (float sample
+// positions, fused products where the target has FMA), a few float ulps per sample, unless an
+// interpolated index lands on the other side of a rounding threshold.
 // Such a flip moves that one sample by one table entry times the TF's slope, and everything
 // behind it by as much again; allowing four flips on one ray, a pixel may move by up to
 // 4 slope / (entries - 1) (ramp, uint8: 1e-3; the coloured TF below: 3.3e-3), and that is the
@@ -9,8 +11,9 @@
 // differ by more than a few ulps (2e-6): at most 1 %. A wrong lane order, a lost lane, a
 // wrong weight or a missed link each move most pixels by far more (tried: swapping two lanes
 // fails both bounds). Measured: max 1.2e-7 .. 8.6e-5, pixels over 2e-6 printed. The kernel
-// must also have done most of the work (it is not silently skipped), and the image must not
-// depend on the row partition with the kernel on (distributed equals serial).
+// must also have done most of the work (it is not silently skipped) with the lane count its
+// target has, and the image must not depend on the row partition with the kernel on
+// (distributed equals serial), on every target.
 
 #include "compositor/span_kernel.h"
 
@@ -19,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "shear_warp_test_support.h"
 #include "volume/load_options.h"
@@ -77,8 +81,38 @@ int64_t pixelsDifferingBy(const IntermediateImage& a, const IntermediateImage& b
 // v in [0, 0.3].
 constexpr double kColouredSlope = 1.0 / 0.3;
 
+// The lanes each x86 target gives the kernel (CappedTag<float, kSpanMaxLanes>).
+int expectedLanes(const std::string& target) {
+  if (target == "AVX3" || target == "AVX3_DL") return static_cast<int>(kSpanMaxLanes);
+  if (target == "AVX2") return 8;
+  if (target == "SSE4") return 4;
+  return -1;
+}
+
+// Forces one target for the scope, and returns to the CPU's best after it.
+class ForcedTarget {
+ public:
+  explicit ForcedTarget(const SpanTarget& t) { forceSpanKernelTargetForTest(t.bits); }
+  ~ForcedTarget() { forceSpanKernelTargetForTest(0); }
+  ForcedTarget(const ForcedTarget&) = delete;
+  ForcedTarget& operator=(const ForcedTarget&) = delete;
+};
+
+TEST(SpanKernel, EveryTargetRunsWithItsLanes) {
+  const std::vector<SpanTarget> targets = spanKernelTargets();
+  if (targets.empty()) GTEST_SKIP() << "this CPU runs none of the kernel's targets";
+  EXPECT_TRUE(spanKernelAvailable());
+  EXPECT_EQ(spanKernelLanes(), expectedLanes(targets.front().name));  // the best by default
+  for (const SpanTarget& t : targets) {
+    const ForcedTarget forced(t);
+    EXPECT_TRUE(spanKernelAvailable()) << t.name;
+    EXPECT_EQ(spanKernelLanes(), expectedLanes(t.name)) << t.name;
+  }
+}
+
 TEST(SpanKernel, MatchesTheScalarLoop) {
-  if (!spanKernelAvailable()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: the kernel never runs";
+  const std::vector<SpanTarget> targets = spanKernelTargets();
+  if (targets.empty()) GTEST_SKIP() << "this CPU runs none of the kernel's targets";
   const volume::TransferFunction tf = volume::TransferFunction::parse("ramp");
   const volume::TransferFunction coloured =
       volume::TransferFunction::parse("0:0:0:0:0,0.3:1:0.2:0:0.05,0.7:0.1:0.8:1:0.4,1:1:1:1:0.9");
@@ -89,31 +123,35 @@ TEST(SpanKernel, MatchesTheScalarLoop) {
       scalar.options.simd = false;
       scalar.quality = simd.quality = c.quality;
       const test::ShearWarpResult a = test::renderShearWarp(volume, *t, c.camera, 96, 96, scalar);
-      const test::ShearWarpResult b = test::renderShearWarp(volume, *t, c.camera, 96, 96, simd);
-      ASSERT_EQ(a.intermediates.size(), b.intermediates.size());
-      double worst = 0.0;
-      int64_t over = 0, pixels = 0;
-      for (size_t p = 0; p < a.intermediates.size(); ++p) {
-        worst = std::max(worst, maxDifference(a.intermediates[p], b.intermediates[p]));
-        over += pixelsDifferingBy(a.intermediates[p], b.intermediates[p], 2e-6);
-        pixels += static_cast<int64_t>(a.intermediates[p].samples().size() /
-                                       a.intermediates[p].channels());
-      }
-      const double share =
-          static_cast<double>(b.stats.spanSamples) / static_cast<double>(b.stats.samples);
+      EXPECT_EQ(a.stats.spanSamples, 0) << c.name;
       const double entries = volume.type() == volume::SampleType::kUint8 ? 4081.0 : 65535.0;
       const double bound = 4.0 * (t == &tf ? 1.0 : kColouredSlope) / (entries - 1.0);
-      std::printf(
-          "%-36s %s: max |simd - scalar| %.2e (bound %.1e), %lld of %lld pixels over 2e-6, "
-          "kernel took %.0f %% of %lld samples\n",
-          c.name.c_str(), t == &tf ? "grey" : "coloured", worst, bound,
-          static_cast<long long>(over), static_cast<long long>(pixels), 100.0 * share,
-          static_cast<long long>(b.stats.samples));
-      EXPECT_LE(worst, bound) << c.name;
-      EXPECT_LE(static_cast<double>(over), 0.01 * static_cast<double>(pixels)) << c.name;
-      EXPECT_EQ(a.stats.spanSamples, 0) << c.name;
-      EXPECT_GT(share, 0.3) << c.name;  // the kernel really ran
-      EXPECT_EQ(a.stats.samples, b.stats.samples) << c.name;
+      for (const SpanTarget& target : targets) {
+        const ForcedTarget forced(target);
+        const test::ShearWarpResult b = test::renderShearWarp(volume, *t, c.camera, 96, 96, simd);
+        ASSERT_EQ(a.intermediates.size(), b.intermediates.size());
+        double worst = 0.0;
+        int64_t over = 0, pixels = 0;
+        for (size_t p = 0; p < a.intermediates.size(); ++p) {
+          worst = std::max(worst, maxDifference(a.intermediates[p], b.intermediates[p]));
+          over += pixelsDifferingBy(a.intermediates[p], b.intermediates[p], 2e-6);
+          pixels += static_cast<int64_t>(a.intermediates[p].samples().size() /
+                                         a.intermediates[p].channels());
+        }
+        const double share =
+            static_cast<double>(b.stats.spanSamples) / static_cast<double>(b.stats.samples);
+        std::printf(
+            "%-5s %-36s %-8s: max |simd - scalar| %.2e (bound %.1e), %lld of %lld pixels over "
+            "2e-6, kernel took %.0f %% of %lld samples\n",
+            target.name, c.name.c_str(), t == &tf ? "grey" : "coloured", worst, bound,
+            static_cast<long long>(over), static_cast<long long>(pixels), 100.0 * share,
+            static_cast<long long>(b.stats.samples));
+        const std::string where = c.name + " on " + target.name;
+        EXPECT_LE(worst, bound) << where;
+        EXPECT_LE(static_cast<double>(over), 0.01 * static_cast<double>(pixels)) << where;
+        EXPECT_GT(share, 0.3) << where;  // the kernel really ran
+        EXPECT_EQ(a.stats.samples, b.stats.samples) << where;
+      }
     }
   }
 }
@@ -123,13 +161,19 @@ TEST(SpanKernel, PartitionsStayBitIdentical) {
   const volume::Volume volume = volume::makeSynthetic("engine:128x128x55", {});
   CameraSpec c;
   c.eye = {0.4, 0.3, 2.6};
-  const test::ShearWarpResult whole = test::renderShearWarp(volume, tf, c, 96, 96);
-  for (const int rows : {1, 3, 16}) {
-    test::ShearWarpSettings blocks;
-    blocks.rowsPerCall = rows;
-    const test::ShearWarpResult split = test::renderShearWarp(volume, tf, c, 96, 96, blocks);
-    EXPECT_EQ(maxDifference(whole.intermediate(), split.intermediate()), 0.0) << rows;
-    EXPECT_EQ(whole.stats.spanSamples, split.stats.spanSamples) << rows;
+  std::vector<SpanTarget> targets = spanKernelTargets();
+  targets.insert(targets.begin(), SpanTarget{0, "best"});  // the CPU's best, as users run it
+  for (const SpanTarget& target : targets) {
+    const ForcedTarget forced(target);
+    const test::ShearWarpResult whole = test::renderShearWarp(volume, tf, c, 96, 96);
+    for (const int rows : {1, 3, 16}) {
+      test::ShearWarpSettings blocks;
+      blocks.rowsPerCall = rows;
+      const test::ShearWarpResult split = test::renderShearWarp(volume, tf, c, 96, 96, blocks);
+      EXPECT_EQ(maxDifference(whole.intermediate(), split.intermediate()), 0.0)
+          << rows << " on " << target.name;
+      EXPECT_EQ(whole.stats.spanSamples, split.stats.spanSamples) << rows << " on " << target.name;
+    }
   }
 }
 
