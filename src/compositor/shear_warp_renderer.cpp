@@ -280,6 +280,7 @@ struct RowsSetup {
   float threshold;
   bool bilinear, simd, grey, luminance;
   int channels, hue;
+  SpanKernel spanKernel;  // span_kernel.h's, for this call's target, where simd
 };
 
 // One slice of the stack: where its rows lie in the intermediate image and what its samples
@@ -594,7 +595,7 @@ bool compositeStretch(const SlabRow& slab, const RayStretch& ray, const SlabPixe
   if (finished) row.links[x] = x + 1;
 }
 
-// Composites the open pixels x0 .. x1 of one cell run: eight at a time with the SIMD kernel
+// Composites the open pixels x0 .. x1 of one cell run: a vector at a time with the SIMD kernel
 // where the slice allows it, the rest (and whatever the kernel hands back) one by one.
 // Returns the pixels processed (the rest were skipped as opaque).
 template <bool kSlabs>
@@ -610,7 +611,7 @@ template <bool kSlabs>
   for (int x = firstOpenAtOrAfter(links, x0); x <= x1; x = firstOpenAtOrAfter(links, x + 1)) {
     if (useSpans) {
       int64_t taken = 0;
-      x = compositeSpans(span, x, x1, width, taken);
+      x = setup.spanKernel(span, x, x1, width, taken);
       processed += static_cast<int>(taken);
       local.samples += taken;
       local.spanSamples += taken;
@@ -800,7 +801,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   setup.slabs = slabs;
   setup.sliceSamples = options.sliceSamples;
   setup.nanIndex = mTable->nanIndex();
-  setup.simd = !slabs && options.simd && setup.bilinear && spanKernelAvailable();
+  setup.spanKernel = !slabs && options.simd && setup.bilinear ? spanKernel() : nullptr;
+  setup.simd = setup.spanKernel != nullptr;
   setup.grey = mTable->grey;
   setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
   setup.channels = image.channels();

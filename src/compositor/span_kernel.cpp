@@ -270,8 +270,11 @@ std::vector<SpanTarget> spanKernelTargets() {
 
 void forceSpanKernelTargetForTest(int64_t bits) { hwy::SetSupportedTargetsForTest(bits); }
 
-int compositeSpans(const SpanRow& row, int x, int last, int width, int64_t& taken) {
-  return HWY_DYNAMIC_DISPATCH(CompositeSpans)(row, x, last, width, taken);
+SpanKernel spanKernel() {
+  // The lane query also settles Highway's chosen target, so the table entry below is the
+  // target's own function rather than the stub that chooses on first call.
+  if (!spanKernelAvailable()) return nullptr;
+  return &HWY_DYNAMIC_DISPATCH(CompositeSpans);
 }
 
 }  // namespace sw::compositor

@@ -79,11 +79,16 @@ std::vector<SpanTarget> spanKernelTargets();
 // again; 0 returns to the CPU's best. Not for use while another thread composites.
 void forceSpanKernelTargetForTest(int64_t bits);
 
-// Composites the open pixels of x .. last, spanKernelLanes() pixels at a time, and adds how
-// many to `taken`. Returns where it stopped: past `last` when it did them all, else an open
-// pixel the scalar loop must take (its ray has no opacity bin, or fewer than lanes pixels are
-// left before the row's end `width`, so that every pixel and link read or written belongs to
-// this row). x must be open.
-int compositeSpans(const SpanRow& row, int x, int last, int width, int64_t& taken);
+// A kernel composites the open pixels of x .. last, spanKernelLanes() pixels at a time, and
+// adds how many to `taken`. It returns where it stopped: past `last` when it did them all,
+// else an open pixel the scalar loop must take (its ray has no opacity bin, or fewer than
+// lanes pixels are left before the row's end `width`, so that every pixel and link read or
+// written belongs to this row). x must be open.
+using SpanKernel = int (*)(const SpanRow& row, int x, int last, int width, int64_t& taken);
+
+// The kernel of the target chosen now (the CPU's best, or the one a test forced), or null
+// where none runs. Callers fetch it once per compositing call: dispatching per run cost 3 % of
+// compositeRows' instructions (callgrind).
+SpanKernel spanKernel();
 
 }  // namespace sw::compositor
