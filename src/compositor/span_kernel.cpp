@@ -9,11 +9,10 @@
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "compositor/span_kernel.cpp"
-#include <hwy/foreach_target.h>  // before highway.h
-
-#include <hwy/highway.h>
-
 #include "compositor/span_kernel.h"
+
+#include <hwy/foreach_target.h>  // before highway.h
+#include <hwy/highway.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +43,29 @@ constexpr int kLanes = static_cast<int>(hn::MaxLanes(DF()));
 
 int KernelLanes() { return kLanes; }
 
+// Float to int32 by truncation, for values known to lie in [0, 2^31): sample positions and
+// table indices. Highway's ConvertTo also fixes up values beyond int32, three more
+// instructions per conversion that were 3 % of the kernel's (callgrind); x86's own
+// conversion is exact in this range.
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128
+template <size_t N>
+HWY_INLINE hn::Vec128<int32_t, N> truncateSmall(hn::Vec128<float, N> v) {
+  return hn::Vec128<int32_t, N>{_mm_cvttps_epi32(v.raw)};
+}
+#if HWY_TARGET <= HWY_AVX2
+HWY_INLINE hn::Vec256<int32_t> truncateSmall(hn::Vec256<float> v) {
+  return hn::Vec256<int32_t>{_mm256_cvttps_epi32(v.raw)};
+}
+#endif
+#if HWY_TARGET <= HWY_AVX3
+HWY_INLINE hn::Vec512<int32_t> truncateSmall(hn::Vec512<float> v) {
+  return hn::Vec512<int32_t>{_mm512_cvttps_epi32(v.raw)};
+}
+#endif
+#else
+HWY_INLINE VI truncateSmall(VF v) { return hn::ConvertTo(DI(), v); }
+#endif
+
 // The samples at i0 and next (both below 2 kLanes) of the 2 kLanes from `samples`: left and
 // right. Each lane picks from the lower or the upper kLanes samples by a register permute.
 HWY_INLINE void pickCorners(const uint16_t* samples, VI i0, VI next, VF& left, VF& right) {
@@ -69,8 +91,10 @@ HWY_INLINE void gatherPairs(const int64_t* table, VI at, VF& first, VF& second) 
   const DF df;
   const hn::Half<DI> dh;
   const hn::Repartition<int64_t, DF> d64;
-  const auto lower = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::LowerHalf(dh, at))));
-  const auto upper = hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::UpperHalf(dh, at))));
+  const auto lower =
+      hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::LowerHalf(dh, at))));
+  const auto upper =
+      hn::BitCast(df, hn::GatherIndex(d64, table, hn::PromoteTo(d64, hn::UpperHalf(dh, at))));
   first = hn::ConcatEven(df, upper, lower);
   second = hn::ConcatOdd(df, upper, lower);
 }
@@ -82,8 +106,8 @@ HWY_INLINE void gatherPairs(const int64_t* table, VI at, VF& first, VF& second) 
 HWY_INLINE int activeLanes(const SpanRow& row, int x, int last, MI& active, VI& bins) {
   const DI di;
   const VI pixel = hn::Iota(di, x);
-  active = hn::And(hn::Eq(hn::LoadU(di, row.links + x), pixel),
-                   hn::Lt(pixel, hn::Set(di, last + 1)));
+  active =
+      hn::And(hn::Eq(hn::LoadU(di, row.links + x), pixel), hn::Lt(pixel, hn::Set(di, last + 1)));
   if (hn::AllFalse(di, active)) return 0;
   const VI rayBins = hn::LoadU(di, row.rayBin + x);
   if (!hn::AllFalse(di, hn::And(active, hn::Lt(rayBins, hn::Zero(di))))) return -1;
@@ -107,7 +131,7 @@ HWY_INLINE VI sampleIndices(const SpanRow& row, int x) {
                         hn::Set(df, static_cast<float>(first - whole)));
   local = hn::Max(local, hn::Set(df, static_cast<float>(row.iBegin - whole)));
   local = hn::Min(local, hn::Set(df, static_cast<float>(row.iEnd - whole)));
-  VI i0 = hn::ConvertTo(di, local);  // local >= 0: truncation floors
+  VI i0 = truncateSmall(local);  // local >= 0: truncation floors
   i0 = hn::Min(i0, hn::Set(di, static_cast<int32_t>(row.iLast - ib)));
   const VF fx = hn::Sub(local, hn::ConvertTo(df, i0));
 
@@ -121,10 +145,8 @@ HWY_INLINE VI sampleIndices(const SpanRow& row, int x) {
   } else {
     // Byte offsets: the 32 bits at sample i0 hold it (low half) and its right neighbour.
     const VI offsets = hn::ShiftLeft<1>(i0);
-    const VI pair0 =
-        hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row0 + ib), offsets);
-    const VI pair1 =
-        hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row1 + ib), offsets);
+    const VI pair0 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row0 + ib), offsets);
+    const VI pair1 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(row.row1 + ib), offsets);
     const hn::RebindToUnsigned<DI> du;
     const VI low = hn::Set(di, 0xFFFF);
     a0 = hn::ConvertTo(df, hn::And(pair0, low));
@@ -135,7 +157,7 @@ HWY_INLINE VI sampleIndices(const SpanRow& row, int x) {
   const VF top = hn::MulAdd(fx, hn::Sub(b0, a0), a0);
   const VF bottom = hn::MulAdd(fx, hn::Sub(b1, a1), a1);
   const VF value = hn::MulAdd(hn::Set(df, row.fy), hn::Sub(bottom, top), top);
-  return hn::ConvertTo(di, hn::Add(value, hn::Set(df, 0.5f)));
+  return truncateSmall(hn::Add(value, hn::Set(df, 0.5f)));
 }
 
 // Opacity correction: 1 - T0 P(d L0) per lane (opacity_tables.h).
