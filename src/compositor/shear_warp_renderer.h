@@ -65,8 +65,8 @@ struct CompositeOptions {
   // (floor(e), e the opacity-correction exponent), at most kMaxSliceSamples, for
   // pre-integration, and the one sample per slice of the plain loop for post.
   int sliceSamples = 0;
-  // Composite eight pixels at a time with the AVX2 kernel where the CPU has it
-  // (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
+  // Composite a vector of pixels at a time with the SIMD kernel where the CPU runs one of its
+  // targets (span_kernel.h); false: the scalar loop alone, the kernel's oracle.
   bool simd = true;
   // Composite two channels (luminance, opacity) instead of four when the transfer function
   // has one hue (TfTable::oneHue; docs/performance.md, "the luminance path"); false: RGBA
@@ -81,7 +81,7 @@ struct CompositeOptions {
 // A "pixel-slice" is one intermediate pixel meeting one slice.
 struct CompositeStats {
   int64_t samples = 0;        // samples classified and composited
-  int64_t spanSamples = 0;    // of which by the eight-pixel SIMD kernel (span_kernel.h)
+  int64_t spanSamples = 0;    // of which by the SIMD kernel (span_kernel.h)
   int64_t skippedByRle = 0;   // footprint pixels of transparent cells, never visited
   int64_t skippedOpaque = 0;  // pixel-slices inside runs skipped because already opaque
   int64_t pixelsVisited = 0;  // pixel-slices inside non-transparent cell runs
