@@ -58,9 +58,10 @@ TEST(ClassifiedMemoryBound, IsNeverBelowTheMeasuredSize) {
     EXPECT_LE(ClassifiedVolume(fog, fogTable, axis).memoryBytes(),
               ClassifiedVolume::memoryBound(fog.dims(), axis));
   }
-  // Samples, padding and row starts alone for a one-cell-row volume: (2 + 16) * 2 bytes,
-  // 2 row starts of 8 bytes, one run of 8 bytes.
-  EXPECT_EQ(ClassifiedVolume::memoryBound({2, 1, 1}, 2), 36u + 16u + 8u);
+  // Samples, padding and row starts alone for a one-cell-row volume: (2 + 32) * 2 bytes
+  // (kRowReadPadding: the span kernel's corner loads), 2 row starts of 8 bytes, one run of 8.
+  static_assert(kRowReadPadding == 32);
+  EXPECT_EQ(ClassifiedVolume::memoryBound({2, 1, 1}, 2), 68u + 16u + 8u);
 }
 
 TEST(ClassifiedMemoryBound, SaturatesInsteadOfWrapping) {
