@@ -85,7 +85,8 @@ constexpr double kColouredSlope = 1.0 / 0.3;
 int expectedLanes(const std::string& target) {
   if (target == "AVX3" || target == "AVX3_DL") return static_cast<int>(kSpanMaxLanes);
   if (target == "AVX2") return 8;
-  if (target == "SSE4") return 4;
+  // EMU128: clang's sanitizer builds (the fuzz preset) compile Highway's portable 4-lane target.
+  if (target == "SSE4" || target == "EMU128") return 4;
   return -1;
 }
 
