@@ -798,6 +798,29 @@ template <bool kSlabs>
   return runsEnd - runsBegin;
 }
 
+// What every slice row of compositeRows shares that follows from the tables and options
+// alone; the caller adds the slab kernel, its cache and the shade table.
+RowsSetup rowsSetupOf(const TfTable& table, const OpacityTables& opacity, const PreIntegration* pre,
+                      const CompositeOptions& options, bool slabs, const IntermediateImage& image) {
+  RowsSetup setup;
+  setup.colours = table.entries.data();
+  setup.bins = opacity.entries();
+  setup.threshold = options.earlyTermination;
+  setup.bilinear = options.interpolation == Interpolation::kBilinear;
+  setup.pre = pre;
+  setup.slabs = slabs;
+  setup.sliceSamples = options.sliceSamples;
+  setup.nanIndex = table.nanIndex();
+  setup.spanKernel = !slabs && options.simd && setup.bilinear ? spanKernel() : nullptr;
+  setup.simd = setup.spanKernel != nullptr;
+  setup.grey = table.grey;
+  setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
+  setup.channels = image.channels();
+  setup.hue = setup.luminance ? table.hueChannel : 0;
+  setup.shades = nullptr;
+  return setup;
+}
+
 }  // namespace
 
 void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOptions& options,
@@ -824,22 +847,8 @@ void ShearWarpRenderer::compositeRows(const Factorization& f, const CompositeOpt
   thread_local RowScratch scratch;
   const RayTables rays = fillRayTables(f, mVolume.spacing(), options.opacityCorrection, *mOpacity,
                                        first, rows, scratch);
-  RowsSetup setup;
-  setup.colours = mTable->entries.data();
-  setup.bins = mOpacity->entries();
-  setup.threshold = options.earlyTermination;
-  setup.bilinear = options.interpolation == Interpolation::kBilinear;
-  setup.pre = pre ? mPreIntegration.get() : nullptr;
-  setup.slabs = slabs;
-  setup.sliceSamples = options.sliceSamples;
-  setup.nanIndex = mTable->nanIndex();
-  setup.spanKernel = !slabs && options.simd && setup.bilinear ? spanKernel() : nullptr;
-  setup.simd = setup.spanKernel != nullptr;
-  setup.grey = mTable->grey;
-  setup.luminance = image.layout() == PixelLayout::kLuminanceAlpha;
-  setup.channels = image.channels();
-  setup.hue = setup.luminance ? mTable->hueChannel : 0;
-  setup.shades = nullptr;
+  RowsSetup setup =
+      rowsSetupOf(*mTable, *mOpacity, pre ? mPreIntegration.get() : nullptr, options, slabs, image);
   // The fast slab kernel where the options allow the fast paths; its cache starts empty.
   const SlabKernelSetup kernel = slabKernelSetupOf(setup);
   setup.slabKernel = pre && options.simd ? &kernel : nullptr;
