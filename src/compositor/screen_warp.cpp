@@ -240,11 +240,10 @@ void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n
 // Warps pixels [begin, end) of screen row py, all of whose rays belong to `part`, into row.
 //
 // Vectorisation: GCC 12's auto-vectoriser at -O3, checked with -fopt-info-vec-optimized and
-// in the assembly. Not Highway: Debian's libhwy 1.0.3 with static dispatch compiles, for the
-// SSE2-only x86-64 baseline this project builds for (no -march flag), to its HWY_SCALAR
-// target, one lane (its lowest x86 SIMD target is SSSE3, and its 128-bit emulation is
-// disabled for GCC before 12.3); dynamic dispatch would be a new dependency and a new build
-// rule for one loop. The first loop below, the per-pixel positions, runs four pixels per SSE2
+// in the assembly. Not Highway: with static dispatch Debian's libhwy 1.0.3 compiles, for the
+// SSE2-only baseline this project builds for, to one lane; with dynamic dispatch (AVX-512
+// gathers, 16 pixels a vector) the warp was measured slower than this code
+// (docs/performance.md, "The warp on Highway, tried"). The first loop below, the per-pixel positions, runs four pixels per SSE2
 // register (divps, cvttps2dq, cvtdq2ps, compares and masks, all SSE2; a -march=x86-64-v3
 // build gets eight per AVX2 register from the same source, with FMA contraction, which only
 // removes roundings the bound counts). The second loop gathers four RGBA texels per pixel,
