@@ -243,12 +243,12 @@ void filterBlock(const IntermediateImage& image, const AnchorCells& cells, int n
 // in the assembly. Not Highway: with static dispatch Debian's libhwy 1.0.3 compiles, for the
 // SSE2-only baseline this project builds for, to one lane; with dynamic dispatch (AVX-512
 // gathers, 16 pixels a vector) the warp was measured slower than this code
-// (docs/performance.md, "The warp on Highway, tried"). The first loop below, the per-pixel positions, runs four pixels per SSE2
-// register (divps, cvttps2dq, cvtdq2ps, compares and masks, all SSE2; a -march=x86-64-v3
-// build gets eight per AVX2 register from the same source, with FMA contraction, which only
-// removes roundings the bound counts). The second loop gathers four RGBA texels per pixel,
-// which SSE2 cannot do across pixels (no gather); there each texel is one SSE2 register and
-// the lerps and the compositing are four channels wide (filterPixel); a two-channel
+// (docs/performance.md, "The warp on Highway, tried"). The first loop below, the per-pixel
+// positions, runs four pixels per SSE2 register (divps, cvttps2dq, cvtdq2ps, compares and masks,
+// all SSE2; a -march=x86-64-v3 build gets eight per AVX2 register from the same source, with FMA
+// contraction, which only removes roundings the bound counts). The second loop gathers four RGBA
+// texels per pixel, which SSE2 cannot do across pixels (no gather); there each texel is one SSE2
+// register and the lerps and the compositing are four channels wide (filterPixel); a two-channel
 // (luminance-alpha) texel would fill half a register, so there four interior pixels share
 // the registers instead, one per lane (LuminanceQuad, filterBlock). Every pixel goes
 // through the same float operations in the same order whether the vector body or the scalar
