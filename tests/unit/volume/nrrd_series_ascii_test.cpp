@@ -87,7 +87,8 @@ TEST(NrrdSeries, TimepointPicksOneVolumeRawGzipAndDetached) {
 TEST(NrrdSeries, AMissingLastVolumeIsTruncatedData) {
   test::ScratchDir dir;
   std::vector<uint8_t> samples = seriesSamples();
-  samples.resize(samples.size() - 2);
+  samples.pop_back();  // the last timepoint two bytes short
+  samples.pop_back();
   writeBytes(dir.file("cut.nrrd"), concat(kSeriesHeader + "encoding: raw\n\n", samples));
   EXPECT_THAT(errorOf([&] { loadVolume(dir.file("cut.nrrd"), at(0)); }),
               HasSubstr(dir.file("cut.nrrd") + ": truncated data"));
