@@ -459,26 +459,9 @@ struct RayStretch {
   const SlabRow::End* a;
   const SlabRow::End* b;
   double ia, ib;
-  // The part of [0, 1] inside the volume ([0, ni - 1] x [0, nj - 1]: i and j are linear in
-  // t) and in front of the near plane (so is the half-space value); empty: t0 > t1.
+  // The part of [0, 1] inside the volume and in front of the near plane (slab_row.h).
   void clip(const SlabRow& slab, double& t0, double& t1) const {
-    t0 = 0.0;
-    t1 = 1.0;
-    const auto keep = [&](double at0, double at1, double low, double high) {
-      // value(t) = at0 + t (at1 - at0) within [low, high]
-      const double d = at1 - at0;
-      if (d == 0.0) {
-        if (!(at0 >= low && at0 <= high)) t0 = 2.0;
-        return;
-      }
-      double lo = (low - at0) / d, hi = (high - at0) / d;
-      if (lo > hi) std::swap(lo, hi);
-      t0 = std::max(t0, lo);
-      t1 = std::min(t1, hi);
-    };
-    keep(ia, ib, 0.0, static_cast<double>(slab.ni - 1));
-    keep(a->jf, b->jf, 0.0, static_cast<double>(slab.nj - 1));
-    if (slab.halfSpace) keep(a->g0 + a->gi * ia, b->g0 + b->gi * ib, 0.0, INFINITY);
+    clipStretch(slab, *a, *b, ia, ib, t0, t1);
   }
   // Trilinear at t: the two slices' bilinear samples at the ray's point, weighed by depth.
   float indexAt(const SlabRow& slab, double t) const {

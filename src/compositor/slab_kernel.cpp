@@ -55,24 +55,9 @@ struct Stretch {
   double ia, ib;
   int32_t sliceA, sliceB;
 
-  // The scalar loop's RayStretch::clip, for stretches with an end outside.
+  // For stretches with an end outside (slab_row.h).
   void clip(const SlabRow& slab, double& t0, double& t1) const {
-    t0 = 0.0;
-    t1 = 1.0;
-    const auto keep = [&](double at0, double at1, double low, double high) {
-      const double d = at1 - at0;
-      if (d == 0.0) {
-        if (!(at0 >= low && at0 <= high)) t0 = 2.0;
-        return;
-      }
-      double lo = (low - at0) / d, hi = (high - at0) / d;
-      if (lo > hi) std::swap(lo, hi);
-      t0 = std::max(t0, lo);
-      t1 = std::min(t1, hi);
-    };
-    keep(ia, ib, 0.0, static_cast<double>(slab.ni - 1));
-    keep(a->jf, b->jf, 0.0, static_cast<double>(slab.nj - 1));
-    if (slab.halfSpace) keep(a->g0 + a->gi * ia, b->g0 + b->gi * ib, 0.0, INFINITY);
+    clipStretch(slab, *a, *b, ia, ib, t0, t1);
   }
 
   // Trilinear at t, as RayStretch::indexAt, except that t = 0 and t = 1 sample the ends' own
