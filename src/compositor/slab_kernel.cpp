@@ -79,17 +79,8 @@ struct Pixel {
   float* pixel;
   const SlabKernelSetup& setup;
   bool add(float length, const PreIntegration::Slab& part) const {
-    if (!(part.extinction > 0.0f)) return false;
-    float& pixelAlpha = pixel[setup.channels - 1];
-    const float weight =
-        (1.0f - pixelAlpha) * opacityFromLogTransparency(-length * part.extinction);
-    if (setup.luminance) {
-      pixel[0] += weight * part.colour[setup.hue];
-    } else {
-      for (int c = 0; c < 3; ++c) pixel[c] += weight * part.colour[c];
-    }
-    pixelAlpha += weight;
-    return pixelAlpha >= setup.threshold;
+    return addSlabPart(pixel, setup.channels, setup.luminance, setup.hue, setup.threshold, length,
+                       part);
   }
 };
 

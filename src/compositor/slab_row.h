@@ -10,6 +10,8 @@
 #include <cstdint>
 
 #include "compositor/classified_volume.h"
+#include "compositor/opacity_math.h"
+#include "compositor/pre_integration.h"
 
 namespace sw::compositor {
 
@@ -50,6 +52,22 @@ inline void clipStretch(const SlabRow& slab, const SlabRow::End& a, const SlabRo
   keep(ia, ib, 0.0, static_cast<double>(slab.ni - 1));
   keep(a.jf, b.jf, 0.0, static_cast<double>(slab.nj - 1));
   if (slab.halfSpace) keep(a.g0 + a.gi * ia, b.g0 + b.gi * ib, 0.0, INFINITY);
+}
+
+// Composites slab `part` over `length` units d0 into one pixel, front to back (RGBA, or
+// luminance-alpha reading channel `hue`); true once the pixel's opacity reaches `threshold`.
+inline bool addSlabPart(float* pixel, int channels, bool luminance, int hue, float threshold,
+                        float length, const PreIntegration::Slab& part) {
+  if (!(part.extinction > 0.0f)) return false;
+  float& pixelAlpha = pixel[channels - 1];
+  const float weight = (1.0f - pixelAlpha) * opacityFromLogTransparency(-length * part.extinction);
+  if (luminance) {
+    pixel[0] += weight * part.colour[hue];
+  } else {
+    for (int c = 0; c < 3; ++c) pixel[c] += weight * part.colour[c];
+  }
+  pixelAlpha += weight;
+  return pixelAlpha >= threshold;
 }
 
 }  // namespace sw::compositor
