@@ -95,7 +95,8 @@ def check(cond, what):
 def sw_bench(tools, work):
     out = os.path.join(work, 'sw-bench.json')
     run([os.path.join(tools, 'sw-bench', 'sw-bench'), '--volume', VOLUME, '--size', '64x64',
-         '--frames', str(FRAMES), '--reference-every', '1', '--threads', '2', '--json', out])
+         '--frames', str(FRAMES), '--reference-every', '1', '--threads', '2',
+         '--scaling-threads', '1', '--json', out])
     d = load_json(out)
     check(field(d, 'frames') == FRAMES, f'frames is {field(d, "frames")}, not {FRAMES}')
     for mode in ('perspective', 'parallel'):
@@ -109,7 +110,22 @@ def sw_bench(tools, work):
                 'psnr_shearwarp_vs_reference.median', 'psnr_shearwarp_vs_reference.median_masked',
                 'psnr_volpack_parallel_vs_reference.median'):
         number(d, key)
-    for series in ('perspective_frame', 'parallel_frame', 'volpack_rgb', 'volpack_luminance'):
+    for mode in ('perspective', 'parallel'):
+        share = number(d, f'{mode}_warp_share_of_frame')
+        check(0 < share < 1, f'{mode}_warp_share_of_frame is {share}, not a share of the frame')
+    # --scaling-threads 1 beside --threads 2: the same frames on another thread count, so the
+    # images must be identical (the partition never changes a pixel) and every speed-up a
+    # finite number (its value is a timing, never checked).
+    check(field(d, 'scaling.threads_used') == 1, 'scaling.threads_used is not 1')
+    check(field(d, 'scaling.images_identical') is True,
+          'the --scaling-threads images differ from the --threads ones')
+    for mode in ('perspective', 'parallel'):
+        for stage in ('frame', 'composite', 'warp'):
+            number(d, f'scaling.speedup_{mode}_{stage}')
+            number(d, f'scaling.speedup_{mode}_{stage}_of_medians')
+            number(d, f'scaling.{mode}_median_ms.{stage}')
+    for series in ('perspective_frame', 'parallel_frame', 'perspective_frame_scaling',
+                   'parallel_frame_scaling', 'volpack_rgb', 'volpack_luminance'):
         times = field(d, f'per_frame_ms.{series}')
         check(isinstance(times, list) and len(times) == FRAMES,
               f'per_frame_ms.{series} has {len(times) if isinstance(times, list) else times} '

@@ -31,7 +31,7 @@ sw_set_warnings(sw-volpack-bench)
 # tree's path is compiled in for a binary moved elsewhere.
 configure_file(vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer.py COPYONLY)
 
-add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cpp vtk_peer.cpp
+add_executable(sw-bench sw_bench_main.cpp bench_summary.cpp shear_warp_series.cpp thread_scaling.cpp vtk_peer.cpp
                         trade_command.cpp trade_knobs.cpp trade_peers.cpp trade_report.cpp
                         trade_run.cpp trade_shear_warp.cpp trade_views.cpp
                         # sw-bench paper (paper_command.h)

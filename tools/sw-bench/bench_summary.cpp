@@ -3,6 +3,8 @@
 #include "sw-bench/bench_summary.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace sw::bench {
 namespace {
@@ -29,8 +31,9 @@ void peerRow(std::FILE* out, const char* name, const nlohmann::json& value, cons
                note);
 }
 
-void ratioRow(std::FILE* out, const nlohmann::json& r, const char* key, const char* label) {
-  std::fprintf(out, "  %-52s %7s\n", label, at(r, key, 2).c_str());
+void ratioRow(std::FILE* out, const nlohmann::json& r, const char* key, const char* label,
+              int decimals = 2) {
+  std::fprintf(out, "  %-52s %7s\n", label, at(r, key, decimals).c_str());
 }
 
 void costRow(std::FILE* out, const nlohmann::json& r, const char* key, const char* label,
@@ -66,15 +69,20 @@ void printSettings(const nlohmann::json& r, std::FILE* out) {
                r["threads"].get<int>() == 0 ? " = all cores" : "");
   if (vtkRan) std::fprintf(out, ", VTK %d", vtk["threads_used"].get<int>());
   // The renderers that ran, in the order each frame visits them.
-  const char* names[][2] = {{"shearwarp_perspective", "shear-warp perspective"},
-                            {"shearwarp_parallel", "shear-warp parallel"},
-                            {"volpack_luminance", "VolPack luminance"},
-                            {"volpack_rgb", "VolPack RGB"},
-                            {"vtk", "VTK"}};
+  const std::string scaled =
+      r.contains("scaling") ? std::to_string(r["scaling"]["threads_used"].get<int>()) : "";
+  const std::vector<std::pair<std::string, std::string>> names = {
+      {"shearwarp_perspective", "shear-warp perspective"},
+      {"shearwarp_perspective_scaling", "shear-warp perspective " + scaled + " threads"},
+      {"shearwarp_parallel", "shear-warp parallel"},
+      {"shearwarp_parallel_scaling", "shear-warp parallel " + scaled + " threads"},
+      {"volpack_luminance", "VolPack luminance"},
+      {"volpack_rgb", "VolPack RGB"},
+      {"vtk", "VTK"}};
   std::string order;
   for (const auto& column : r["frame_order"]) {
     for (const auto& [key, name] : names) {
-      if (column == key) order += (order.empty() ? "" : ", ") + std::string(name);
+      if (column.get<std::string>() == key) order += (order.empty() ? "" : ", ") + name;
     }
   }
   std::fprintf(out, "\nframe order: %s, interleaved per frame\n", order.c_str());
@@ -88,6 +96,12 @@ void printTimes(const nlohmann::json& r, std::FILE* out) {
                "frame");
   stageRow(out, "shear-warp perspective", r["perspective_median_ms"]);
   stageRow(out, "shear-warp parallel", r["parallel_median_ms"]);
+  if (r.contains("scaling")) {
+    const nlohmann::json& t = r["scaling"];
+    const std::string n = std::to_string(t["threads_used"].get<int>());
+    stageRow(out, ("perspective, " + n + " threads").c_str(), t["perspective_median_ms"]);
+    stageRow(out, ("parallel, " + n + " threads").c_str(), t["parallel_median_ms"]);
+  }
   const std::string lumSkipped = text(r, "volpack_luminance_skipped");
   const std::string rgbSkipped = text(r, "volpack_rgb_skipped");
   peerRow(out, "VolPack luminance", r["volpack_luminance_median_ms"],
@@ -120,6 +134,25 @@ void printRatios(const nlohmann::json& r, std::FILE* out) {
            "perspective composite / VolPack RGB");
   ratioRow(out, r, "ratio_parallel_composite_to_volpack_rgb", "parallel composite / VolPack RGB");
   ratioRow(out, r, "ratio_vtk_to_perspective_frame", "VTK / shear-warp perspective frame");
+  ratioRow(out, r, "perspective_warp_share_of_frame", "perspective warp / frame (per frame)", 3);
+  ratioRow(out, r, "parallel_warp_share_of_frame", "parallel warp / frame (per frame)", 3);
+}
+
+// --scaling-threads: the speed-up of N threads over --threads, frame by frame
+// (thread_scaling.h).
+void printScaling(const nlohmann::json& r, std::FILE* out) {
+  if (!r.contains("scaling")) return;
+  const nlohmann::json& t = r["scaling"];
+  std::fprintf(out, "\nspeed-up of %d threads over %d (paired per frame; ratio of medians)%s\n",
+               t["threads_used"].get<int>(), r["threads_used"].get<int>(),
+               t["images_identical"].get<bool>() ? "" : "  IMAGES DIFFER");
+  for (const char* projection : {"perspective", "parallel"}) {
+    for (const char* stage : {"frame", "composite", "warp"}) {
+      const std::string key = std::string("speedup_") + projection + "_" + stage;
+      std::fprintf(out, "  %-24s %-10s %7s %7s\n", projection, stage, at(t, key.c_str(), 2).c_str(),
+                   at(t, (key + "_of_medians").c_str(), 2).c_str());
+    }
+  }
 }
 
 void printCostModel(const nlohmann::json& r, std::FILE* out) {
@@ -192,6 +225,7 @@ void printSummary(const nlohmann::json& r, std::FILE* out) {
   printSettings(r, out);
   printTimes(r, out);
   printRatios(r, out);
+  printScaling(r, out);
   printCostModel(r, out);
   printSetupAndAccuracy(r, out);
   printVtk(r, out);

@@ -31,6 +31,37 @@ void ShearWarpSeries::add(const compositor::FrameResult& r) {
                      s.skippedOpaque, s.skippedByRle, r.warpedPixels});
 }
 
+const char* ShearWarpSeries::stageName(Stage stage) {
+  switch (stage) {
+    case Stage::kFrame:
+      return "frame";
+    case Stage::kComposite:
+      return "composite";
+    case Stage::kWarp:
+      return "warp";
+  }
+  return "frame";
+}
+
+const std::vector<double>& ShearWarpSeries::stageMs(Stage stage) const {
+  switch (stage) {
+    case Stage::kComposite:
+      return mCompositeMs;
+    case Stage::kWarp:
+      return mWarpMs;
+    case Stage::kFrame:
+      break;
+  }
+  return mFrameMs;
+}
+
+std::optional<double> ShearWarpSeries::warpShareMedian() const {
+  std::vector<std::optional<double>> shares;
+  for (size_t f = 0; f < mFrameMs.size(); ++f)
+    shares.push_back(ratioOrNull(mWarpMs[f], mFrameMs[f]));
+  return medianOfDefined(shares);
+}
+
 double ShearWarpSeries::frameMedianMs() const { return median(mFrameMs); }
 double ShearWarpSeries::compositeMedianMs() const { return median(mCompositeMs); }
 

@@ -23,16 +23,24 @@ namespace sw::bench {
 
 class ShearWarpSeries {
  public:
+  enum class Stage { kFrame, kComposite, kWarp };
+  static const char* stageName(Stage stage);  // "frame", "composite", "warp"
+
   void add(const compositor::FrameResult& result);
 
   size_t frames() const { return mFrameMs.size(); }
   const std::vector<double>& frameMs() const { return mFrameMs; }
-  double frameMedianMs() const;      // median of whole frames
-  double compositeMedianMs() const;  // median of the compositing stage alone
+  const std::vector<double>& stageMs(Stage stage) const;  // per frame, in frame order
+  double frameMedianMs() const;                           // median of whole frames
+  double compositeMedianMs() const;                       // median of the compositing stage alone
   // {"plan", "composite", "warp", "frame"}: the stage medians and the whole-frame median.
   nlohmann::json mediansJson() const;
   nlohmann::json costModelJson() const;
   double samplesMedian() const;
+  // The median over frames of the warp's share of the whole frame (warp / frame of the same
+  // frame): the "warp at most a fifth of the frame" of docs/performance.md, per frame so that
+  // the machine's drift between frames cancels.
+  std::optional<double> warpShareMedian() const;
 
  private:
   struct Counts {

@@ -42,6 +42,7 @@
 #include "sw-bench/bench_summary.h"
 #include "sw-bench/paper_command.h"
 #include "sw-bench/shear_warp_series.h"
+#include "sw-bench/thread_scaling.h"
 #include "sw-bench/trade_command.h"
 #include "sw-bench/volpack_peer.h"
 #include "sw-bench/vtk_peer.h"
@@ -69,7 +70,8 @@ struct Settings {
   int referenceEvery = 10;  // 0: no reference frames
   bool volpack = true;
   bool vtk = false;
-  int vtkThreads = -1;  // -1: as --threads
+  int vtkThreads = -1;      // -1: as --threads
+  int scalingThreads = -1;  // --scaling-threads: -1 none, 0 all cores
   double vtkSampleDistance = 1.0;
   std::string vtkPython;
   std::string json;
@@ -174,6 +176,7 @@ struct Bench {
   swb::ShearWarpSeries perspective, parallel;
   double setupPerspectiveMs = 0.0, setupParallelMs = 0.0;
   sw::Image shearWarpFrame0;
+  std::optional<swb::ThreadScaling> scaling;  // --scaling-threads
   VolPackColumn luminance, rgb;
   VtkColumn vtk;
   Accuracy accuracy;
@@ -184,8 +187,25 @@ struct Bench {
         volume(v),
         tf(t),
         renderer(v, t),
-        frameSettings(s.render.frameSettings(s.width, s.height)) {}
+        frameSettings(s.render.frameSettings(s.width, s.height)) {
+    if (s.scalingThreads >= 0) {
+      scaling.emplace();
+      scaling->settings = frameSettings;
+      scaling->settings.threads = s.scalingThreads;
+    }
+  }
 };
+
+// The --scaling-threads column's frame of the same camera, right after the --threads one
+// (thread_scaling.h), and whether it drew the same pixels.
+void renderScaledFrame(Bench& b, const sw::CameraSpec& camera, bool perspective) {
+  swb::ThreadScaling& t = *b.scaling;
+  swc::FrameBuffers& buffers = perspective ? t.perspectiveBuffers : t.parallelBuffers;
+  const swc::FrameResult r = swc::renderFrame(b.renderer, camera, t.settings, buffers);
+  (perspective ? t.perspective : t.parallel).add(r);
+  const sw::Image& base = (perspective ? b.perspectiveBuffers : b.parallelBuffers).screen;
+  if (base.pixels() != buffers.screen.pixels()) t.imagesIdentical = false;
+}
 
 // Reference ray casts of this frame (perspective, and parallel where VolPack ran) and the
 // PSNR of every renderer's image of it.
@@ -234,10 +254,12 @@ void renderFrameEverywhere(Bench& b, int frame) {
   b.setupPerspectiveMs += p.setupMs;
   b.perspective.add(p);
   if (frame == 0) b.shearWarpFrame0 = b.perspectiveBuffers.screen;
+  if (b.scaling) renderScaledFrame(b, camera, true);
   const swc::FrameResult q =
       swc::renderFrame(b.renderer, ortho, b.frameSettings, b.parallelBuffers);
   b.setupParallelMs += q.setupMs;
   b.parallel.add(q);
+  if (b.scaling) renderScaledFrame(b, ortho, false);
   swb::VolPackFrame vpLuminance, vpRgb;
   if (b.luminance.peer) {
     vpLuminance = b.luminance.peer->renderRotation(angle, s.width, s.height);
@@ -306,6 +328,27 @@ void addAccuracyJson(const Bench& b, nlohmann::json& r) {
   r["psnr_volpack_luminance_parallel_vs_reference"] = psnrJson(b.luminance.psnr);
 }
 
+// The columns that ran, in the order each frame visits them.
+nlohmann::json frameOrderJson(const Bench& b) {
+  nlohmann::json order = {"shearwarp_perspective"};
+  if (b.scaling) order.push_back("shearwarp_perspective_scaling");
+  order.push_back("shearwarp_parallel");
+  if (b.scaling) order.push_back("shearwarp_parallel_scaling");
+  if (b.luminance.peer) order.push_back("volpack_luminance");
+  if (b.rgb.peer) order.push_back("volpack_rgb");
+  if (b.vtk.peer) order.push_back("vtk");
+  return order;
+}
+
+// --scaling-threads: its column, its speed-ups and its per-frame times.
+void addScalingJson(const Bench& b, nlohmann::json& r) {
+  if (!b.scaling) return;
+  r["scaling"] = swb::threadScalingJson(*b.scaling, resolveThreads(b.s.scalingThreads),
+                                        b.perspective, b.parallel);
+  r["per_frame_ms"]["perspective_frame_scaling"] = b.scaling->perspective.frameMs();
+  r["per_frame_ms"]["parallel_frame_scaling"] = b.scaling->parallel.frameMs();
+}
+
 nlohmann::json resultJson(const Bench& b) {
   const Settings& s = b.s;
   const double perspectiveFrame = b.perspective.frameMedianMs();
@@ -318,10 +361,6 @@ nlohmann::json resultJson(const Bench& b) {
   const auto ratio = [](double numerator, const std::optional<double>& denominator) {
     return swb::jsonOrNull(denominator ? ratioOrNull(numerator, *denominator) : std::nullopt);
   };
-  nlohmann::json order = {"shearwarp_perspective", "shearwarp_parallel"};
-  if (b.luminance.peer) order.push_back("volpack_luminance");
-  if (b.rgb.peer) order.push_back("volpack_rgb");
-  if (b.vtk.peer) order.push_back("vtk");
 
   nlohmann::json r = {
       {"volume", s.volume.spec},
@@ -340,7 +379,7 @@ nlohmann::json resultJson(const Bench& b) {
        sw::compositor::pixelLayoutName(b.renderer.intermediateLayout(b.frameSettings.options))},
       {"threads", s.render.threads},
       {"threads_used", resolveThreads(s.render.threads)},
-      {"frame_order", order},
+      {"frame_order", frameOrderJson(b)},
       {"setup_ms",
        {{"classify_perspective_axes", b.setupPerspectiveMs},
         {"classify_parallel_axes", b.setupParallelMs},
@@ -353,6 +392,8 @@ nlohmann::json resultJson(const Bench& b) {
       {"parallel_median_samples", b.parallel.samplesMedian()},
       {"perspective_cost_model", b.perspective.costModelJson()},
       {"parallel_cost_model", b.parallel.costModelJson()},
+      {"perspective_warp_share_of_frame", swb::jsonOrNull(b.perspective.warpShareMedian())},
+      {"parallel_warp_share_of_frame", swb::jsonOrNull(b.parallel.warpShareMedian())},
       {"volpack_threads", 1},
       {"volpack_luminance_median_ms", swb::jsonOrNull(luminanceMs)},
       {"volpack_rgb_median_ms", swb::jsonOrNull(rgbMs)},
@@ -374,6 +415,7 @@ nlohmann::json resultJson(const Bench& b) {
         {"volpack_luminance", b.luminance.ms},
         {"volpack_rgb", b.rgb.ms},
         {"vtk", b.vtk.ms}}}};
+  addScalingJson(b, r);
   if (!b.luminance.peer) r["volpack_luminance_skipped"] = b.luminance.skipped;
   if (!b.rgb.peer) r["volpack_rgb_skipped"] = b.rgb.skipped;
   addAccuracyJson(b, r);
@@ -446,6 +488,9 @@ int main(int argc, char** argv) {
                "also VTK's fixed-point CPU ray caster (python3-vtk9 and Xvfb; skipped with a "
                "reason when missing)");
   app.add_option("--vtk-threads", s.vtkThreads, "VTK's threads (default: --threads; 0: all cores)");
+  app.add_option("--scaling-threads", s.scalingThreads,
+                 "also render every shear-warp frame with this many threads (0: all cores) "
+                 "right after the --threads one, and print the speed-up frame by frame");
   app.add_option("--vtk-sample-distance", s.vtkSampleDistance,
                  "VTK's ray step in voxels of the smallest spacing (default 1)");
   app.add_option("--vtk-python", s.vtkPython,
@@ -469,6 +514,8 @@ int main(int argc, char** argv) {
     s.volpack = !noVolpack;
     if (s.frames < 1) sw::fail("--frames", "at least one frame");
     if (s.vtkThreads < -1) sw::fail("--vtk-threads", "must be 0 (all cores) or a positive count");
+    if (app.count("--scaling-threads") && !(s.scalingThreads >= 0 && s.scalingThreads <= 1024))
+      sw::fail("--scaling-threads", "must be 0 (all cores) or a count up to 1024");
     if (!(s.vtkSampleDistance > 0.0 && std::isfinite(s.vtkSampleDistance)))
       sw::fail("--vtk-sample-distance", "a positive number of voxels");
     return run(s);
