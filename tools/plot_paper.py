@@ -14,27 +14,16 @@ line and exits 1 (sw-bench paper then writes the JSON and the table alone).
 """
 
 import argparse
-import json
-import sys
+
+import plot_json
+from plot_json import fail
 
 STAGES = [("composite_ms", "composite"), ("gather_ms", "gather"), ("encode_ms", "encode"),
           ("transfer_ms", "transfer"), ("decode_ms", "decode"), ("warp_ms", "warp / draw")]
 
 
-def fail(message):
-    print(f"plot_paper.py: {message}", file=sys.stderr)
-    sys.exit(1)
-
-
 def load(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{path}: {e}")
-    if not isinstance(data, dict) or not {"figure", "rows", "title"} <= data.keys():
-        fail(f"{path}: not a sw-bench paper figure (needs 'figure', 'title' and 'rows')")
-    return data
+    return plot_json.load(path, ("figure", "title", "rows"), "a sw-bench paper figure")
 
 
 def number(row, key):

@@ -15,28 +15,17 @@ the same time, pre-integration buys more accuracy for that time. Uses Debian's p
 """
 
 import argparse
-import json
 import math
-import sys
+
+import plot_json
+from plot_json import fail
 
 NULL_FORMATTER = []  # matplotlib is imported in main(), so that a missing one is one clear line
 PEER_MARKERS = {"volpack-luminance": "s", "volpack-rgb": "D", "vtk-fixed-point": "^"}
 
 
-def fail(message):
-    print(f"plot_trade.py: {message}", file=sys.stderr)
-    sys.exit(1)
-
-
 def load(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"{path}: {e}")
-    if not isinstance(data, dict) or "settings" not in data or "pareto" not in data:
-        fail(f"{path}: not sw-bench trade's JSON (needs 'settings' and 'pareto')")
-    return data
+    return plot_json.load(path, ("settings", "pareto"), "sw-bench trade's JSON")
 
 
 def groups_of(data):
