@@ -1,6 +1,6 @@
-"""What tools/plot_paper.py and tools/plot_trade.py share: one error line and the JSON a
-benchmark wrote, checked for the keys the plot needs. Imported from the scripts' own folder
-(Python puts a script's folder first on its path)."""
+"""What tools/plot_paper.py and tools/plot_trade.py share: one error line, the JSON a
+benchmark wrote (checked for the keys the plot needs) and matplotlib without a display.
+Imported from the scripts' own folder (Python puts a script's folder first on its path)."""
 
 import json
 import os
@@ -25,3 +25,14 @@ def load(path, required, what):
         needs = " and ".join(f"'{key}'" for key in required)
         fail(f"{path}: not {what} (needs {needs})")
     return data
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (no display), or one line saying how to get it."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        fail("needs matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)")
+    return plt

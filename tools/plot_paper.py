@@ -131,12 +131,7 @@ def main():
     parser.add_argument("png", help="where to write the chart")
     args = parser.parse_args()
     data = load(args.json)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        fail("needs matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)")
+    plt = plot_json.pyplot()
     if not data["rows"]:
         fail(f"{args.json}: no rows")
     fig, axes = plt.subplots(figsize=(7, 4))

@@ -108,14 +108,9 @@ def main():
     parser.add_argument("png", help="where to write the plot")
     args = parser.parse_args()
     data = load(args.json)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.ticker import NullFormatter
-        NULL_FORMATTER.append(NullFormatter())
-    except ImportError:
-        fail("needs matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)")
+    plt = plot_json.pyplot()
+    from matplotlib.ticker import NullFormatter
+    NULL_FORMATTER.append(NullFormatter())
     groups = groups_of(data)
     if not groups:
         fail(f"{args.json}: no settings")
