@@ -79,11 +79,13 @@ FrameResult renderFrame(ShearWarpRenderer& renderer, const ViewSpec& view,
   for (const CompositeStats& st : perThread) result.stats.add(st);
   result.compositeMs = clock.elapsedMs();
 
-  if (buffers.screen.width() != view.width || buffers.screen.height() != view.height)
+  if (buffers.screen.width() != view.width || buffers.screen.height() != view.height) {
     buffers.screen = Image(view.width, view.height);
+    buffers.footprint.forget();
+  }
   clock.restart();
   result.warpedPixels = warpPlanToScreen(result.plan, buffers.intermediate, settings.background,
-                                         buffers.screen, buffers.pool.get());
+                                         buffers.screen, buffers.pool.get(), buffers.footprint);
   result.warpMs = clock.elapsedMs();
   return result;
 }

@@ -37,7 +37,10 @@ struct FrameSettings {
 // and starts no thread.
 struct FrameBuffers {
   std::vector<IntermediateImage> intermediate;  // one per plan part
+  // The warp's output. Between frames it is the warp's alone: a caller that writes into it
+  // must call footprint.forget() (the next warp then writes every pixel again).
   Image screen;
+  WarpFootprint footprint;           // what the last warp left in screen (screen_warp.h)
   std::shared_ptr<ThreadPool> pool;  // made (and resized) by renderFrame
 };
 

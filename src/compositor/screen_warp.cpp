@@ -467,12 +467,14 @@ struct WarpJob {
   const PartSelector* selector = nullptr;
   glm::vec3 background{0.0f};
   Image* out = nullptr;
+  WarpFootprint* footprint = nullptr;  // nullptr: every pixel is written
   std::atomic<int64_t> sampled{0};
   // The intermediate rows run up the screen: the row blocks are handed out from the bottom.
   bool bottomUp = false;
 };
 
-// Writes every pixel of screen row py; returns the pixels that sampled an image.
+// Writes every pixel of screen row py (but those the footprint says hold the background
+// already); returns the pixels that sampled an image.
 int64_t warpRow(const WarpJob& job, int py) {
   Image& out = *job.out;
   const int width = out.width();
@@ -480,6 +482,16 @@ int64_t warpRow(const WarpJob& job, int py) {
   const glm::vec4 empty(job.background, 0.0f);
   const double y = py + 0.5;
   int64_t sampled = 0;
+  // Outside [oldFirst, oldLast) the row holds `empty` already; the new span is the hull of
+  // this frame's sampled pixels.
+  const auto [oldFirst, oldLast] =
+      job.footprint ? job.footprint->row(py) : std::pair<int, int>(0, width);
+  int newFirst = width, newLast = 0;
+  const auto fill = [&](int begin, int end) {
+    begin = std::max(begin, oldFirst);
+    end = std::min(end, oldLast);
+    if (begin < end) std::fill(row + begin, row + end, empty);
+  };
   job.selector->forEachRun(py, [&](int begin, int end, int part) {
     const PartWarp* p = part >= 0 && static_cast<size_t>(part) < job.partCount
                             ? &job.parts[static_cast<size_t>(part)]
@@ -490,17 +502,20 @@ int64_t warpRow(const WarpJob& job, int py) {
           coveredRun(p->intermediateFromScreen, p->image->width(), p->image->height(), width, y);
     const int first = std::max(begin, covered.begin), last = std::min(end, covered.end);
     if (first >= last) {
-      std::fill(row + begin, row + end, empty);
+      fill(begin, end);
       return;
     }
-    std::fill(row + begin, row + first, empty);
+    fill(begin, first);
     if (p->image->layout() == PixelLayout::kLuminanceAlpha)
       warpRun<2>(*p, y, first, last, row, job.background);
     else
       warpRun<4>(*p, y, first, last, row, job.background);
-    std::fill(row + last, row + end, empty);
+    fill(last, end);
     sampled += last - first;
+    newFirst = std::min(newFirst, first);
+    newLast = std::max(newLast, last);
   });
+  if (job.footprint) job.footprint->row(py) = {newFirst, std::max(newFirst, newLast)};
   return sampled;
 }
 
@@ -538,17 +553,10 @@ int64_t warpRows(WarpJob& job, ThreadPool* pool) {
   return job.sampled.load();
 }
 
-}  // namespace
-
-Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                       int width, int height, const glm::dvec3& background, ThreadPool* pool) {
-  Image out(width, height);
-  warpPlanToScreen(plan, images, background, out, pool);
-  return out;
-}
-
-int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
-                         const glm::dvec3& background, Image& out, ThreadPool* pool) {
+// Both public warps into an image: footprint nullptr writes every pixel.
+int64_t warpInto(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                 const glm::dvec3& background, Image& out, ThreadPool* pool,
+                 WarpFootprint* footprint) {
   SW_CHECK_EQ(images.size(), plan.parts.size());
   SW_CHECK(plan.parts.size() <= kMaxParts);
   const PartSelector selector(&plan, out.width(), out.height());
@@ -559,8 +567,37 @@ int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateIma
   job.selector = &selector;
   job.background = glm::vec3(background);
   job.out = &out;
+  job.footprint = footprint;
   job.bottomUp = plan.parts.size() == 1 && intermediateRowsRunUp(job.parts[0], out);
   return warpRows(job, pool);
+}
+
+}  // namespace
+
+Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                       int width, int height, const glm::dvec3& background, ThreadPool* pool) {
+  Image out(width, height);
+  warpPlanToScreen(plan, images, background, out, pool);
+  return out;
+}
+
+void WarpFootprint::reset(const Image& image, const glm::dvec3& background) {
+  mPixels = image.pixels().data();
+  mWidth = image.width();
+  mBackground = background;
+  mRows.assign(static_cast<size_t>(image.height()), {0, image.width()});
+}
+
+int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                         const glm::dvec3& background, Image& out, ThreadPool* pool,
+                         WarpFootprint& footprint) {
+  if (!footprint.describes(out, background)) footprint.reset(out, background);
+  return warpInto(plan, images, background, out, pool, &footprint);
+}
+
+int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                         const glm::dvec3& background, Image& out, ThreadPool* pool) {
+  return warpInto(plan, images, background, out, pool, nullptr);
 }
 
 std::vector<PixelRun> partRunsOfRow(const ViewPlan& plan, int width, int height, int py) {

@@ -31,6 +31,8 @@
 // thread count, so the image is bit-identical for any pool (or none).
 
 #include <cstdint>
+#include <glm/vec3.hpp>
+#include <utility>
 #include <vector>
 
 #include "compositor/intermediate_image.h"
@@ -68,6 +70,43 @@ Image warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage
 // per-row covered runs of their part), the warp's unit of work.
 int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
                          const glm::dvec3& background, Image& out, ThreadPool* pool = nullptr);
+
+// What the last warp into one image left behind: per screen row, the pixels [first, last) it
+// sampled (or filled inside that span); every pixel outside them holds (background, 0).
+// Kept beside the image by a frame loop (FrameBuffers), it lets the next warp into the same
+// image skip writing the background over pixels that already hold it: the covered region
+// moves little from frame to frame, and filling the rest of a 512 x 512 float screen every
+// frame was an eighth of the warp (docs/performance.md, "The warp writes only what changed").
+// It describes one image at one address, size and background; a warp into anything else
+// starts it afresh (every pixel written once). Whoever writes into the image between warps
+// must call forget().
+class WarpFootprint {
+ public:
+  void forget() { mRows.clear(); }
+
+  // Whether it describes `image` with `background` (else the next warp writes every pixel).
+  bool describes(const Image& image, const glm::dvec3& background) const {
+    return !mRows.empty() && mPixels == image.pixels().data() && mWidth == image.width() &&
+           static_cast<int>(mRows.size()) == image.height() && mBackground == background;
+  }
+  // Starts describing `image`, all of whose pixels may differ from the background.
+  void reset(const Image& image, const glm::dvec3& background);
+
+  std::pair<int, int>& row(int y) { return mRows[static_cast<size_t>(y)]; }
+
+ private:
+  const void* mPixels = nullptr;
+  int mWidth = 0;
+  glm::dvec3 mBackground{0.0};
+  std::vector<std::pair<int, int>> mRows;  // [first, last) per row
+};
+
+// The same warp into an existing image, writing only the pixels that can differ from what
+// `footprint` says the last warp into it left: the result is bit-identical to the plain
+// warp's. footprint is updated for the next frame.
+int64_t warpPlanToScreen(const ViewPlan& plan, const std::vector<IntermediateImage>& images,
+                         const glm::dvec3& background, Image& out, ThreadPool* pool,
+                         WarpFootprint& footprint);
 
 // The warp's per-row decisions, exposed for tests. Pixels [begin, end) of a screen row.
 struct PixelRun {

@@ -424,5 +424,73 @@ TEST(ScreenWarp, ReusedImagesAreRewritten) {
   for (const glm::vec4& p : reused.pixels()) ASSERT_EQ(p, glm::vec4(glm::vec3(background), 0.0f));
 }
 
+// A footprint kept across a sequence of views into one image (as FrameBuffers keeps it):
+// every frame has the bits of a fresh warp (the oracle: the plain warp into a new image),
+// also when the background changes, the image is resized, or forget() follows a foreign
+// write. The views alternate between eyes outside and inside the volume (single and split
+// plans of one size), so the covered spans grow and shrink from frame to frame.
+TEST(ScreenWarp, AFootprintGivesTheBitsOfAFreshWarp) {
+  // The 96 x 72 random views: 0-11 with the eye inside (most rows wholly covered), 12-23
+  // outside (partly covered), taken in turns so that the covered spans grow and shrink.
+  std::vector<View> inside, outside;
+  for (const View& v : views()) {
+    if (v.width != 96 || v.height != 72) continue;
+    (inside.size() < 12 ? inside : outside).push_back(v);
+  }
+  ASSERT_EQ(inside.size(), 12u);
+  ASSERT_EQ(outside.size(), 12u);
+  std::vector<View> sequence;
+  for (size_t i = 0; i < 12; ++i) {
+    sequence.push_back(outside[i]);
+    sequence.push_back(inside[i]);
+  }
+  ThreadPool pool(2);
+  Image screen(96, 72);
+  compositor::WarpFootprint footprint;
+  glm::dvec3 background(0.5, 0.25, 0.125);
+  for (size_t i = 0; i < sequence.size(); ++i) {
+    const ViewPlan plan = planOf(sequence[i]);
+    const std::vector<IntermediateImage> images =
+        patternedImages(plan, 11u + static_cast<uint32_t>(i));
+    if (i == 8) background = glm::dvec3(0.0);
+    if (i == 12) {
+      std::fill(screen.pixels().begin(), screen.pixels().end(), glm::vec4(NAN));
+      footprint.forget();
+    }
+    if (i == 16) screen = Image(96, 72);  // another image of the same size
+    Image fresh(96, 72);
+    const int64_t freshCount = compositor::warpPlanToScreen(plan, images, background, fresh);
+    EXPECT_EQ(compositor::warpPlanToScreen(plan, images, background, screen,
+                                           i % 2 ? &pool : nullptr, footprint),
+              freshCount);
+    EXPECT_TRUE(sameBits(screen, fresh)) << sequence[i].name << " after " << i << " frames";
+  }
+}
+
+// The footprint's point: a pixel that neither the last frame nor this one covers is not
+// written again. A NaN planted in a corner that the far perspective view leaves empty (and
+// that the footprint says holds the background) survives the next frame of the same view;
+// without the footprint it is overwritten.
+TEST(ScreenWarp, AFootprintSkipsPixelsThatHoldTheBackgroundAlready) {
+  const std::vector<View> all = views();
+  const View& view = all[0];
+  const ViewPlan plan = planOf(view);
+  ASSERT_EQ(plan.parts.size(), 1u);
+  const std::vector<IntermediateImage> images = patternedImages(plan, 3u);
+  const compositor::PixelRun top = compositor::coveredRunOfRow(
+      plan.parts[0], plan.parts[0].imageWidth, plan.parts[0].imageHeight, view.width, 0);
+  ASSERT_FALSE(top.begin <= 0 && 0 < top.end)
+      << "the corner pixel must lie outside the covered run";
+  const glm::dvec3 background(0.5, 0.25, 0.125);
+  Image screen(view.width, view.height);
+  compositor::WarpFootprint footprint;
+  compositor::warpPlanToScreen(plan, images, background, screen, nullptr, footprint);
+  screen.at(0, 0) = glm::vec4(NAN);
+  compositor::warpPlanToScreen(plan, images, background, screen, nullptr, footprint);
+  EXPECT_TRUE(std::isnan(screen.at(0, 0).x));
+  compositor::warpPlanToScreen(plan, images, background, screen, nullptr);
+  EXPECT_EQ(screen.at(0, 0), glm::vec4(glm::vec3(background), 0.0f));
+}
+
 }  // namespace
 }  // namespace sw
