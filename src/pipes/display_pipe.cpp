@@ -106,6 +106,7 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
     for (int y = 0; y < mHeight; ++y)
       std::fill(&mImage.at(0, y), &mImage.at(0, y) + mWidth,
                 glm::vec4(glm::vec3(mBackground), 0.0f));
+    mFootprint.forget();
     mImageFrame = frameId;
     return PipeResult::kCulled;
   }
@@ -153,6 +154,7 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
   bool warped = false;
   if (mGl) {
     warped = mGl->warp(mFrame.plan, mFrame.images, mBackground, mImage, mFrame.regions);
+    mFootprint.forget();  // the read-back wrote mImage (or part of it)
     if (warped) {
       mTimings.uploadMs = mGl->timings().uploadMs;
       mTimings.drawMs = mGl->timings().drawMs;
@@ -161,7 +163,9 @@ PipeResult DisplayPipe::render(uint64_t frameId, const CameraSpec& camera, bool 
       mError = "GL warp failed, warped on the CPU: " + mGl->error();
     }
   }
-  if (!warped) compositor::warpPlanToScreen(mFrame.plan, mFrame.images, mBackground, mImage);
+  if (!warped)
+    compositor::warpPlanToScreen(mFrame.plan, mFrame.images, mBackground, mImage, nullptr,
+                                 mFootprint);
   mTimings.warpMs = warpClock.elapsedMs();
   mImageFrame = frameId;
   mTimings.totalMs = total.elapsedMs();

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "compositor/screen_warp.h"
 #include "compositor/view_spec.h"
 #include "core/camera_spec.h"
 #include "core/image.h"
@@ -111,6 +112,7 @@ class DisplayPipe {
   std::string mWarpDescription = "CPU (not started)";
   net::ReceivedFrame mFrame;
   Image mImage;
+  compositor::WarpFootprint mFootprint;  // what the last CPU warp left in mImage
   uint64_t mImageFrame = 0;
   PipeTimings mTimings;
   std::string mError;
