@@ -37,6 +37,7 @@ test_packages=(
                                              # (tests/formats)
   python3-matplotlib                         # tools/plot_trade.py (bench_smoke_trade_plot)
   iproute2                                   # ip netns and tc: the multi-host tests (tests/netns)
+  iputils-ping                               # ping across the delay line (tests/netns)
 )
 
 case "${1:-}" in

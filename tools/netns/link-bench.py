@@ -7,20 +7,21 @@ tools/netns/sw-netns (removed at the end, also on failure or Ctrl-C), and for ev
 pixel format and pipeline depth runs sw-compositor-bench --listen on host a (the display side:
 requests, receives, decodes and warps the paper's rotation) with one sw-compositor rank started
 on host b through mpirun and tools/netns/netns-rsh. Link b is shaped with a token bucket
-(sw-netns shape); "added latency" is a user-space relay on host a that holds every chunk for
-the given time in each direction before passing it on, since sch_netem (tc's delay) is missing
-from some kernels, this machine's among them. The relay adds the latency to every request and
-reply as netem would, but acknowledges at once, so TCP's window sees a short path: it models
-round trips, not a long fat pipe.
+(sw-netns shape); every link but the bare veth (and 1g-veth, the bucket alone: what the line
+itself costs) goes through sw-netns's delay line (SW_NETNS_DELAY=line,
+tools/netns/delay-line), with 0 or 5 ms added each way: the same path
+with and without the latency, which the end-to-end TCP connection sees (its RTT, window growth
+and ACK clock), as over a long link. The user-space relay that added latency before is gone:
+it terminated TCP, so the connection never saw the long path.
 
 Prints one markdown table per link (median reply bytes, one frame's round trip at depth 1,
 frames per second at each depth) and writes every sw-compositor-bench result to --json.
 Needs root (ip netns) and a build (default build/ci).
 
   sudo tools/netns/link-bench.py [--build build/ci] [--frames 20] [--size 512] [--json F]
+                                 [--links veth,1g,1g+5,100m,100m+5,1g-veth]
 """
 import argparse
-import asyncio
 import json
 import os
 import re
@@ -28,7 +29,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SW_NETNS = os.path.join(HERE, "sw-netns")
@@ -36,72 +36,24 @@ RSH = os.path.join(HERE, "netns-rsh")
 DISPLAY = "10.77.0.1"
 HOST_B = "10.77.1.2"
 
-LINKS = [  # (name, tbf rate or None for the bare veth, added latency each way in ms)
-    ("veth", None, 0),
-    ("1 Gbit/s", "1gbit", 0),
-    ("100 Mbit/s", "100mbit", 0),
-    ("100 Mbit/s + 5 ms", "100mbit", 5),
-]
+LINKS = {  # key: (name, tbf rate or None for the bare veth, added latency each way in ms,
+    #             through the delay line); the default is all but the last
+    "veth": ("veth", None, 0, False),
+    "1g": ("1 Gbit/s, delay line + 0 ms", "1gbit", 0, True),
+    "1g+5": ("1 Gbit/s, delay line + 5 ms", "1gbit", 5, True),
+    "100m": ("100 Mbit/s, delay line + 0 ms", "100mbit", 0, True),
+    "100m+5": ("100 Mbit/s, delay line + 5 ms", "100mbit", 5, True),
+    "1g-veth": ("1 Gbit/s, veth (no delay line)", "1gbit", 0, False),
+}
 VARIANTS = [("raw", "float32"), ("rle-window", "float32"), ("lz4-window", "float32"),
             ("zstd-window", "float32"), ("rle-window", "float16"), ("lz4-window", "float16"),
             ("zstd-window", "float16")]
 DEPTHS = [1, 2]
 
 
-def netns(*args, check=True):
+def netns(*args, check=True, line=False):
     return subprocess.run([SW_NETNS, *args], check=check, timeout=60, capture_output=True,
-                          text=True)
-
-
-def relay_main(target_port, delay_ms):
-    """Forwards a new port of DISPLAY (printed on stdout) to DISPLAY:target_port, each chunk
-    held delay_ms, in order, both ways. Runs on host a (`link-bench.py --relay`)."""
-    delay_s = delay_ms / 1000.0
-
-    async def carry(reader, writer, loop):
-        queue = asyncio.Queue()
-
-        async def pump():
-            while True:
-                stamp, data = await queue.get()
-                wait = stamp + delay_s - loop.time()
-                if wait > 0:
-                    await asyncio.sleep(wait)
-                if not data:
-                    writer.close()
-                    return
-                writer.write(data)
-                await writer.drain()
-
-        task = asyncio.create_task(pump())
-        while True:
-            data = await reader.read(1 << 16)
-            queue.put_nowait((loop.time(), data))
-            if not data:
-                break
-        await task
-
-    async def serve():
-        loop = asyncio.get_running_loop()
-
-        async def connection(reader, writer):
-            up_reader, up_writer = await asyncio.open_connection(DISPLAY, target_port)
-            await asyncio.gather(carry(reader, up_writer, loop), carry(up_reader, writer, loop),
-                                 return_exceptions=True)
-
-        server = await asyncio.start_server(connection, DISPLAY, 0)
-        print(server.sockets[0].getsockname()[1], flush=True)
-        async with server:
-            await server.serve_forever()
-
-    asyncio.run(serve())
-
-
-def start_relay(lab, target_port, delay_ms):
-    """The relay as its own process on host a, and its port."""
-    proc = subprocess.Popen([SW_NETNS, "exec", lab, "a", sys.executable, __file__, "--relay",
-                             str(target_port), str(delay_ms)], stdout=subprocess.PIPE, text=True)
-    return proc, int(proc.stdout.readline())
+                          text=True, env=dict(os.environ, SW_NETNS_DELAY="line" if line else ""))
 
 
 def one_run(lab, build, folder, link, codec, fmt, depth, frames, size):
@@ -122,9 +74,6 @@ def one_run(lab, build, folder, link, codec, fmt, depth, frames, size):
         head += line
     port = int(re.search(r"waiting on port (\d+)", head).group(1))
     token = re.search(r"SW_SESSION_TOKEN_FILE=(\S+)", head).group(1)
-    relay = None
-    if link[2] > 0:
-        relay, port = start_relay(lab, port, link[2])
     session = tempfile.mkdtemp(prefix="ompi-", dir=folder)
     group_env = dict(env, SW_SESSION_TOKEN_FILE=token, SW_NETNS_LAB=lab,
                      OMPI_MCA_orte_tmpdir_base=session,
@@ -141,7 +90,7 @@ def one_run(lab, build, folder, link, codec, fmt, depth, frames, size):
             raise RuntimeError(f"sw-compositor-bench failed ({display.returncode}):\n{head}{rest}")
         group.wait(timeout=60)
     finally:
-        for p in (display, group, relay):
+        for p in (display, group):
             if p and p.poll() is None:
                 p.kill()
                 p.wait()
@@ -150,23 +99,25 @@ def one_run(lab, build, folder, link, codec, fmt, depth, frames, size):
 
 
 def main():
-    if len(sys.argv) == 4 and sys.argv[1] == "--relay":
-        relay_main(int(sys.argv[2]), float(sys.argv[3]))
-        return
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--build", default=os.path.join(HERE, "../../build/ci"))
     parser.add_argument("--frames", type=int, default=20)
     parser.add_argument("--size", type=int, default=512)
     parser.add_argument("--json", default="")
+    parser.add_argument("--links", default=",".join(list(LINKS)[:-1]),
+                        help="which links, of " + ", ".join(LINKS))
     args = parser.parse_args()
+    unknown = [k for k in args.links.split(",") if k not in LINKS]
+    if unknown:
+        parser.error(f"--links: unknown {', '.join(unknown)} (known: {', '.join(LINKS)})")
     lab = f"swbench{os.getpid()}"
     folder = tempfile.mkdtemp(prefix="link-bench-")
     netns("up", lab)
     results = []
     try:
-        for link in LINKS:
+        for link in (LINKS[k] for k in args.links.split(",")):
             if link[1]:
-                netns("shape", lab, "b", link[1])
+                netns("shape", lab, "b", link[1], f"{link[2]}ms", line=link[3])
             rows = []
             for codec, fmt in VARIANTS:
                 row = {"link": link[0], "codec": codec, "format": fmt}
