@@ -17,3 +17,13 @@ add_dependencies(multi_host_test sw-display sw-compositor)
 sw_set_warnings(multi_host_test)
 gtest_discover_tests(multi_host_test PROPERTIES LABELS netns RUN_SERIAL TRUE TIMEOUT 180
                      DISCOVERY_TIMEOUT 60)
+
+# The delay line (tools/netns/delay-line): added latency in the packet path, for kernels without
+# sch_netem. One test per check of delay_line_test.py (its docstring states the oracles); each
+# exits 77 (skipped, saying why) without root, ip netns or /dev/net/tun.
+foreach(check ping tcp link down)
+  add_test(NAME netns_delay_line_${check}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/delay_line_test.py ${check})
+  set_tests_properties(netns_delay_line_${check} PROPERTIES LABELS netns SKIP_RETURN_CODE 77
+                                                            RUN_SERIAL TRUE TIMEOUT 60)
+endforeach()

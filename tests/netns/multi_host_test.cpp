@@ -2,8 +2,8 @@
 // network namespaces (tests/netns/netns_lab.h), its compositor groups started with the lines it
 // prints, through mpirun on a whose ranks run on hosts b and c (Open MPI's rsh agent enters
 // their namespaces), every byte between display and compositors, and between the ranks of a
-// group, crossing veth links shaped with tc (a token bucket: rates; no added latency, which
-// needs sch_netem, absent from some kernels, this machine's among them).
+// group, crossing veth links shaped with tc (a token bucket: rates) and, with added latency,
+// netem or where the kernel lacks sch_netem (this machine's) sw-netns's delay line.
 // Where `ip netns add` fails (not root, no CAP_NET_ADMIN, a container without it) every test
 // skips with the reason.
 
@@ -87,17 +87,19 @@ class MultiHost : public ::testing::Test {
     return readText(mScratch.file("display.stdout")) + readText(mScratch.file("display.stderr"));
   }
 
+  void rendersAsOnOneHost();
+
   Lab mLab;
   ScratchDir mScratch;
 };
 
 // Distributed equals serial across hosts: one compositor group of two ranks, rank 0 on b and
-// rank 1 on c (their MPI messages cross both links and a's routing), links at 1 Gbit/s (a token
-// bucket each way), renders every frame bit for bit as the same group on one host over loopback
-// (sw-display --launch local here). Oracle: the 8-bit pipe images (float32 pixels on the wire:
-// lossless; docs/architecture.md, "Distributed equals serial"), and the ranks' namespaces read
-// from /proc while the group runs.
-TEST_F(MultiHost, GroupSpreadOverTwoHostsRendersAsOnOneHost) {
+// rank 1 on c (their MPI messages cross both links and a's routing), across the links as the
+// test shaped them, renders every frame bit for bit as the same group on one host over
+// loopback (sw-display --launch local here). Oracle: the 8-bit pipe
+// images (float32 pixels on the wire: lossless; docs/architecture.md, "Distributed equals
+// serial"), and the ranks' namespaces read from /proc while the group runs.
+void MultiHost::rendersAsOnOneHost() {
   constexpr int kFrames = 6;
   const std::vector<std::string> common = {"--config",
                                            display::shippedConfig("desktop-mono.toml"),
@@ -114,8 +116,6 @@ TEST_F(MultiHost, GroupSpreadOverTwoHostsRendersAsOnOneHost) {
                                            "--ranks-per-pipe",
                                            "2",
                                            "--png-alpha"};
-  for (char link : {'b', 'c'}) ASSERT_EQ(mLab.shape(link, "1gbit").status, 0);
-
   std::vector<std::string> flags = common;
   flags.insert(flags.end(), {"--out", mScratch.file("hosts")});
   std::vector<std::string> lines;
@@ -155,6 +155,23 @@ TEST_F(MultiHost, GroupSpreadOverTwoHostsRendersAsOnOneHost) {
           << "frame " << f << " " << name << " differs across hosts";
     }
   }
+}
+
+// Links at 1 Gbit/s (a token bucket each way), no added latency.
+TEST_F(MultiHost, GroupSpreadOverTwoHostsRendersAsOnOneHost) {
+  for (char link : {'b', 'c'}) ASSERT_EQ(mLab.shape(link, "1gbit").status, 0);
+  rendersAsOnOneHost();
+}
+
+// The same across links with 5 ms added each way (through the delay line where the kernel has
+// no sch_netem): the group's messages and the display's requests and replies now wait on round
+// trips of 10 ms (b or c to a) and 20 ms (b to c), and the frames still come out bit for bit.
+// That the delay is really there is checked first (ping's smallest round trip b -> a is at
+// least 2 x 5 ms: a lower bound the delay line guarantees), so a bypassed line fails the test.
+TEST_F(MultiHost, GroupAcrossLinksWith5msAddedRendersAsOnOneHost) {
+  for (char link : {'b', 'c'}) ASSERT_EQ(mLab.shape(link, "1gbit", "5ms").status, 0);
+  ASSERT_GE(mLab.pingMinMs('b', kDisplayAddress), 10.0) << "the 5 ms each way are not on link b";
+  rendersAsOnOneHost();
 }
 
 // A link taken down mid-run: the stereo desktop's two groups on two hosts (group 0 on b, group

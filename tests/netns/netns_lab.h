@@ -58,10 +58,10 @@ class Lab {
   const std::string& why() const { return mWhy; }
   const std::string& name() const { return mName; }
 
-  // sw-netns shape/link; the command's status and output. Rates only: added latency needs
-  // sch_netem, which some kernels (this machine's) lack.
-  CommandResult shape(char link, const std::string& rate) const {
-    return netns("shape " + mName + " " + link + " " + rate);
+  // sw-netns shape/link; the command's status and output. A delay ("5ms", each way) goes
+  // through netem where the kernel has it, else through sw-netns's delay line.
+  CommandResult shape(char link, const std::string& rate, const std::string& delay = "") const {
+    return netns("shape " + mName + " " + link + " " + rate + " " + delay);
   }
   CommandResult setLink(char link, bool up) const {
     return netns("link " + mName + " " + link + (up ? " up" : " down"));
@@ -79,6 +79,17 @@ class Lab {
                                      std::string(1, host)};
     line.insert(line.end(), argv.begin(), argv.end());
     return line;
+  }
+
+  // ping's smallest round trip from host h to `address` in ms (5 echoes, 0.2 s apart), or -1
+  // when no echo came back.
+  double pingMinMs(char host, const std::string& address) const {
+    const CommandResult r =
+        runCommand("timeout -k 5 15 " + sourcePath("tools/netns/sw-netns") + " exec " + mName +
+                   " " + host + " ping -n -q -c 5 -i 0.2 -W 1 " + address + " 2>&1");
+    const size_t at = r.output.find("min/avg/max");
+    const size_t eq = at == std::string::npos ? at : r.output.find("= ", at);
+    return eq == std::string::npos ? -1 : std::atof(r.output.c_str() + eq + 2);
   }
 
   // The inode of host h's network namespace, to tell which host a process runs on.
