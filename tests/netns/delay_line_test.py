@@ -166,7 +166,7 @@ def main():
     up = netns("up", lab, check=False)
     if up.returncode != 0:
         print("SKIP: network namespaces are not available here (ip netns add needs root: "
-              f"CAP_NET_ADMIN and CAP_SYS_ADMIN): {up.stderr.strip()}")
+              f"CAP_NET_ADMIN and CAP_SYS_ADMIN): {(up.stderr.strip().splitlines() or [''])[-1]}")
         return 77
     try:
         shaped = netns("shape", lab, "b", "1gbit", f"{DELAY_MS}ms", check=False)
