@@ -29,6 +29,8 @@
 
 namespace sw::compositor {
 
+static_assert(sizeof(glm::dvec3) == 3 * sizeof(double), "colourSums() reads K(n) as doubles");
+
 class PreIntegration {
  public:
   static constexpr double kMaxExtinction = 1e4;
@@ -54,6 +56,14 @@ class PreIntegration {
     const glm::dvec3 colour = (mColour[hi + 1] - mColour[lo]) / depth;
     return {static_cast<float>(depth / static_cast<double>(hi - lo + 1)), glm::vec3(colour)};
   }
+
+  // The tables slab() reads, for the slab kernel's vector path (slab_kernel_simd.h), which
+  // evaluates slab() a vector of (a, b) at a time with the same arithmetic: T(n) and K(n)
+  // (three doubles per n, red green blue), n = 0 .. size; tau_i; the TF table's entries.
+  const double* extinctionSums() const { return mExtinction.data(); }
+  const double* colourSums() const { return &mColour[0].x; }
+  const float* tau() const { return mTau.data(); }
+  const TfEntry* entries() const { return mEntries; }
 
   uint64_t generation() const { return mGeneration; }  // the TfTable's
   size_t memoryBytes() const { return memoryBytesFor(mTau.size()); }

@@ -1,12 +1,14 @@
 #include "compositor/slab_kernel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <utility>
 
 #include "compositor/opacity_math.h"
 #include "compositor/pixel_links.h"
 #include "compositor/shear_warp_renderer.h"
+#include "compositor/slab_kernel_simd.h"
 
 namespace sw::compositor {
 
@@ -45,6 +47,11 @@ inline bool inside(const SlabRow& slab, const SlabRow::End& end, double i) {
   return i >= 0.0 && i <= static_cast<double>(slab.ni - 1) && end.jf >= 0.0 &&
          end.jf <= static_cast<double>(slab.nj - 1) &&
          (!slab.halfSpace || end.g0 + end.gi * i >= 0.0);
+}
+
+// Pixel x's ray's i where it meets `end`.
+inline double iOf(const SlabRow::End& end, int x) {
+  return (x + 0.5 - end.uOrigin) * end.inverseScale;
 }
 
 // One stretch of a pixel's ray: end a (t = 0) to end b (t = 1), the ray's i at each, and the
@@ -132,19 +139,41 @@ uint16_t leadInIndex(const SlabKernelRow& row, bool bilinear, int x, double iBeg
   return static_cast<uint16_t>(bilinear ? value + 0.5f : value);
 }
 
+// The stretch from this slice to the next where the ray leaves the volume before it, from
+// pixel x's i at this slice; true once the pixel is finished.
+[[gnu::always_inline]] inline bool compositeExit(const SlabKernelRow& row,
+                                                 const SlabKernelSetup& setup, const Pixel& out,
+                                                 int x, float e, int count, double ib,
+                                                 int64_t& samples) {
+  const SlabRow& slab = *row.slab;
+  if (!slab.hasNext) return false;
+  // Where the ray is still inside at the next slice, that slice composites the rest.
+  const Stretch ray{&slab.back,        &slab.next,     ib,
+                    iOf(slab.next, x), row.sliceIndex, row.sliceIndex + 1};
+  if (inside(slab, slab.next, ray.ib)) return false;
+  double t0, t1;
+  ray.clip(slab, t0, t1);
+  return t1 < 1.0 && compositeStretch(row, setup, ray, out, x, e, count, samples);
+}
+
+int subSlabs(const SlabKernelSetup& setup, float e) {
+  return setup.sliceSamples > 0 ? setup.sliceSamples
+                                : std::clamp(static_cast<int>(e), 1, kMaxSliceSamples);
+}
+
+Pixel pixelOf(const SlabKernelRow& row, const SlabKernelSetup& setup, int x) {
+  return {row.out + static_cast<size_t>(x) * static_cast<size_t>(setup.channels), setup};
+}
+
 // compositeSlabSample's steps for one pixel; true once it is finished.
 [[gnu::always_inline]] inline bool compositePixel(const SlabKernelRow& row,
                                                   const SlabKernelSetup& setup, int x,
                                                   double iBegin, double iEnd, int64_t& samples) {
   const SlabRow& slab = *row.slab;
-  const Pixel out{row.out + static_cast<size_t>(x) * static_cast<size_t>(setup.channels), setup};
+  const Pixel out = pixelOf(row, setup, x);
   const float e = row.rayExponent[x];
-  const int count = setup.sliceSamples > 0 ? setup.sliceSamples
-                                           : std::clamp(static_cast<int>(e), 1, kMaxSliceSamples);
-  const auto iOf = [x](const SlabRow::End& end) {
-    return (x + 0.5 - end.uOrigin) * end.inverseScale;
-  };
-  const double ib = iOf(slab.back);
+  const int count = subSlabs(setup, e);
+  const double ib = iOf(slab.back, x);
   if (!slab.hasFront) {
     ++samples;
     if (row.slabWeight > 0.0f) {
@@ -153,23 +182,98 @@ uint16_t leadInIndex(const SlabKernelRow& row, bool bilinear, int x, double iBeg
         return true;
     }
   } else {
-    const Stretch ray{&slab.front, &slab.back,         iOf(slab.front),
+    const Stretch ray{&slab.front, &slab.back,         iOf(slab.front, x),
                       ib,          row.sliceIndex - 1, row.sliceIndex};
     if (compositeStretch(row, setup, ray, out, x, e, count, samples)) return true;
   }
-  if (!slab.hasNext) return false;
-  // Where the ray is still inside at the next slice, that slice composites the rest.
-  const Stretch ray{&slab.back, &slab.next, ib, iOf(slab.next), row.sliceIndex, row.sliceIndex + 1};
-  if (inside(slab, slab.next, ray.ib)) return false;
-  double t0, t1;
-  ray.clip(slab, t0, t1);
-  return t1 < 1.0 && compositeStretch(row, setup, ray, out, x, e, count, samples);
+  return compositeExit(row, setup, out, x, e, count, ib, samples);
 }
 
-}  // namespace
+// The first x of [lo, hi + 1] where the non-decreasing predicate `holds` is true (hi + 1:
+// none), walked from `guess`: exact whatever the guess, and one or two steps from a close one.
+template <class Holds>
+int firstWhere(const Holds& holds, double guess, int lo, int hi) {
+  if (!(guess >= lo)) guess = lo;  // also NaN
+  if (guess > hi + 1) guess = hi + 1;
+  int x = static_cast<int>(std::ceil(guess));
+  while (x > lo && holds(x - 1)) --x;
+  while (x <= hi && !holds(x)) ++x;
+  return x;
+}
 
-int compositeSlabRun(const SlabKernelRow& row, const SlabKernelSetup& setup, int x0, int x1,
-                     double iBegin, double iEnd, int64_t& samples) {
+struct PixelRange {
+  int lo, hi;  // empty: lo > hi
+};
+
+// The pixels of [x0, x1] where the ray's point at `end` is inside every bound, exactly as
+// inside() decides: i is non-decreasing in x in floating point (inverseScale > 0: every
+// rounding is monotonic), and so is each of inside()'s comparisons or its negation, so each
+// bounds the pixels on one side. The guesses solve them in exact arithmetic.
+PixelRange insideRange(const SlabRow& slab, const SlabRow::End& end, int x0, int x1) {
+  const PixelRange none{x0, x0 - 1};
+  if (!(end.jf >= 0.0 && end.jf <= static_cast<double>(slab.nj - 1)) || !(end.inverseScale > 0.0))
+    return none;
+  const auto pixelOfI = [&end](double i) { return i / end.inverseScale + end.uOrigin - 0.5; };
+  const double iHigh = static_cast<double>(slab.ni - 1);
+  PixelRange r{x0, x1};
+  r.lo =
+      std::max(r.lo, firstWhere([&](int x) { return iOf(end, x) >= 0.0; }, pixelOfI(0.0), x0, x1));
+  r.hi = std::min(
+      r.hi,
+      firstWhere([&](int x) { return !(iOf(end, x) <= iHigh); }, pixelOfI(iHigh), x0, x1) - 1);
+  if (slab.halfSpace) {
+    const auto front = [&](int x) { return end.g0 + end.gi * iOf(end, x) >= 0.0; };
+    if (end.gi > 0.0) {
+      r.lo = std::max(r.lo, firstWhere(front, pixelOfI(-end.g0 / end.gi), x0, x1));
+    } else if (end.gi < 0.0) {
+      r.hi = std::min(
+          r.hi,
+          firstWhere([&](int x) { return !front(x); }, pixelOfI(-end.g0 / end.gi), x0, x1) - 1);
+    } else if (!front(x0)) {
+      return none;
+    }
+  }
+  return r;
+}
+
+std::atomic<bool> gScalarOnly{false};
+std::atomic<bool> gCounting{false};
+std::atomic<int64_t> gVectorPixels{0};
+
+// The vector path's view of the row (slab_kernel_simd.h).
+SlabLanes lanesOf(const SlabKernelRow& row, const SlabKernelSetup& setup) {
+  const SlabRow& slab = *row.slab;
+  const double jf = slab.back.jf;  // inside: the clamp of bilinearIndex changes nothing
+  const int64_t j0 = std::min<int64_t>(static_cast<int64_t>(jf), slab.nj - 2);
+  const uint16_t* row0 = slab.classified->row(slab.back.kOriginal, j0);
+  const PreIntegration& pre = *setup.pre;
+  return {row.out,
+          row.links,
+          row.rayExponent,
+          row.cache.index,
+          row.cache.slice,
+          row0,
+          row0 + slab.ni,
+          static_cast<float>(jf - static_cast<double>(j0)),
+          slab.back.uOrigin,
+          slab.back.inverseScale,
+          static_cast<int32_t>(slab.ni - 2),
+          slab.nanIndex,
+          row.sliceIndex - 1,
+          row.sliceIndex,
+          setup.sliceSamples == 1,
+          pre.extinctionSums(),
+          pre.colourSums(),
+          pre.tau(),
+          reinterpret_cast<const float*>(pre.entries()),
+          setup.threshold,
+          setup.luminance,
+          setup.hue};
+}
+
+// The pixels [x0, x1] one at a time.
+int compositeScalar(const SlabKernelRow& row, const SlabKernelSetup& setup, int x0, int x1,
+                    double iBegin, double iEnd, int64_t& samples) {
   int processed = 0;
   int* links = row.links;
   for (int x = firstOpenAtOrAfter(links, x0); x <= x1; x = firstOpenAtOrAfter(links, x + 1)) {
@@ -177,6 +281,77 @@ int compositeSlabRun(const SlabKernelRow& row, const SlabKernelSetup& setup, int
     if (compositePixel(row, setup, x, iBegin, iEnd, samples)) links[x] = x + 1;
   }
   return processed;
+}
+
+// After a window: the scalar kernel for the pixels it left, and the exit stretch of the rays
+// it composited that leave the volume before the next slice (outside `stays`).
+void finishWindow(const SlabKernelRow& row, const SlabKernelSetup& setup, int s,
+                  const SlabWindow& w, PixelRange stays, double iBegin, double iEnd,
+                  int64_t& samples) {
+  for (uint32_t bits = w.fallback; bits != 0; bits &= bits - 1) {
+    const int x = s + __builtin_ctz(bits);
+    if (compositePixel(row, setup, x, iBegin, iEnd, samples)) row.links[x] = x + 1;
+  }
+  if (!row.slab->hasNext) return;
+  for (uint32_t bits = w.active & ~w.finished; bits != 0; bits &= bits - 1) {
+    const int x = s + __builtin_ctz(bits);
+    if (x >= stays.lo && x <= stays.hi) continue;
+    const float e = row.rayExponent[x];
+    if (compositeExit(row, setup, pixelOf(row, setup, x), x, e, subSlabs(setup, e),
+                      iOf(row.slab->back, x), samples))
+      row.links[x] = x + 1;
+  }
+}
+
+}  // namespace
+
+int compositeSlabRun(const SlabKernelRow& row, const SlabKernelSetup& setup, int x0, int x1,
+                     double iBegin, double iEnd, int64_t& samples) {
+  const SlabRow& slab = *row.slab;
+  const SlabWindowKernel kernel = slab.hasFront && slab.bilinear && setup.sliceSamples <= 1 &&
+                                          !gScalarOnly.load(std::memory_order_relaxed)
+                                      ? slabWindowKernel()
+                                      : nullptr;
+  const int lanes = kernel ? slabWindowLanes() : 0;
+  if (!kernel || x1 - lanes + 1 < 0)
+    return compositeScalar(row, setup, x0, x1, iBegin, iEnd, samples);
+  const PixelRange front = insideRange(slab, slab.front, x0, x1);
+  const PixelRange back = insideRange(slab, slab.back, x0, x1);
+  const PixelRange vector{std::max(front.lo, back.lo), std::min(front.hi, back.hi)};
+  if (vector.lo > vector.hi) return compositeScalar(row, setup, x0, x1, iBegin, iEnd, samples);
+  const PixelRange stays = slab.hasNext ? insideRange(slab, slab.next, x0, x1) : PixelRange{x0, x1};
+  const SlabLanes view = lanesOf(row, setup);
+  int processed = 0;
+  int64_t vectorPixels = 0;
+  int* links = row.links;
+  int x = firstOpenAtOrAfter(links, x0);
+  while (x <= x1) {
+    if (x < vector.lo || x > vector.hi) {
+      ++processed;
+      if (compositePixel(row, setup, x, iBegin, iEnd, samples)) links[x] = x + 1;
+      x = firstOpenAtOrAfter(links, x + 1);
+      continue;
+    }
+    // Every pixel of the window lies in the row: it ends at x1 at the latest.
+    const int s = std::min(x, x1 - lanes + 1);
+    const SlabWindow w = kernel(view, s, x, vector.hi);
+    const int taken = __builtin_popcount(w.active);
+    processed += taken + __builtin_popcount(w.fallback);
+    samples += taken;  // the back end's: the front end's came from the cache
+    vectorPixels += taken;
+    finishWindow(row, setup, s, w, stays, iBegin, iEnd, samples);
+    x = firstOpenAtOrAfter(links, std::min(s + lanes, vector.hi + 1));
+  }
+  if (gCounting.load(std::memory_order_relaxed))
+    gVectorPixels.fetch_add(vectorPixels, std::memory_order_relaxed);
+  return processed;
+}
+
+void forceScalarSlabKernelForTest(bool scalar) { gScalarOnly.store(scalar); }
+
+int64_t slabVectorPixelsForTest() {
+  gCounting.store(true);
+  return gVectorPixels.exchange(0);
 }
 
 }  // namespace sw::compositor

@@ -18,6 +18,10 @@
 //   ends first. The same test decides, without dividing, whether the ray leaves the volume
 //   before the next slice.
 //
+// - Neighbouring pixels in the common case (one sub-slab, both ends inside, the front end
+//   cached) go a vector at a time (slab_kernel_simd.h), with the same arithmetic: the image is
+//   bit for bit the one this kernel gives one pixel at a time (forceScalarSlabKernelForTest).
+//
 // Only pre-integrated slabs take this path; post-classified samples between slices
 // (--slice-samples K with post) stay on the scalar loop.
 
@@ -67,5 +71,12 @@ struct SlabKernelRow {
 // pixels are linked out. Returns the pixels processed; adds the samples taken to `samples`.
 int compositeSlabRun(const SlabKernelRow& row, const SlabKernelSetup& setup, int x0, int x1,
                      double iBegin, double iEnd, int64_t& samples);
+
+// Tests only, not while another thread composites: with `scalar`, every pixel one at a time
+// (the vector path's oracle) until called again with false.
+void forceScalarSlabKernelForTest(bool scalar);
+// Tests only: the pixels the vector path composited since the previous call (summed over
+// threads); counting starts with the first call.
+int64_t slabVectorPixelsForTest();
 
 }  // namespace sw::compositor
