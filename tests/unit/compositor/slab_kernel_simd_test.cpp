@@ -5,11 +5,13 @@
 // scalar kernel's operations in the same order on the same values (positions in double, the
 // slab table from the same double sums, opacity_math.h's polynomial, no fused products), and
 // IEEE arithmetic gives each the same result, so the intermediate images must be equal bit for
-// bit, and so must the sample counts. Anything else is a bug: a lane given the wrong position,
-// cache entry, clip or exit stretch, or a product the compiler fused (tried: a widened inside
-// range, a dropped exit stretch and a MulAdd in the bilinear step each fail it). The vector
-// path must also have composited a stated share of the pixels, so that it is not silently
-// skipped, and any partition of the rows must give the same image on every target.
+// bit, and so must the sample counts. Anything else is a bug: a lane given the wrong cache
+// entry or a missed exit stretch, or a product the compiler fused (tried: ignoring the cache's
+// slice, dropping the exit stretch, a MulAdd in the compositing step and building without
+// -ffp-contract=off each fail it; a MulAdd in the bilinear index does not, as an index moves
+// the image only where its rounding to an entry flips). The vector path must also have
+// composited a stated share of the pixels, so that it is not silently skipped, and any
+// partition of the rows must give the same image on every target.
 
 #include "compositor/slab_kernel_simd.h"
 
