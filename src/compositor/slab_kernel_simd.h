@@ -14,7 +14,7 @@
 // to the scalar code of slab_kernel.cpp.
 //
 // Why doubles and not a float copy of the prefix sums: T(n) reaches 1e4 per opaque entry and
-// about 1e5 over a ramp of 65535 entries, where a float's step is 0.008, while a slab between
+// about 7.5e4 over a ramp of 65535 entries, where a float's step is 0.008, while a slab between
 // neighbouring entries of a faint TF spans a depth of 1e-4 or less: the difference of two float
 // sums would lose all of it. A per-frame 2D table does not fit either (4081^2 entries for uint8
 // data). Gathering the doubles costs one 64-bit gather per sum and end, as many gathers as a
