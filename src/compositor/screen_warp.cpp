@@ -483,9 +483,11 @@ int64_t warpRow(const WarpJob& job, int py) {
   const double y = py + 0.5;
   int64_t sampled = 0;
   // Outside [oldFirst, oldLast) the row holds `empty` already; the new span is the hull of
-  // this frame's sampled pixels.
-  const auto [oldFirst, oldLast] =
+  // this frame's sampled pixels. (Two ints, not a structured binding: clang 14 cannot capture
+  // one in the lambda below.)
+  const std::pair<int, int> old =
       job.footprint ? job.footprint->row(py) : std::pair<int, int>(0, width);
+  const int oldFirst = old.first, oldLast = old.second;
   int newFirst = width, newLast = 0;
   const auto fill = [&](int begin, int end) {
     begin = std::max(begin, oldFirst);
