@@ -56,6 +56,7 @@ struct ShearWarpSetting::Loop {
     const double wireMs = clock.elapsedMs();
     compositor::warpPlanToScreen(r.plan, decoded, glm::dvec3(0.0), buffers.screen,
                                  buffers.pool.get());
+    buffers.footprint.forget();  // the screen was written outside renderFrame (frame_renderer.h)
     return r.planMs + r.compositeMs + r.warpMs + wireMs;
   }
 };
